@@ -1,0 +1,92 @@
+cmake_minimum_required(VERSION 3.16)
+project(acuav VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Multibody dynamics of an articulated coaxial-rotor UAV")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(ACUAV_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(ACUAV_BUILD_CLI "Build the acuav command-line program" ${PROJECT_IS_TOP_LEVEL})
+option(ACUAV_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(ACUAV_BUILD_BENCHMARKS "Build the Google Benchmark suite (acuav_bench)" OFF)
+option(ACUAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(ACUAV_WERROR "Treat warnings as errors for the project's own code" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---- acuav::acuav : header-only core, needs Eigen only -------------------------------------
+add_library(acuav INTERFACE)
+add_library(acuav::acuav ALIAS acuav)
+target_include_directories(acuav INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(acuav INTERFACE cxx_std_17)
+target_link_libraries(acuav INTERFACE Eigen3::Eigen)
+target_compile_definitions(acuav INTERFACE ACUAV_VERSION="${PROJECT_VERSION}")
+
+# ---- acuav::cvode : the CVODE integrator (SUNDIALS 6.4) ------------------------------------
+find_package(SUNDIALS 6.4 QUIET COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+if(SUNDIALS_FOUND)
+  add_library(acuav_cvode INTERFACE)
+  add_library(acuav::cvode ALIAS acuav_cvode)
+  set_target_properties(acuav_cvode PROPERTIES EXPORT_NAME cvode)
+  target_link_libraries(acuav_cvode INTERFACE acuav SUNDIALS::cvode SUNDIALS::nvecserial
+                        SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+endif()
+
+# ---- acuav::io : JSON parameter and scenario files (nlohmann-json) -------------------------
+find_package(nlohmann_json 3 QUIET)
+if(nlohmann_json_FOUND)
+  add_library(acuav_io INTERFACE)
+  add_library(acuav::io ALIAS acuav_io)
+  set_target_properties(acuav_io PROPERTIES EXPORT_NAME io)
+  target_link_libraries(acuav_io INTERFACE acuav nlohmann_json::nlohmann_json)
+endif()
+
+# ---- project-internal warning flags --------------------------------------------------------
+add_library(acuav_warnings INTERFACE)
+target_compile_options(acuav_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${ACUAV_WERROR}>:-Werror>)
+if(ACUAV_SANITIZE)
+  target_compile_options(acuav_warnings INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(acuav_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+if(ACUAV_BUILD_CLI)
+  add_subdirectory(src)
+endif()
+if(ACUAV_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(ACUAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ACUAV_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# ---- install + acuavConfig.cmake -----------------------------------------------------------
+set(_acuav_targets acuav)
+if(TARGET acuav_cvode)
+  list(APPEND _acuav_targets acuav_cvode)
+endif()
+if(TARGET acuav_io)
+  list(APPEND _acuav_targets acuav_io)
+endif()
+install(TARGETS ${_acuav_targets} EXPORT acuavTargets)
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT acuavTargets NAMESPACE acuav:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acuav)
+configure_package_config_file(cmake/acuavConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/acuavConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acuav)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/acuavConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/acuavConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/acuavConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/acuav)

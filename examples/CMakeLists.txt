@@ -1,0 +1,16 @@
+# Small programs as a user would write them. Each examples/*.cpp becomes one executable;
+# those that need CVODE are built only when SUNDIALS was found.
+file(GLOB ACUAV_EXAMPLE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src IN LISTS ACUAV_EXAMPLE_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(example_${name} ${src})
+  set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name})
+  target_link_libraries(example_${name} PRIVATE acuav acuav_warnings)
+  if(TARGET acuav_cvode)
+    target_link_libraries(example_${name} PRIVATE acuav_cvode)
+  endif()
+  if(TARGET acuav_io)
+    target_link_libraries(example_${name} PRIVATE acuav_io)
+  endif()
+  target_compile_definitions(example_${name} PRIVATE ACUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,128 @@
+/// \file aerodynamics.hpp
+/// \brief The external loads of Sections 3.3 and 4.2, each switchable on its own:
+///        lift (3.47)-(3.50), drag moment (3.51)-(3.55), downwash on the fins (3.28)-(3.46),
+///        rotational damping (4.23) and translational drag (4.24). Gravity and actuation are
+///        not loads here: they are always on and enter the Newton-Euler equations directly.
+#pragma once
+
+#include <array>
+
+#include "acuav/kinematics/influence_coefficients.hpp"
+
+namespace acuav {
+
+/// Which aerodynamic loads are on. Default: all of them (the thesis model).
+struct LoadOptions {
+  bool lift = true;                ///< Eqs. (3.47)-(3.50)
+  bool drag_moment = true;         ///< Eqs. (3.51)-(3.55)
+  bool downwash = true;            ///< Eqs. (3.28)-(3.46), with erratum 3
+  bool damping = true;             ///< Eq. (4.23)
+  bool translational_drag = true;  ///< Eq. (4.24), reading of MODEL_NOTES
+  /// Every aerodynamic load off: only gravity and actuation remain (mechanics checks).
+  static constexpr LoadOptions none() { return {false, false, false, false, false}; }
+  static constexpr LoadOptions all() { return {}; }
+};
+
+/// The resultant external loads (without gravity) on each body, at its mass centre and in its
+/// resolution frame (B1 in F1, B2..B4 in F2). Filled by computeLoads().
+template <typename S>
+struct LoadsTpl {
+  std::array<Vec3<S>, 4> force;   ///< resultant force on B_k (at C_k)
+  std::array<Vec3<S>, 4> moment;  ///< resultant moment on B_k about C_k
+  S lift3, lift4;                 ///< F_L3, F_L4 magnitudes [N], Eq. (3.47) (0 when lift is off)
+  S drag3, drag4;                 ///< M_D3, M_D4 magnitudes [N m], Eqs. (3.51)-(3.52)
+  S f_dw;                         ///< downwash force magnitude [N], Eq. (3.33)
+};
+
+namespace detail {
+template <typename S> double value(const S& x) {
+  if constexpr (std::is_arithmetic_v<S>) return static_cast<double>(x);
+  else return value(x.value());
+}
+}  // namespace detail
+
+/// Lift magnitude of one propeller, Eq. (3.47): pF2 w^2 + pF1 |w|.
+template <typename S> S liftMagnitude(const ModelTpl<S>& m, const S& w) {
+  using std::abs;
+  return m.pF2 * w * w + m.pF1 * abs(w);
+}
+
+/// Drag moment magnitude, Eqs. (3.51)-(3.52): the low-speed fit up to omega_switch, the
+/// high-speed fit above (MODEL_NOTES: continuous and positive at the upper crossing).
+template <typename S> S dragMagnitude(const ModelTpl<S>& m, const S& w) {
+  using std::abs;
+  const S a = abs(w);
+  if (detail::value(a) <= detail::value(m.omega_switch)) return m.pM2 * a * a + m.pM1 * a;
+  return m.pM2h * a * a + m.pM1h * a + m.pM0h;
+}
+
+/// sgn(w) of Eq. (3.54), evaluated on the value so that autodiff sees a constant.
+template <typename S> S signOf(const S& w) {
+  const double v = detail::value(w);
+  return S(v > 0 ? 1.0 : (v < 0 ? -1.0 : 0.0));
+}
+
+/// Distance h_z from mid-rotor to the fin centres, Eq. (3.32).
+template <typename S> S downwashDistance(const ModelTpl<S>& m) {
+  return m.h1 / S(2) + m.h0 + m.l0 + (m.tp + m.hf) / S(2);
+}
+
+/// Computes the enabled aerodynamic loads for the current kinematics.
+/// \param[in] qd generalized velocities (rotor speeds theta3d, theta4d; Euler rates for damping)
+template <typename S>
+void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S>& k,
+                  const LoadOptions& opt, LoadsTpl<S>& L) {
+  using std::sqrt;
+  const S zero(0);
+  for (int b = 0; b < 4; ++b) {
+    L.force[b].setZero();
+    L.moment[b].setZero();
+  }
+  const S w3 = qd[kTheta3], w4 = qd[kTheta4];
+  L.lift3 = opt.lift ? liftMagnitude(m, w3) : zero;
+  L.lift4 = opt.lift ? liftMagnitude(m, w4) : zero;
+  L.drag3 = opt.drag_moment ? dragMagnitude(m, w3) : zero;
+  L.drag4 = opt.drag_moment ? dragMagnitude(m, w4) : zero;
+  L.f_dw = zero;
+
+  // Lift along +u3^(2) at P1, P2 (Eq. 3.50); drag moment -sgn(w) M_D u3^(2) (Eq. 3.55).
+  L.force[kB3][2] = L.lift3;
+  L.force[kB4][2] = L.lift4;
+  L.moment[kB3][2] = -signOf(w3) * L.drag3;
+  L.moment[kB4][2] = -signOf(w4) * L.drag4;
+
+  // Downwash on the four fins of B1, in F1 (Eqs. 3.33-3.46 with errata 3 and 12).
+  if (opt.downwash) {
+    // The thrust T_r is the lift of Eq. (3.34), whether or not the lift load itself is on.
+    const S thrust = liftMagnitude(m, w3) + liftMagnitude(m, w4);
+    const S hz = downwashDistance(m);
+    const S pi = S(3.14159265358979323846);
+    L.f_dw = S(50) * m.CD * m.lf * m.hf * thrust / (pi * hz * hz);
+    const Vec3<S> n_dw = -k.C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
+    const S depth = -(m.c1 + (m.tp + m.hf) / S(2));
+    for (int f = 0; f < 4; ++f) {
+      // n_fk = Rz((k-1) pi/2) u1^(1): +u1, +u2, -u1, -u2, Eqs. (3.35), (3.38).
+      Vec3<S> n = Vec3<S>::Zero();
+      n[f % 2] = (f < 2) ? S(1) : S(-1);
+      const S proj = n_dw.dot(n);
+      if (!(detail::value(proj) < 0.0)) continue;  // only fins facing the flow count
+      const Vec3<S> F = L.f_dw * proj * n;        // Eqs. (3.39), (3.42)
+      const Vec3<S> r = Vec3<S>(zero, zero, depth) + m.b0 * n;  // Eq. (3.45)
+      L.force[kB1] += F;
+      L.moment[kB1] += r.cross(F);  // Eq. (3.44)
+    }
+  }
+  // Passive damping of roll and pitch, Eq. (4.23).
+  if (opt.damping) {
+    L.moment[kB1][0] -= m.Kd * qd[kRoll];
+    L.moment[kB1][1] -= m.Kd * qd[kPitch];
+  }
+  // Translational drag -cDrag |v| v on the world velocity of C1, applied at C1 (Eq. 4.24).
+  if (opt.translational_drag) {
+    const Vec3<S>& v = k.v[kB1];
+    const S n2 = v.squaredNorm();
+    if (detail::value(n2) > 0.0) L.force[kB1] -= m.cDrag * sqrt(n2) * v;
+  }
+}
+
+}  // namespace acuav

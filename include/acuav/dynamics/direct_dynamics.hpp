@@ -1,0 +1,164 @@
+/// \file direct_dynamics.hpp
+/// \brief Direct dynamics, Section 3.5: solve Eq. (3.86) for qdd (10) and R (20), and the affine
+///        split qdd = G(q) Q + h(q, qd) that gives the B-hat and f-bar of Eq. (4.11).
+#pragma once
+
+#include <Eigen/LU>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "acuav/dynamics/newton_euler.hpp"
+
+namespace acuav {
+
+/// The result of forwardDynamics().
+template <typename S>
+struct DynamicsResultTpl {
+  VecQ<S> qdd;  ///< generalized accelerations (dim 10)
+  VecR<S> R;    ///< structural reactions (dim 20), order of state.hpp
+};
+using DynamicsResult = DynamicsResultTpl<double>;
+
+/// Scratch of one direct-dynamics evaluation: every stage's output, preallocated (fixed size).
+template <typename S>
+struct DynamicsWorkspaceTpl {
+  KinematicsTpl<S> kin;         ///< filled by computeKinematics()
+  LoadsTpl<S> loads;            ///< filled by computeLoads()
+  AugmentedSystemTpl<S> sys;    ///< filled by assembleAugmentedMatrix()
+  Eigen::PartialPivLU<Mat30<S>> lu;  ///< factorisation of [N -D]
+};
+
+/// Smallest |cos(pitch)| accepted; the RFB-321 base angles are singular at pitch = +-90 deg.
+constexpr double kGimbalLockTolerance = 1e-6;
+/// Smallest reciprocal condition estimate of [N -D] accepted.
+constexpr double kMinReciprocalCondition = 1e-14;
+
+namespace detail {
+/// Throws std::invalid_argument if any entry is NaN or Inf, naming the vector and the index.
+template <typename Vec> void requireFinite(const Vec& v, const char* name) {
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(value(v[i]))) {
+      std::ostringstream os;
+      os << name << "[" << i << "]: expected a finite number, got " << value(v[i]);
+      throw std::invalid_argument(os.str());
+    }
+}
+
+template <typename S> void requireNoGimbalLock(const VecQ<S>& q) {
+  using std::cos;
+  const double cp = std::cos(value(q[kPitch]));
+  if (std::abs(cp) < kGimbalLockTolerance) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "singular configuration: gimbal lock of the base, pitch phi2' = " << value(q[kPitch])
+       << " rad (|cos| = " << std::abs(cp) << " < " << kGimbalLockTolerance
+       << "); the RFB-321 angles of Eq. (2.9) cannot represent this attitude";
+    throw SingularConfigurationError(os.str());
+  }
+}
+
+template <typename S> void factorise(DynamicsWorkspaceTpl<S>& ws, const VecQ<S>& q) {
+  ws.lu.compute(ws.sys.K);
+  const double rc = value(ws.lu.rcond());
+  if (!(rc >= kMinReciprocalCondition)) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "singular configuration: the 30x30 Newton-Euler matrix is ill-conditioned (rcond = " << rc
+       << ") at q = [";
+    for (int i = 0; i < kNq; ++i) os << (i ? ", " : "") << value(q[i]);
+    os << "]";
+    throw SingularConfigurationError(os.str());
+  }
+}
+}  // namespace detail
+
+/// Runs kinematics -> loads -> assembly -> factorisation for (q, qd). Throws
+/// std::invalid_argument on non-finite input, SingularConfigurationError at gimbal lock or
+/// when [N -D] is ill-conditioned.
+template <typename S>
+void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                     const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
+  detail::requireFinite(q, "q");
+  detail::requireFinite(qd, "qd");
+  detail::requireNoGimbalLock(q);
+  computeKinematics(model, q, qd, ws.kin);
+  computeLoads(model, qd, ws.kin, opt, ws.loads);
+  assembleAugmentedMatrix(model, ws.kin, ws.loads, ws.sys);
+  detail::factorise(ws, q);
+}
+
+/// Direct dynamics, Eq. (3.86): [qdd; R] = [N -D]^-1 (A Q + f). Allocation-free.
+/// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
+/// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
+/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError (see above).
+template <typename S>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                                     const VecTau<S>& Q, const LoadOptions& opt,
+                                     DynamicsWorkspaceTpl<S>& ws) {
+  detail::requireFinite(Q, "Q");
+  prepareDynamics(model, q, qd, opt, ws);
+  Vec30<S> rhs = ws.sys.f;
+  rhs.noalias() += ws.sys.A * Q;
+  const Vec30<S> x = ws.lu.solve(rhs);
+  DynamicsResultTpl<S> out{x.template head<kNq>(), x.template tail<kNR>()};
+  if (!out.qdd.allFinite() || !out.R.allFinite())
+    throw SingularConfigurationError("forwardDynamics: non-finite result (qdd or R)");
+  return out;
+}
+
+/// As above with an internal workspace.
+template <typename S>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                                     const VecTau<S>& Q, const LoadOptions& opt = {}) {
+  DynamicsWorkspaceTpl<S> ws;
+  return forwardDynamics(model, q, qd, Q, opt, ws);
+}
+
+/// qdd = G(q) Q + h(q, qd) and R = GR Q + hR: the affine dependence on the torques.
+template <typename S>
+struct AffineSplitTpl {
+  Eigen::Matrix<S, kNq, kNQ> G;   ///< d qdd / d Q
+  VecQ<S> h;                      ///< qdd at Q = 0
+  Eigen::Matrix<S, kNR, kNQ> GR;  ///< d R / d Q
+  VecR<S> hR;                     ///< R at Q = 0
+};
+
+/// The affine split of the direct dynamics (one factorisation, five solves).
+template <typename S>
+AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                              const LoadOptions& opt = {}) {
+  DynamicsWorkspaceTpl<S> ws;
+  prepareDynamics(model, q, qd, opt, ws);
+  const Mat30x4<S> X = ws.lu.solve(ws.sys.A);
+  const Vec30<S> x = ws.lu.solve(ws.sys.f);
+  AffineSplitTpl<S> out;
+  out.G = X.template topRows<kNq>();
+  out.GR = X.template bottomRows<kNR>();
+  out.h = x.template head<kNq>();
+  out.hR = x.template tail<kNR>();
+  return out;
+}
+
+/// B-hat and f-bar of Eq. (4.11): the rows (x, y, z, phi3') of the affine split,
+/// xi_dd = B-hat Q + f-bar. B-hat is singular at every state (erratum 13).
+template <typename S>
+struct ControlMatricesTpl {
+  Eigen::Matrix<S, 4, 4> Bhat;
+  Eigen::Matrix<S, 4, 1> fbar;
+};
+
+template <typename S>
+ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                                      const LoadOptions& opt = {}) {
+  const AffineSplitTpl<S> a = affineSplit(model, q, qd, opt);
+  ControlMatricesTpl<S> out;
+  const int rows[4] = {kX, kY, kZ, kYaw};
+  for (int i = 0; i < 4; ++i) {
+    out.Bhat.row(i) = a.G.row(rows[i]);
+    out.fbar[i] = a.h[rows[i]];
+  }
+  return out;
+}
+
+}  // namespace acuav

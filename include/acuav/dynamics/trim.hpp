@@ -1,0 +1,70 @@
+/// \file trim.hpp
+/// \brief Hover trim, Section 6.2: rotor speeds and torques with qdd = 0 at rest (Eqs. 6.1-6.2).
+#pragma once
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "acuav/dynamics/direct_dynamics.hpp"
+
+namespace acuav {
+
+/// Hover trim: omega3 = -omega4 (lower rotor negative), T233 = -T243.
+struct HoverTrim {
+  double omega3, omega4;  ///< rotor speeds theta3d, theta4d [rad/s]
+  double T233, T243;      ///< rotor torques [N m]
+  double residual;        ///< max |qdd| at the trim [SI]
+  int iterations;         ///< Newton iterations used
+};
+
+/// The state (q, qd) of hover at the origin for a given trim.
+inline void hoverState(const HoverTrim& t, VecQ<double>& q, VecQ<double>& qd) {
+  q.setZero();
+  qd.setZero();
+  qd[kTheta3] = t.omega3;
+  qd[kTheta4] = t.omega4;
+}
+
+/// Solves z_dd = 0 and theta4_dd = 0 at rest for (omega, T) with omega3 = -omega, omega4 = omega,
+/// T233 = -T, T243 = T, by Newton's method on the direct dynamics (central differences). The
+/// symmetric ansatz makes every other qdd vanish at zero tilt; the residual reports max |qdd|.
+/// \throws std::runtime_error if it does not converge (e.g. the lift cannot carry the weight).
+inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
+  using std::sqrt;
+  if (!opt.lift) throw std::invalid_argument("hoverTrim: lift is switched off; there is no hover");
+  auto residual = [&](const Eigen::Vector2d& x, VecQ<double>* qdd_out) {
+    HoverTrim t{-x[0], x[0], -x[1], x[1], 0, 0};
+    VecQ<double> q, qd;
+    hoverState(t, q, qd);
+    const VecTau<double> Q(0, 0, t.T233, t.T243);
+    const auto res = forwardDynamics(model, q, qd, Q, opt);
+    if (qdd_out) *qdd_out = res.qdd;
+    return Eigen::Vector2d(res.qdd[kZ], res.qdd[kTheta4]);
+  };
+  // Initial guess: the weight shared by two rotors, and the drag at that speed.
+  Eigen::Vector2d x(sqrt(model.totalMass() * model.g / (2 * model.pF2)), 0.0);
+  x[1] = opt.drag_moment ? dragMagnitude(model, x[0]) : 0.0;
+  HoverTrim out{};
+  for (int it = 1; it <= 50; ++it) {
+    const Eigen::Vector2d r = residual(x, nullptr);
+    Eigen::Matrix2d Jac;
+    const Eigen::Vector2d step(1e-6 * std::max(1.0, x[0]), 1e-6 * std::max(1e-3, std::abs(x[1])));
+    for (int j = 0; j < 2; ++j) {
+      Eigen::Vector2d xp = x, xm = x;
+      xp[j] += step[j];
+      xm[j] -= step[j];
+      Jac.col(j) = (residual(xp, nullptr) - residual(xm, nullptr)) / (2 * step[j]);
+    }
+    const Eigen::Vector2d dx = Jac.fullPivLu().solve(-r);
+    x += dx;
+    if (std::abs(dx[0]) < 1e-12 * std::abs(x[0]) && std::abs(dx[1]) <= 1e-12 * std::max(1e-3, std::abs(x[1]))) {
+      VecQ<double> qdd;
+      residual(x, &qdd);
+      out = {-x[0], x[0], -x[1], x[1], qdd.cwiseAbs().maxCoeff(), it};
+      return out;
+    }
+  }
+  throw std::runtime_error("hoverTrim: Newton's method did not converge in 50 iterations");
+}
+
+}  // namespace acuav

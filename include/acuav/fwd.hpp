@@ -1,0 +1,38 @@
+/// \file fwd.hpp
+/// \brief Forward declarations, fixed-size aliases and the error type of acuav.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+namespace acuav {
+
+constexpr int kNq = 10;  ///< generalized coordinates, Eq. (2.5)
+constexpr int kNQ = 4;   ///< actuation torques, Eq. (3.84)
+constexpr int kNR = 20;  ///< structural reactions, list after Eq. (3.85)
+constexpr int kNeq = 30; ///< scalar Newton-Euler equations, Eq. (3.86)
+
+template <typename S> using VecQ = Eigen::Matrix<S, kNq, 1>;      ///< q, qd or qdd
+template <typename S> using VecTau = Eigen::Matrix<S, kNQ, 1>;    ///< Q = [T1c3, Tc22, T233, T243]
+template <typename S> using VecR = Eigen::Matrix<S, kNR, 1>;      ///< R, order of MODEL_NOTES
+template <typename S> using Mat3x10 = Eigen::Matrix<S, 3, kNq>;   ///< one body's influence coefficients
+
+template <typename S> struct ModelTpl;
+using Model = ModelTpl<double>;
+
+/// Thrown when the augmented Newton-Euler system cannot be solved reliably (gimbal lock of the
+/// base at pitch = +-90 deg, an ill-conditioned matrix, or a non-finite result). The message names
+/// the configuration.
+class SingularConfigurationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Thrown by the model factory and the loaders on invalid parameters; the message names the key.
+class InvalidParameterError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace acuav

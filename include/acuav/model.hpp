@@ -1,0 +1,174 @@
+/// \file model.hpp
+/// \brief ModelTpl<Scalar>: the immutable parameters of the vehicle (Table 6.1 + aerodynamics).
+///
+/// Built once, validated once (`validate()`), then passed as `const&` to every algorithm.
+/// Defaults are Table 6.1 and Eqs. (3.48), (3.53), (4.23), (4.24); see docs/model.md.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "acuav/fwd.hpp"
+#include "acuav/math/rotation.hpp"
+
+namespace acuav {
+
+/// X-macro of every parameter: X(name, default, kind). `kind` drives validation:
+/// mass (> 0), inertia (> 0), length (> 0), offset (finite), nonneg (>= 0), coeff (finite),
+/// speed (> 0). The names are the JSON keys of the parameter file.
+#define ACUAV_MODEL_PARAMETERS(X)                                                               \
+  X(m1, 0.5243, mass)          /* base platform B1 [kg], Table 6.1 */                        \
+  X(m2, 0.2567, mass)          /* upper platform B2 [kg] */                                  \
+  X(m3, 0.0221, mass)          /* lower propeller B3 [kg] */                                 \
+  X(m4, 0.0221, mass)          /* upper propeller B4 [kg] */                                 \
+  X(J11, 0.0016, inertia)      /* B1 principal inertia about u1^(1) [kg m^2] */              \
+  X(J12, 0.0016, inertia)                                                                     \
+  X(J13, 0.0031, inertia)                                                                     \
+  X(J21, 6.1739e-4, inertia)   /* B2 about u^(2) */                                          \
+  X(J22, 6.1739e-4, inertia)                                                                  \
+  X(J23, 6.7377e-4, inertia)                                                                  \
+  X(J31, 7.2749e-7, inertia)   /* B3 in its non-spinning frame (= F2) */                     \
+  X(J32, 7.2749e-7, inertia)                                                                  \
+  X(J33, 3.4093e-5, inertia)                                                                  \
+  X(J41, 7.2749e-7, inertia)   /* B4 in its non-spinning frame (= F2) */                     \
+  X(J42, 7.2749e-7, inertia)                                                                  \
+  X(J43, 3.4093e-5, inertia)                                                                  \
+  X(c1, 0.0010, offset)        /* B -> C1 along u3^(1) [m], Eq. (2.62) */                    \
+  X(c2, 0.0076, offset)        /* Q -> C2 along u3^(2) [m] */                                \
+  X(b0, 0.1100, length)        /* base radius [m], Eq. (3.45) */                             \
+  X(l0, 0.1200, length)        /* B -> Q along u3^(1) [m], Eq. (2.61) */                     \
+  X(d0, 0.0750, length)        /* upper platform radius (Stewart) [m] */                     \
+  X(h0, 0.1100, length)        /* Q -> P1 along u3^(2) [m] */                                \
+  X(h1, 0.1100, length)        /* P1 -> P2 along u3^(2) [m] */                               \
+  X(h_hub, 0.0120, length)     /* propeller hub height [m] (geometry only) */                \
+  X(r_shaft, 0.0030, length)   /* shaft radius [m] (geometry only) */                        \
+  X(tp, 0.0050, length)        /* platform plate thickness [m], Eq. (3.32) */                \
+  X(hf, 0.0200, length)        /* fin height [m], Eq. (3.29) */                              \
+  X(lf, 0.0569, length)        /* fin length [m], Eq. (3.29) */                              \
+  X(CD, 1.17, nonneg)          /* fin drag coefficient, Eq. (3.33) */                        \
+  X(g, 9.81, nonneg)           /* gravity [m/s^2]; 0 allowed for conservation checks */      \
+  X(pF1, 1.346e-10, coeff)     /* lift fit, Eq. (3.48) [N s] */                              \
+  X(pF2, 1.027e-5, coeff)      /* lift fit, Eq. (3.48) [N s^2] */                            \
+  X(pM1, 6.779e-5, coeff)      /* low-speed drag fit, Eq. (3.53) */                          \
+  X(pM2, 1.44e-6, coeff)                                                                      \
+  X(pM0h, 7.674, coeff)        /* high-speed drag fit, Eq. (3.53) */                         \
+  X(pM1h, -0.02154, coeff)                                                                    \
+  X(pM2h, 1.508e-5, coeff)                                                                    \
+  X(Kd, 0.7, nonneg)           /* passive roll/pitch damping, Eq. (4.23) [N m s] */          \
+  X(cDrag, 1.17, nonneg)       /* translational drag, Eq. (4.24) [kg/m] */                   \
+  X(omega_switch, 0.0, speed)  /* drag-fit hand-over [rad/s]; computed by the constructor */    \
+  X(gamma, 2.0943951023931953, offset) /* Stewart leg spacing [rad], Chapter 5 */            \
+  X(phi3pp, 0.0, offset)       /* Stewart platform offset phi3'' [rad], Chapter 5 */
+
+/// The vehicle's parameters. Field names are the JSON keys (see ACUAV_MODEL_PARAMETERS).
+template <typename S>
+struct ModelTpl {
+#define ACUAV_DECLARE_FIELD(name, def, kind) S name = S(def);
+  ACUAV_MODEL_PARAMETERS(ACUAV_DECLARE_FIELD)
+#undef ACUAV_DECLARE_FIELD
+
+  /// Table 6.1 with the aerodynamic fits; omega_switch is computed from the fits.
+  ModelTpl() { omega_switch = dragFitCrossing(); }
+
+  /// Table 6.1 (the same as a default-constructed model), for readability at call sites.
+  static ModelTpl thesis() { return ModelTpl(); }
+
+  /// The upper root of pM2 w^2 + pM1 w = pM2h w^2 + pM1h w + pM0h (MODEL_NOTES, "Drag moment"):
+  /// about 1046 rad/s for Table 6.1. Throws if the fits never cross for w > 0.
+  S dragFitCrossing() const {
+    using std::sqrt;
+    const S a = pM2h - pM2, b = pM1h - pM1, c = pM0h;
+    const S disc = b * b - S(4) * a * c;
+    if (!(a != S(0)) || !(disc >= S(0)))
+      throw InvalidParameterError(
+          "omega_switch: the low- and high-speed drag fits (pM1 pM2, pM0h pM1h pM2h) do not cross; "
+          "give omega_switch explicitly");
+    const S r1 = (-b + sqrt(disc)) / (S(2) * a), r2 = (-b - sqrt(disc)) / (S(2) * a);
+    const S r = r1 > r2 ? r1 : r2;
+    if (!(r > S(0)))
+      throw InvalidParameterError("omega_switch: the drag fits cross only at w <= 0; give it explicitly");
+    return r;
+  }
+
+  /// Total mass m1 + m2 + m3 + m4.
+  S totalMass() const { return m1 + m2 + m3 + m4; }
+
+  /// Principal inertia matrices, B1 in F1 and B2..B4 in F2 (erratum 4).
+  Mat3<S> J1() const { return Vec3<S>(J11, J12, J13).asDiagonal(); }
+  Mat3<S> J2() const { return Vec3<S>(J21, J22, J23).asDiagonal(); }
+  Mat3<S> J3() const { return Vec3<S>(J31, J32, J33).asDiagonal(); }
+  Mat3<S> J4() const { return Vec3<S>(J41, J42, J43).asDiagonal(); }
+
+  /// The same parameters in another scalar type (autodiff).
+  template <typename T> ModelTpl<T> cast() const {
+    ModelTpl<T> out;
+#define ACUAV_CAST_FIELD(name, def, kind) out.name = T(name);
+    ACUAV_MODEL_PARAMETERS(ACUAV_CAST_FIELD)
+#undef ACUAV_CAST_FIELD
+    return out;
+  }
+
+  /// Validation options. The massless platform is an explicit opt-in for the thesis' Chapter-5
+  /// assumption (m2 = 0, J2 = 0); the CLI never sets it.
+  struct ValidateOptions {
+    bool allow_massless_platform = false;
+  };
+
+  /// Checks every parameter; throws InvalidParameterError naming the key. Returns the warnings
+  /// (e.g. the rotor inertia of Table 6.1 violates the triangle inequality, erratum 5).
+  std::vector<std::string> validate(ValidateOptions opt = {}) const {
+    std::vector<std::string> warnings;
+    auto fail = [](const char* key, const std::string& expected, double got) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "parameter '" << key << "': expected " << expected << ", got " << got;
+      throw InvalidParameterError(os.str());
+    };
+    auto check = [&](const char* key, double v, const char* kind) {
+      const std::string k(kind);
+      const bool platform = opt.allow_massless_platform &&
+                            (std::string(key) == "m2" || std::string(key).rfind("J2", 0) == 0);
+      if (!std::isfinite(v)) fail(key, "a finite number", v);
+      if ((k == "mass" || k == "inertia") && platform) {
+        if (v < 0) fail(key, "a non-negative value (massless platform allowed)", v);
+      } else if ((k == "mass" || k == "inertia" || k == "length" || k == "speed") && !(v > 0)) {
+        fail(key, k == "inertia" ? "a positive principal inertia (positive definite)" : "a positive value", v);
+      } else if (k == "nonneg" && v < 0) {
+        fail(key, "a non-negative value", v);
+      }
+    };
+#define ACUAV_CHECK_FIELD(name, def, kind) check(#name, toDouble(name), #kind);
+    ACUAV_MODEL_PARAMETERS(ACUAV_CHECK_FIELD)
+#undef ACUAV_CHECK_FIELD
+    auto axisym = [&](const char* k1, double a, const char* k2, double b) {
+      if (std::abs(a - b) > 1e-12 * std::max(std::abs(a), std::abs(b)))
+        throw InvalidParameterError(std::string("parameter '") + k2 +
+                                    "': a rotor must be axisymmetric (" + k1 + " == " + k2 +
+                                    ") to be resolved in its non-spinning frame F2");
+    };
+    axisym("J31", toDouble(J31), "J32", toDouble(J32));
+    axisym("J41", toDouble(J41), "J42", toDouble(J42));
+    auto triangle = [&](const char* body, double a, double b, double c) {
+      if (a + b < c || a + c < b || b + c < a)
+        warnings.push_back(std::string("inertia of ") + body +
+                           " violates the triangle inequality (no physical body has it; "
+                           "erratum 5): kept as given");
+    };
+    triangle("B1 (J11 J12 J13)", toDouble(J11), toDouble(J12), toDouble(J13));
+    if (!(opt.allow_massless_platform && toDouble(m2) == 0))
+      triangle("B2 (J21 J22 J23)", toDouble(J21), toDouble(J22), toDouble(J23));
+    triangle("B3 (J31 J32 J33)", toDouble(J31), toDouble(J32), toDouble(J33));
+    triangle("B4 (J41 J42 J43)", toDouble(J41), toDouble(J42), toDouble(J43));
+    return warnings;
+  }
+
+ private:
+  template <typename T> static double toDouble(const T& v) {
+    if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(v);
+    else return static_cast<double>(v.value());
+  }
+};
+
+}  // namespace acuav

@@ -1,0 +1,12 @@
+find_package(CLI11 REQUIRED)
+# The acuav command-line program: one file per subcommand under src/cli/ (cmd_*.cpp), each
+# registering itself with the registry of src/cli/command.hpp.
+file(GLOB ACUAV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(acuav_cli ${ACUAV_CLI_SOURCES})
+set_target_properties(acuav_cli PROPERTIES OUTPUT_NAME acuav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(acuav_cli PRIVATE acuav acuav_io CLI11::CLI11 acuav_warnings)
+if(TARGET acuav_cvode)
+  target_link_libraries(acuav_cli PRIVATE acuav_cvode)
+  target_compile_definitions(acuav_cli PRIVATE ACUAV_HAVE_CVODE=1)
+endif()
+install(TARGETS acuav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
