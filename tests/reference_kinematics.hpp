@@ -130,7 +130,7 @@ template <class S, class P> Kinematics<S> kinematics(const P& m, const V10<S>& q
   using AD = Eigen::AutoDiffScalar<V10<S>>;
   V10<AD> qa;
   for (int i = 0; i < kN; ++i) qa(i) = AD(q(i), V10<S>::Unit(i));
-  const Pose<AD> pa = pose<AD>(m, qa);
+  const Pose<AD> pa = ref::pose<AD>(m, qa);
   Kinematics<S> out;
   auto value3 = [](const V3<AD>& v) {
     V3<S> r;
@@ -185,8 +185,8 @@ template <class S, class P> std::array<M3<S>, kNumMassive> inertias(const P& m) 
 
 /// M(q) = sum_b m_b Jv_b^T Jv_b + Jw_b^T J_b Jw_b (T = 1/2 qd^T M qd).
 template <class S, class P> M10<S> massMatrix(const P& m, const Kinematics<S>& K) {
-  const auto mass = masses<S>(m);
-  const auto J = inertias<S>(m);
+  const auto mass = ref::masses<S>(m);
+  const auto J = ref::inertias<S>(m);
   M10<S> M = M10<S>::Zero();
   for (int b = 0; b < kNumMassive; ++b)
     M += mass[b] * K.Jv[b].transpose() * K.Jv[b] + K.Jw[b].transpose() * J[b] * K.Jw[b];
@@ -199,8 +199,8 @@ template <class P> std::array<M10d, kN> massMatrixGradient(const P& m, const V10
   using O = Eigen::AutoDiffScalar<V10d>;
   V10<O> qo;
   for (int i = 0; i < kN; ++i) qo(i) = O(q(i), V10d::Unit(i));
-  const Kinematics<O> K = kinematics<O>(m, qo);
-  const M10<O> Mo = massMatrix<O>(m, K);
+  const Kinematics<O> K = ref::kinematics<O>(m, qo);
+  const M10<O> Mo = ref::massMatrix<O>(m, K);
   std::array<M10d, kN> dM;
   for (int i = 0; i < kN; ++i)
     for (int j = 0; j < kN; ++j)
@@ -219,7 +219,7 @@ inline V10d velocityTerms(const std::array<M10d, kN>& dM, const V10d& qd) {
 
 /// dV/dq with V = sum_b m_b g z_b (gravity -g u3^(0)).
 template <class P> V10d gravityGradient(const P& m, const Kinematics<double>& K) {
-  const auto mass = masses<double>(m);
+  const auto mass = ref::masses<double>(m);
   V10d gq = V10d::Zero();
   for (int b = 0; b < kNumMassive; ++b) gq += mass[b] * m.g * K.Jv[b].row(2).transpose();
   return gq;
@@ -260,15 +260,15 @@ V10d loadForces(const P& m, const Kinematics<double>& K, const V10d& qd, const O
   const V3d u11 = K.pose.C[kB1].col(0), u12 = K.pose.C[kB1].col(1);
   const V3d u23 = K.pose.C[kB2].col(2);
   const double w3 = qd(iTheta3), w4 = qd(iTheta4);
-  const double FL3 = liftMagnitude(m, w3), FL4 = liftMagnitude(m, w4);
+  const double FL3 = ref::liftMagnitude(m, w3), FL4 = ref::liftMagnitude(m, w4);
   auto sgn = [](double x) { return double((x > 0) - (x < 0)); };
   if (opts.lift) {
     Q += K.Jv[kB3].transpose() * (FL3 * u23);  // at P1 = C3
     Q += K.Jv[kB4].transpose() * (FL4 * u23);  // at P2 = C4
   }
   if (opts.drag_moment) {
-    Q += K.Jw0[kB3].transpose() * (-sgn(w3) * dragMagnitude(m, w3) * u23);
-    Q += K.Jw0[kB4].transpose() * (-sgn(w4) * dragMagnitude(m, w4) * u23);
+    Q += K.Jw0[kB3].transpose() * (-sgn(w3) * ref::dragMagnitude(m, w3) * u23);
+    Q += K.Jw0[kB4].transpose() * (-sgn(w4) * ref::dragMagnitude(m, w4) * u23);
   }
   if (opts.downwash) {
     const double hz = m.h1 / 2 + m.h0 + m.l0 + (m.tp + m.hf) / 2;
@@ -294,18 +294,19 @@ V10d loadForces(const P& m, const Kinematics<double>& K, const V10d& qd, const O
 template <class P, class O>
 V10d forwardDynamicsLagrange(const P& m, const V10d& q, const V10d& qd, const V4d& tau,
                              const O& opts) {
-  const Kinematics<double> K = kinematics<double>(m, q);
-  const M10d M = massMatrix<double>(m, K);
-  const V10d c = velocityTerms(massMatrixGradient(m, q), qd);
-  const V10d rhs = actuationForces(K, tau) - c - gravityGradient(m, K) + loadForces(m, K, qd, opts);
+  const Kinematics<double> K = ref::kinematics<double>(m, q);
+  const M10d M = ref::massMatrix<double>(m, K);
+  const V10d c = ref::velocityTerms(ref::massMatrixGradient(m, q), qd);
+  const V10d rhs = ref::actuationForces(K, tau) - c - ref::gravityGradient(m, K) +
+                   ref::loadForces(m, K, qd, opts);
   return M.ldlt().solve(rhs);
 }
 
 /// Mechanical energy T + V = sum_b 1/2 m |v|^2 + 1/2 w^T J w + m g z.
 template <class P> double energy(const P& m, const V10d& q, const V10d& qd) {
-  const Kinematics<double> K = kinematics<double>(m, q);
-  const auto mass = masses<double>(m);
-  const auto J = inertias<double>(m);
+  const Kinematics<double> K = ref::kinematics<double>(m, q);
+  const auto mass = ref::masses<double>(m);
+  const auto J = ref::inertias<double>(m);
   double E = 0;
   for (int b = 0; b < kNumMassive; ++b) {
     const V3d v = K.Jv[b] * qd, w = K.Jw[b] * qd;
@@ -318,28 +319,36 @@ template <class P> double energy(const P& m, const V10d& q, const V10d& qd) {
 struct Momenta {
   V3d linear;
   V3d angular;
-  double mass;        // total mass
-  V3d centre;         // system mass centre
+  double mass;            // total mass
+  V3d centre;             // system mass centre
+  double linear_scale;    // sum_b |m_b v_b|: the size of the terms that cancel in `linear`
+  double angular_scale;   // sum_b |m_b r_b x v_b| + |C_b J_b w_b|: the same for `angular`
 };
 template <class P> Momenta momenta(const P& m, const V10d& q, const V10d& qd) {
-  const Kinematics<double> K = kinematics<double>(m, q);
-  const auto mass = masses<double>(m);
-  const auto J = inertias<double>(m);
+  const Kinematics<double> K = ref::kinematics<double>(m, q);
+  const auto mass = ref::masses<double>(m);
+  const auto J = ref::inertias<double>(m);
   Momenta out;
   out.mass = 0;
   out.centre.setZero();
   out.linear.setZero();
+  out.linear_scale = 0;
+  out.angular_scale = 0;
   for (int b = 0; b < kNumMassive; ++b) {
     out.mass += mass[b];
     out.centre += mass[b] * K.pose.p[b];
     out.linear += mass[b] * (K.Jv[b] * qd);
+    out.linear_scale += mass[b] * (K.Jv[b] * qd).norm();
   }
   out.centre /= out.mass;
   const V3d vc = out.linear / out.mass;
   out.angular.setZero();
   for (int b = 0; b < kNumMassive; ++b) {
     const V3d r = K.pose.p[b] - out.centre, v = K.Jv[b] * qd - vc;
-    out.angular += mass[b] * r.cross(v) + K.pose.C[b] * (J[b] * (K.Jw[b] * qd));
+    const V3d orbital = mass[b] * r.cross(v);
+    const V3d spin = K.pose.C[b] * (J[b] * (K.Jw[b] * qd));
+    out.angular += orbital + spin;
+    out.angular_scale += orbital.norm() + spin.norm();
   }
   return out;
 }

@@ -1,0 +1,451 @@
+/// \file stewart.hpp
+/// \brief The 3-DoF Stewart (parallel) mechanism of Chapter 5 that realises the tilt C12 of the
+///        universal joint: inverse kinematics (5.36)-(5.40), leg velocities, leg forces
+///        (5.47)-(5.52), the moment M1c from the actuation torques (5.28)-(5.31) or from the
+///        reactions R of the core, and forward kinematics by Gauss-Newton.
+///
+/// Geometry (docs/stewart.md has the figure). In F1, with B the origin and k = 1, 2, 3 (code index
+/// k = 0, 1, 2), the leg angles are a_k = 0, +gamma, -gamma and
+///   D_k = B + b0 m_k,          m_k = Rz(a_k) u1                      (base joints, fixed in F1)
+///   Q   = B + l0 u3^(1)                                              (centre spherical joint)
+///   E_k = Q + d0 n_k,          n_k = C12 Rz(phi3'' + a_k) u1         (platform joints, fixed in F2)
+///   lambda_k = E_k - D_k = s_k mu_k                                  (loop closure, Eq. 5.34)
+/// with C12 = Rz(phi3) Ry(phi2) (Eq. 5.1). Eq. (5.34) prints s1 for all three legs (erratum 9).
+///
+/// Sign convention of the leg forces: f_k is the force the k-th leg exerts on the platform at E_k
+/// along +mu_k (from D_k to E_k), so f_k > 0 pushes the platform away from the base (leg in
+/// compression) and f_k sdot_k is the power the k-th actuator delivers. The moment about Q of the
+/// leg forces is M1c, the moment that B1 applies on the cross-link Bc in the serial model
+/// (= Mc2, because Bc is massless): d0 sum_k f_k n_k x mu_k = M1c (Eq. 5.46). Hence the virtual
+/// power identity sum_k f_k sdot_k = M1c . omega_{2/1}.
+///
+/// Depends on math/, fwd.hpp and state.hpp only; GeometryTpl::fromModel() needs acuav/model.hpp included by
+/// the caller.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "acuav/fwd.hpp"
+#include "acuav/math/rotation.hpp"
+#include "acuav/state.hpp"
+
+namespace acuav {
+namespace stewart {
+
+template <typename S> using Vec2 = Eigen::Matrix<S, 2, 1>;
+template <typename S> using Mat32 = Eigen::Matrix<S, 3, 2>;
+
+/// Default bound on cond(H) above which legForces() reports a singular pose (docs/stewart.md).
+constexpr double kDefaultMaxCondition = 1e6;
+/// Default bound on |sin(phi2)| below which m1cFromActuation() reports a singular pose.
+constexpr double kDefaultMinSinPhi2 = 1e-6;
+
+namespace detail {
+/// The double value of a scalar (plain arithmetic type or Eigen::AutoDiffScalar).
+template <typename T> double value(const T& v) {
+  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(v);
+  else return value(v.value());
+}
+
+inline std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+template <typename T> void requireFinite(const char* what, const T& v) {
+  if (!std::isfinite(value(v)))
+    throw std::invalid_argument(std::string("Stewart: ") + what + ": expected a finite number, got " +
+                                fmt(value(v)));
+}
+
+inline std::string pose(double phi2, double phi3, double phi3pp) {
+  return "phi2 = " + fmt(phi2) + " rad, phi3 = " + fmt(phi3) + " rad (phi3'' = " + fmt(phi3pp) +
+         " rad)";
+}
+}  // namespace detail
+
+/// The geometry of the mechanism: b0, d0, l0 (Table 6.1), leg spacing gamma and platform offset
+/// phi3'' (Eqs. 5.36-5.38). Defaults are the thesis values.
+template <typename S>
+struct GeometryTpl {
+  S b0 = S(0.11);                    ///< radius of the base joints D_k about B [m]
+  S d0 = S(0.075);                   ///< radius of the platform joints E_k about Q [m]
+  S l0 = S(0.12);                    ///< B -> Q along u3^(1) [m]
+  S gamma = S(2.0943951023931953);   ///< angle of legs 2 and 3 from leg 1 [rad] (2 pi / 3)
+  S phi3pp = S(0);                   ///< platform offset phi3'' of the E_k against the D_k [rad]
+
+  /// The geometry of a model (keys b0, d0, l0, gamma, phi3pp of the parameter file).
+  /// Requires acuav/model.hpp. Validates the result.
+  template <typename ModelT = ModelTpl<S>>
+  static GeometryTpl fromModel(const ModelT& m) {
+    GeometryTpl g;
+    g.b0 = m.b0;
+    g.d0 = m.d0;
+    g.l0 = m.l0;
+    g.gamma = m.gamma;
+    g.phi3pp = m.phi3pp;
+    g.validate();
+    return g;
+  }
+
+  /// \throws InvalidParameterError naming the key unless b0, d0, l0 > 0 and finite,
+  ///         0 < gamma < pi and phi3'' finite.
+  void validate() const {
+    auto fail = [](const char* key, const char* expected, double got) {
+      throw InvalidParameterError(std::string("parameter '") + key + "': expected " + expected +
+                                  ", got " + detail::fmt(got));
+    };
+    const double pi = 3.14159265358979323846;
+    for (auto [key, v] : {std::pair<const char*, double>{"b0", detail::value(b0)},
+                          {"d0", detail::value(d0)}, {"l0", detail::value(l0)}})
+      if (!std::isfinite(v) || !(v > 0)) fail(key, "a positive finite length", v);
+    const double gm = detail::value(gamma);
+    if (!std::isfinite(gm) || !(gm > 0) || !(gm < pi)) fail("gamma", "an angle in (0, pi)", gm);
+    if (!std::isfinite(detail::value(phi3pp))) fail("phi3pp", "a finite angle", detail::value(phi3pp));
+  }
+
+  /// Leg angle a_k of leg k (0-based): 0, +gamma, -gamma.
+  S legAngle(int k) const { return k == 0 ? S(0) : (k == 1 ? gamma : S(-gamma)); }
+
+  /// m_k in F1: direction of D_k from B (Eqs. 5.36-5.38, right-hand side).
+  Vec3<S> baseDirection(int k) const {
+    using std::cos;
+    using std::sin;
+    const S a = legAngle(k);
+    return Vec3<S>(cos(a), sin(a), S(0));
+  }
+
+  /// n_k in F2: direction of E_k from Q, Rz(phi3'' + a_k) u1.
+  Vec3<S> platformDirection(int k) const {
+    using std::cos;
+    using std::sin;
+    const S a = phi3pp + legAngle(k);
+    return Vec3<S>(cos(a), sin(a), S(0));
+  }
+
+  /// The reachable range of a leg length for any platform orientation:
+  /// [sqrt(l0^2 + b0^2) - d0, sqrt(l0^2 + b0^2) + d0].
+  Vec2<S> lengthRange() const {
+    using std::sqrt;
+    const S r = sqrt(l0 * l0 + b0 * b0);
+    return Vec2<S>(r - d0, r + d0);
+  }
+
+  template <typename T> GeometryTpl<T> cast() const {
+    GeometryTpl<T> g;
+    g.b0 = T(b0);
+    g.d0 = T(d0);
+    g.l0 = T(l0);
+    g.gamma = T(gamma);
+    g.phi3pp = T(phi3pp);
+    return g;
+  }
+};
+using Geometry = GeometryTpl<double>;
+
+/// Everything the inverse kinematics gives for one tilt; all vectors resolved in F1, one leg per
+/// column (column k = leg k + 1).
+template <typename S>
+struct LegsTpl {
+  S phi2 = S(0), phi3 = S(0);  ///< the tilt these legs belong to
+  Mat3<S> C12;                 ///< Rz(phi3) Ry(phi2), Eq. (5.1)
+  Mat3<S> m;                   ///< m_k (unit): D_k = B + b0 m_k
+  Mat3<S> n;                   ///< n_k = C12 n_k^(2) (unit): E_k = Q + d0 n_k
+  Mat3<S> lambda;              ///< lambda_k = E_k - D_k, Eqs. (5.36)-(5.38)
+  Vec3<S> s;                   ///< leg lengths s_k = |lambda_k|, Eq. (5.39)
+  Mat3<S> mu;                  ///< leg unit vectors mu_k = lambda_k / s_k, Eq. (5.40)
+  Mat3<S> H;                   ///< H = [eta_1 eta_2 eta_3], eta_k = n_k x mu_k, Eqs. (5.48)-(5.51)
+};
+using Legs = LegsTpl<double>;
+
+/// Inverse kinematics, Eqs. (5.36)-(5.40): legs for the tilt (phi2, phi3).
+/// \throws std::invalid_argument on a non-finite angle;
+///         SingularConfigurationError if a leg length vanishes (E_k = D_k).
+template <typename S>
+LegsTpl<S> computeLegs(const GeometryTpl<S>& g, const S& phi2, const S& phi3) {
+  using std::sqrt;
+  detail::requireFinite("phi2", phi2);
+  detail::requireFinite("phi3", phi3);
+  LegsTpl<S> L;
+  L.phi2 = phi2;
+  L.phi3 = phi3;
+  L.C12 = rotationZY(phi2, phi3);
+  const Vec3<S> u3(S(0), S(0), S(1));
+  for (int k = 0; k < 3; ++k) {
+    L.m.col(k) = g.baseDirection(k);
+    L.n.col(k) = L.C12 * g.platformDirection(k);
+    L.lambda.col(k) = g.l0 * u3 + g.d0 * L.n.col(k) - g.b0 * L.m.col(k);
+    L.s(k) = sqrt(L.lambda.col(k).squaredNorm());
+    if (!(detail::value(L.s(k)) > 1e-12 * detail::value(g.l0)))
+      throw SingularConfigurationError("Stewart: leg " + std::to_string(k + 1) +
+                                       " has zero length at " +
+                                       detail::pose(detail::value(phi2), detail::value(phi3),
+                                                    detail::value(g.phi3pp)));
+    L.mu.col(k) = L.lambda.col(k) / L.s(k);
+    L.H.col(k) = L.n.col(k).cross(L.mu.col(k));
+  }
+  return L;
+}
+
+/// omega_{2/1} resolved in F1 for the tilt rates: phi2dot Rz(phi3) u2 + phi3dot u3
+/// (from dC12/dt C12^T = ssm(omega)).
+template <typename S>
+Vec3<S> platformAngularVelocity(const S& /*phi2*/, const S& phi3, const S& phi2dot, const S& phi3dot) {
+  using std::cos;
+  using std::sin;
+  return Vec3<S>(-sin(phi3) * phi2dot, cos(phi3) * phi2dot, phi3dot);
+}
+
+/// The matrix W(phi3) with omega_{2/1}^(1) = W [phi2dot, phi3dot]^T.
+template <typename S> Mat32<S> tiltRateMatrix(const S& phi3) {
+  using std::cos;
+  using std::sin;
+  Mat32<S> W;
+  W << -sin(phi3), S(0), cos(phi3), S(0), S(0), S(1);
+  return W;
+}
+
+/// Analytic Jacobian ds/d(phi2, phi3) (3 x 2). From sdot_k = mu_k . (omega x d0 n_k)
+/// = d0 eta_k . omega: J = d0 H^T W(phi3).
+template <typename S> Mat32<S> legJacobian(const GeometryTpl<S>& g, const LegsTpl<S>& L) {
+  return g.d0 * L.H.transpose() * tiltRateMatrix(L.phi3);
+}
+
+template <typename S> Mat32<S> legJacobian(const GeometryTpl<S>& g, const S& phi2, const S& phi3) {
+  return legJacobian(g, computeLegs(g, phi2, phi3));
+}
+
+/// Leg velocities sdot_k for the tilt rates (phi2dot, phi3dot), from the analytic Jacobian.
+template <typename S>
+Vec3<S> legVelocities(const GeometryTpl<S>& g, const S& phi2, const S& phi3, const S& phi2dot,
+                      const S& phi3dot) {
+  detail::requireFinite("phi2dot", phi2dot);
+  detail::requireFinite("phi3dot", phi3dot);
+  return legJacobian(g, phi2, phi3) * Vec2<S>(phi2dot, phi3dot);
+}
+
+/// 2-norm condition number sigma_max / sigma_min of H (infinity if H is exactly singular).
+template <typename S> double conditionNumber(const Mat3<S>& H) {
+  const Eigen::Matrix3d Hd = H.unaryExpr([](const S& x) { return detail::value(x); });
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(Hd).singularValues();
+  if (!(sv(2) > 0)) return std::numeric_limits<double>::infinity();
+  return sv(0) / sv(2);
+}
+
+/// Options of legForces().
+struct ForceOptions {
+  double max_condition = kDefaultMaxCondition;  ///< cond(H) above this is a singular pose
+};
+
+/// Leg forces f = H^-1 M1c / d0, Eqs. (5.47)-(5.52).
+/// \param[in] M1c (M1c1, M1c2, T1c3): the moment B1 applies on Bc, resolved in F1 [N m].
+/// \return f_k along +mu_k on the platform (see the file comment for the sign) [N].
+/// \throws SingularConfigurationError naming the pose and cond(H) when cond(H) > max_condition
+///         (the legs cannot carry every moment there; the forces would be huge or undefined);
+///         std::invalid_argument on a non-finite moment.
+template <typename S>
+Vec3<S> legForces(const GeometryTpl<S>& g, const LegsTpl<S>& L, const Vec3<S>& M1c,
+                  ForceOptions opt = {}) {
+  for (int i = 0; i < 3; ++i) detail::requireFinite("M1c", M1c(i));
+  const double c = conditionNumber(L.H);
+  if (!(c <= opt.max_condition))
+    throw SingularConfigurationError(
+        "Stewart: singular pose at " +
+        detail::pose(detail::value(L.phi2), detail::value(L.phi3), detail::value(g.phi3pp)) +
+        ": cond(H) = " + detail::fmt(c) + " exceeds " + detail::fmt(opt.max_condition) +
+        "; the legs cannot carry every moment M1c here (see docs/stewart.md, singular set)");
+  return L.H.partialPivLu().solve(M1c / g.d0);
+}
+
+template <typename S>
+Vec3<S> legForces(const GeometryTpl<S>& g, const S& phi2, const S& phi3, const Vec3<S>& M1c,
+                  ForceOptions opt = {}) {
+  return legForces(g, computeLegs(g, phi2, phi3), M1c, opt);
+}
+
+/// M1c = (M1c1, M1c2, T1c3) in F1 from the actuation torques Q = [T1c3, Tc22, T233, T243],
+/// Eqs. (5.28)-(5.31) re-derived (erratum 8: the Tc22 term of (5.30) is +Tc22 c3 s2):
+///   Mc21 = [(T233 + T243) c2 - T1c3] / s2                                   (5.28)
+///   M1c1 = [(T233 + T243) c3 - T1c3 c3 c2 - Tc22 s3 s2] / s2                 (5.29)
+///   M1c2 = [(T233 + T243) s3 - T1c3 s3 c2 + Tc22 c3 s2] / s2                 (5.30, corrected)
+///   M1c3 = T1c3                                                              (5.31)
+/// Valid when Mc23 = T233 + T243 (5.19), i.e. when the platform inertia J2 is neglected.
+/// \throws SingularConfigurationError when |sin(phi2)| < min_sin_phi2 (the zero-tilt pose):
+///         take M1c from the reactions R there (m1cFromReactions).
+template <typename S>
+Vec3<S> m1cFromActuation(const S& phi2, const S& phi3, const VecTau<S>& Q,
+                         double min_sin_phi2 = kDefaultMinSinPhi2) {
+  using std::cos;
+  using std::sin;
+  detail::requireFinite("phi2", phi2);
+  detail::requireFinite("phi3", phi3);
+  for (int i = 0; i < kNQ; ++i) detail::requireFinite("Q", Q(i));
+  const S s2 = sin(phi2), c2 = cos(phi2), s3 = sin(phi3), c3 = cos(phi3);
+  if (!(std::abs(detail::value(s2)) >= min_sin_phi2))
+    throw SingularConfigurationError(
+        "Stewart: M1c from the actuation torques (Eq. 5.28) divides by sin(phi2) = " +
+        detail::fmt(detail::value(s2)) + " at phi2 = " + detail::fmt(detail::value(phi2)) +
+        " rad, phi3 = " + detail::fmt(detail::value(phi3)) +
+        " rad; take M1c from the reactions R (m1cFromReactions) at zero tilt");
+  const S T1c3 = Q(kT1c3), Tc22 = Q(kTc22), Tp = Q(kT233) + Q(kT243);
+  const S Mc21 = (Tp * c2 - T1c3) / s2;                  // (5.28)
+  return Vec3<S>(c3 * c2 * Mc21 - s3 * Tc22 + c3 * s2 * Tp,  // (5.20) with Mc22 = Tc22
+                 s3 * c2 * Mc21 + c3 * Tc22 + s3 * s2 * Tp,  // (5.21) with Mc22 = Tc22
+                 T1c3);                                     // (5.31)
+}
+
+/// M1c = (M1c1, M1c2, T1c3) in F1 from the full solution of the core: R(kM1c1), R(kM1c2) and
+/// Q(kT1c3). No singularity; equal to m1cFromActuation() when J2 = 0 (Mc23 = T233 + T243).
+template <typename S> Vec3<S> m1cFromReactions(const VecR<S>& R, const VecTau<S>& Q) {
+  return Vec3<S>(R(kM1c1), R(kM1c2), Q(kT1c3));
+}
+
+/// Thrown by forwardKinematics() when the lengths are not reachable by a tilt or the iteration
+/// does not converge. reason() tells which.
+class ForwardKinematicsError : public std::runtime_error {
+ public:
+  enum class Reason { kInfeasible, kNoConvergence };
+  ForwardKinematicsError(Reason r, const std::string& what) : std::runtime_error(what), reason_(r) {}
+  Reason reason() const { return reason_; }
+
+ private:
+  Reason reason_;
+};
+
+/// Options of forwardKinematics().
+struct ForwardOptions {
+  int max_iterations = 50;             ///< Gauss-Newton iterations before kNoConvergence
+  double feasibility_tolerance = 1e-9; ///< max |s(phi) - s| accepted at the solution [m]
+  double step_tolerance = 1e-14;       ///< converged when the step is below this [rad]
+  double max_step = 0.25;              ///< largest step per iteration [rad] (keeps to one branch)
+  double min_singular_value = 1e-9;    ///< sigma_min(J) / d0 below this is a singular pose
+  double initial_phi2 = 0.0;           ///< start of the iteration (the neutral pose)
+  double initial_phi3 = 0.0;
+};
+
+/// Result of forwardKinematics().
+template <typename S>
+struct ForwardResultTpl {
+  S phi2 = S(0), phi3 = S(0);  ///< the tilt [rad]
+  int iterations = 0;          ///< Gauss-Newton steps taken
+  double residual = 0;         ///< max_k |s_k(phi) - s_k| at the solution [m]
+};
+using ForwardResult = ForwardResultTpl<double>;
+
+/// Forward kinematics: the tilt (phi2, phi3) with leg lengths s. Three lengths for two angles
+/// (one leg is redundant, Section 2.2), so this is Gauss-Newton on the least-squares problem
+/// min |s(phi) - s|^2 with the analytic Jacobian (legJacobian), a step limit and backtracking;
+/// for consistent lengths the residual is zero and the convergence is quadratic.
+/// \throws std::invalid_argument if a length is not finite or not positive;
+///         ForwardKinematicsError(kInfeasible) if a length is outside lengthRange() or the
+///         least-squares residual exceeds feasibility_tolerance (lengths no tilt produces);
+///         ForwardKinematicsError(kNoConvergence) after max_iterations;
+///         SingularConfigurationError if the Jacobian is rank-deficient at an iterate (with
+///         phi3'' = 0 the neutral pose itself: start elsewhere or use phi3'' != 0).
+template <typename S>
+ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
+                                      ForwardOptions opt = {}) {
+  const Vec2<S> range = g.lengthRange();
+  for (int k = 0; k < 3; ++k) {
+    const double sk = detail::value(s(k));
+    if (!std::isfinite(sk) || !(sk > 0))
+      throw std::invalid_argument("Stewart: leg length s" + std::to_string(k + 1) +
+                                  ": expected a positive finite length, got " + detail::fmt(sk));
+    if (sk < detail::value(range(0)) || sk > detail::value(range(1)))
+      throw ForwardKinematicsError(
+          ForwardKinematicsError::Reason::kInfeasible,
+          "Stewart: leg length s" + std::to_string(k + 1) + " = " + detail::fmt(sk) +
+              " m is infeasible: every leg lies in [" + detail::fmt(detail::value(range(0))) + ", " +
+              detail::fmt(detail::value(range(1))) + "] m");
+  }
+  auto cost = [&](const LegsTpl<S>& L) { return detail::value((L.s - s).squaredNorm()); };
+  Vec2<S> x(S(opt.initial_phi2), S(opt.initial_phi3));
+  LegsTpl<S> L = computeLegs(g, x(0), x(1));
+  int it = 0;
+  bool converged = false;
+  double last_step = std::numeric_limits<double>::infinity();
+  while (it < opt.max_iterations) {
+    const Vec3<S> r = L.s - s;
+    const Mat32<S> J = legJacobian(g, L);
+    const Eigen::Matrix<double, 3, 2> Jd = J.unaryExpr([](const S& v) { return detail::value(v); });
+    const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(Jd).singularValues();
+    if (!(sv(1) >= opt.min_singular_value * detail::value(g.d0)))
+      throw SingularConfigurationError(
+          "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at " +
+          detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
+          " (sigma_min = " + detail::fmt(sv(1)) +
+          " m); the tilt is not determined by the lengths there (with phi3'' = 0 this is the "
+          "neutral pose: start elsewhere or use phi3'' != 0)");
+    const Eigen::Matrix<S, 2, 2> JtJ = J.transpose() * J;
+    Vec2<S> dx = -JtJ.inverse() * (J.transpose() * r);  // Gauss-Newton step, 2x2 normal equations
+    last_step = detail::value(dx.template lpNorm<Eigen::Infinity>());
+    if (last_step > opt.max_step) dx *= S(opt.max_step / last_step);
+    ++it;
+    // Rounding of s (about eps |s|) moves the solution by about eps |s| / sigma_min: no step
+    // can be trusted below that floor.
+    const double noise_floor = 8 * std::numeric_limits<double>::epsilon() *
+                         detail::value(s.template lpNorm<Eigen::Infinity>()) / sv(1);
+    if (last_step <= 1e-8) {  // the quadratic phase: take the full step
+      x += dx;
+      L = computeLegs(g, x(0), x(1));
+      if (last_step <= opt.step_tolerance || last_step <= noise_floor) {
+        converged = true;
+        break;
+      }
+      continue;
+    }
+    const double c0 = cost(L);
+    S t(1);
+    LegsTpl<S> Lt = computeLegs(g, S(x(0) + dx(0)), S(x(1) + dx(1)));
+    while (cost(Lt) > c0 && detail::value(t) > 1.0 / 1024) {
+      t = t / S(2);
+      Lt = computeLegs(g, S(x(0) + t * dx(0)), S(x(1) + t * dx(1)));
+    }
+    if (cost(Lt) > c0) {  // no descent along the Gauss-Newton direction: a stationary point
+      converged = true;
+      break;
+    }
+    x += t * dx;
+    L = Lt;
+  }
+  const double residual = detail::value((L.s - s).template lpNorm<Eigen::Infinity>());
+  // A nonzero-residual least-squares point converges only linearly: a settled iteration that
+  // misses the lengths is reported as infeasible, not as a failure to converge.
+  if (!converged && last_step <= 1e-6 && residual > opt.feasibility_tolerance) converged = true;
+  if (!converged)
+    throw ForwardKinematicsError(
+        ForwardKinematicsError::Reason::kNoConvergence,
+        "Stewart: forward kinematics did not converge in " + std::to_string(opt.max_iterations) +
+            " iterations from phi2 = " + detail::fmt(opt.initial_phi2) + ", phi3 = " +
+            detail::fmt(opt.initial_phi3) + " (last " +
+            detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
+            ", residual " + detail::fmt(residual) + " m)");
+  if (!(residual <= opt.feasibility_tolerance))
+    throw ForwardKinematicsError(
+        ForwardKinematicsError::Reason::kInfeasible,
+        "Stewart: leg lengths (" + detail::fmt(detail::value(s(0))) + ", " +
+            detail::fmt(detail::value(s(1))) + ", " + detail::fmt(detail::value(s(2))) +
+            ") m are not reachable by a tilt: the closest tilt " +
+            detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
+            " misses them by " + detail::fmt(residual) + " m (tolerance " +
+            detail::fmt(opt.feasibility_tolerance) + " m)");
+  ForwardResultTpl<S> res;
+  res.phi2 = x(0);
+  res.phi3 = x(1);
+  res.iterations = it;
+  res.residual = residual;
+  return res;
+}
+
+}  // namespace stewart
+}  // namespace acuav
