@@ -42,9 +42,15 @@ State randomState(std::mt19937& gen, double w_lo = 400, double w_hi = 900) {
   return s;
 }
 
+// |lib - expected|_inf / max(|expected|_inf, 1), over all of qdd and, separately, over the eight
+// body coordinates (x .. phi3) alone: the rotor accelerations (|M_D| / J33, some 1e4 rad/s^2)
+// would otherwise set the scale for the much smaller body accelerations.
 double relativeError(const ref::V10d& lib, const ref::V10d& expected) {
-  return (lib - expected).lpNorm<Eigen::Infinity>() /
-         std::max(expected.lpNorm<Eigen::Infinity>(), 1.0);
+  const double all = (lib - expected).lpNorm<Eigen::Infinity>() /
+                     std::max(expected.lpNorm<Eigen::Infinity>(), 1.0);
+  const double body = (lib - expected).head<8>().lpNorm<Eigen::Infinity>() /
+                      std::max(expected.head<8>().lpNorm<Eigen::Infinity>(), 1.0);
+  return std::max(all, body);
 }
 
 // Runs kNumStates random states and returns the largest relative qdd error.
@@ -195,12 +201,10 @@ TEST_CASE("qdd equals Lagrange's equations (independent formulation), each load 
   SECTION("translational drag") {
     CHECK(maxQddError(model, only(&L::translational_drag), 35, 400, 900, 30) <= kQddRelTol);
   }
-  SECTION("downwash and lift") {
-    // Downwash alone is left out: whether its magnitude (3.33)-(3.34) should use F_L3 + F_L4
-    // when the lift force itself is switched off is a matter of definition, not of mechanics.
-    L o = only(&L::downwash);
-    o.lift = true;
-    CHECK(maxQddError(model, o, 33, 400, 900, 30) <= kQddRelTol);
+  SECTION("downwash") {
+    // The fin force (3.33) takes T_r = F_L3 + F_L4 from the lift fit, whether or not the lift
+    // force itself is switched on.
+    CHECK(maxQddError(model, only(&L::downwash), 33, 400, 900, 30) <= kQddRelTol);
   }
 }
 
