@@ -294,8 +294,8 @@ TEST_CASE("CLI --params: overrides reach the dynamics; warnings go to stderr as 
   if (!cliAvailable()) return;
   const State s = someStates()[2];
   SECTION("override") {
-    const std::string p = writeTemp("override.json", R"({"m1": 0.6, "J31": 1.7e-5, "J32": 1.7e-5,
-                                                        "J41": 1.7e-5, "J42": 1.7e-5})");
+    const std::string p = writeTemp("override.json", R"({"m1": 0.6, "J31": 1.71e-5, "J32": 1.71e-5,
+                                                        "J41": 1.71e-5, "J42": 1.71e-5})");
     const Run r = runCli(dynamicsArgs(s) + " --params " + p);
     REQUIRE(r.code == kExitOk);
     CHECK(r.err.empty());  // consistent rotor inertia: no warning

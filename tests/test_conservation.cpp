@@ -115,6 +115,7 @@ TEST_CASE("energy is conserved (loads off, zero torques, gravity on), RK4 over 2
   WARN("energy drift max|E - E0| / T0 over 2 s: dt = " << kDt << ": " << fine.rel_drift
                                                         << ", dt = " << 2 * kDt << ": "
                                                         << coarse.rel_drift);
+  INFO("max |pitch| on the way: " << fine.max_pitch << " rad");
   REQUIRE(fine.max_pitch < 1.4);
   CHECK(fine.rel_drift <= kEnergyRelTol);
 }

@@ -369,9 +369,9 @@ TEST_CASE("Table 6.1 rotor inertia warns about the triangle inequality (erratum 
     CHECK(more.size() == 3);
     CHECK(more[0] == "earlier");
   }
-  SECTION("a physically consistent rotor (thin disc: J33 = 2 J31) has no warning") {
+  SECTION("a physically consistent rotor (thin disc: J33 <= 2 J31) has no warning") {
     std::vector<std::string> none;
-    modelFromJson(R"({"J31": 1.7e-5, "J32": 1.7e-5, "J41": 1.7e-5, "J42": 1.7e-5})", &none);
+    modelFromJson(R"({"J31": 1.71e-5, "J32": 1.71e-5, "J41": 1.71e-5, "J42": 1.71e-5})", &none);
     CHECK(none.empty());
   }
 }

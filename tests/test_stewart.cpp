@@ -1,0 +1,404 @@
+// The Stewart mechanism of Chapter 5 (include/acuav/mechanism/stewart.hpp) against closed forms,
+// an independent loop closure (Eigen::AngleAxis), finite differences, automatic differentiation,
+// the virtual-power identity, and the full Newton-Euler solution of the core (reactions R).
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+#include <unsupported/Eigen/AutoDiff>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "acuav/acuav.hpp"
+#include "acuav/mechanism/stewart.hpp"
+
+namespace {
+namespace st = acuav::stewart;
+using Eigen::Vector3d;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kLoopTol = 1e-12;       // loop closure, metres (issue acceptance)
+constexpr double kRoundTripTol = 1e-12;  // IK -> FK, radians (issue acceptance)
+constexpr double kFdStep = 1e-6;         // central differences, radians
+constexpr double kFdTol = 1e-8;          // central differences: error ~ h^2 |s'''| ~ 1e-12 m
+constexpr double kAdTol = 1e-14;         // AutoDiff vs analytic Jacobian, metres per radian
+constexpr double kPowerTol = 1e-10;      // virtual power, watts (issue acceptance)
+constexpr double kActuationTol = 1e-12;  // (5.28)-(5.31) vs C12 Mc2, N m
+constexpr double kCoreTol = 1e-9;        // M1c from (5.29)-(5.31) vs from R, m2 = J2 = 0 (issue)
+constexpr double kRecommendedPhi3pp = kPi / 3;  // docs/stewart.md
+
+st::Geometry geometry(double phi3pp) {
+  st::Geometry g;  // Table 6.1: b0 = 0.11, d0 = 0.075, l0 = 0.12; gamma = 2 pi / 3
+  g.phi3pp = phi3pp;
+  return g;
+}
+
+double uniform(std::mt19937& rng, double a, double b) {
+  return std::uniform_real_distribution<double>(a, b)(rng);
+}
+
+Eigen::Matrix3d aa(double angle, const Vector3d& axis) {
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
+
+}  // namespace
+
+TEST_CASE("Stewart geometry from the model: keys b0 d0 l0 gamma phi3pp (Table 6.1, Ch. 5)",
+          "[stewart]") {
+  acuav::Model m;
+  m.phi3pp = 0.3;
+  const st::Geometry g = st::Geometry::fromModel(m);
+  CHECK(g.b0 == 0.11);
+  CHECK(g.d0 == 0.075);
+  CHECK(g.l0 == 0.12);
+  CHECK(g.gamma == Approx(2 * kPi / 3).epsilon(1e-15));
+  CHECK(g.phi3pp == 0.3);
+  m.gamma = 4.0;  // legs 2 and 3 would swap sides
+  CHECK_THROWS_AS(st::Geometry::fromModel(m), acuav::InvalidParameterError);
+  m.gamma = 2 * kPi / 3;
+  m.d0 = -1;
+  CHECK_THROWS_WITH(st::Geometry::fromModel(m), Catch::Contains("'d0'"));
+}
+
+TEST_CASE("Zero tilt, phi3''=0: closed form s = sqrt(l0^2 + (d0 - b0)^2), three-fold symmetry "
+          "(Eqs. 5.36-5.40)",
+          "[stewart]") {
+  const st::Geometry g = geometry(0.0);
+  const st::Legs L = st::computeLegs(g, 0.0, 0.0);
+  const double s0 = std::sqrt(g.l0 * g.l0 + (g.d0 - g.b0) * (g.d0 - g.b0));
+  const Eigen::Matrix3d R120 = aa(g.gamma, Vector3d::UnitZ());
+  for (int k = 0; k < 3; ++k) {
+    CHECK(L.s(k) == Approx(s0).epsilon(1e-15));
+    CHECK(L.mu.col(k).norm() == Approx(1.0).epsilon(1e-15));
+  }
+  // Leg 2 is leg 1 turned by +gamma about u3, leg 3 by -gamma.
+  CHECK((L.mu.col(1) - R120 * L.mu.col(0)).norm() < 1e-15);
+  CHECK((L.mu.col(2) - R120.transpose() * L.mu.col(0)).norm() < 1e-15);
+  CHECK((L.H.col(1) - R120 * L.H.col(0)).norm() < 1e-15);
+
+  SECTION("a pure yaw phi3 (phi2 = 0) keeps three equal legs, law of cosines") {
+    for (double pp : {0.0, 0.4, kRecommendedPhi3pp})
+      for (double phi3 : {-0.5, 0.2, 0.5}) {
+        const st::Geometry gp = geometry(pp);
+        const st::Legs Ly = st::computeLegs(gp, 0.0, phi3);
+        const double sy = std::sqrt(gp.l0 * gp.l0 + gp.b0 * gp.b0 + gp.d0 * gp.d0 -
+                                    2 * gp.b0 * gp.d0 * std::cos(phi3 + pp));
+        for (int k = 0; k < 3; ++k) CHECK(Ly.s(k) == Approx(sy).epsilon(1e-14));
+      }
+  }
+}
+
+TEST_CASE("Loop closure B + l0 u3 + d0 n_k = D_k + s_k mu_k (Eq. 5.34 with erratum 9), random "
+          "tilts, independent AngleAxis rotations",
+          "[stewart]") {
+  std::mt19937 rng(5034);
+  double worst = 0;
+  for (double pp : {0.0, 0.5, kRecommendedPhi3pp}) {
+    const st::Geometry g = geometry(pp);
+    for (int trial = 0; trial < 200; ++trial) {
+      const double phi2 = uniform(rng, -0.8, 0.8), phi3 = uniform(rng, -kPi, kPi);
+      const st::Legs L = st::computeLegs(g, phi2, phi3);
+      const Eigen::Matrix3d C12 = aa(phi3, Vector3d::UnitZ()) * aa(phi2, Vector3d::UnitY());
+      const Vector3d B = Vector3d::Zero(), Q = B + g.l0 * Vector3d::UnitZ();
+      const double a[3] = {0.0, g.gamma, -g.gamma};
+      for (int k = 0; k < 3; ++k) {
+        const Vector3d D = B + g.b0 * (aa(a[k], Vector3d::UnitZ()) * Vector3d::UnitX());
+        const Vector3d E = Q + g.d0 * (C12 * aa(pp + a[k], Vector3d::UnitZ()) * Vector3d::UnitX());
+        const double err = (E - (D + L.s(k) * L.mu.col(k))).norm();
+        worst = std::max(worst, err);
+        CHECK(err <= kLoopTol);
+        CHECK(std::abs(L.mu.col(k).norm() - 1.0) < 1e-15);
+        CHECK(L.s(k) == Approx((E - D).norm()).epsilon(1e-14));
+      }
+    }
+  }
+  INFO("max loop-closure error " << worst << " m");
+  CHECK(worst <= kLoopTol);
+}
+
+TEST_CASE("Inverse then forward kinematics returns the tilt to 1e-12 on a grid over +-0.5 rad "
+          "(identity FK(IK(phi)) = phi)",
+          "[stewart]") {
+  for (double pp : {kRecommendedPhi3pp, 0.9, -kRecommendedPhi3pp}) {
+    const st::Geometry g = geometry(pp);
+    double worst = 0;
+    int max_it = 0;
+    for (int i = -10; i <= 10; ++i)
+      for (int j = -10; j <= 10; ++j) {
+        const double phi2 = 0.05 * i, phi3 = 0.05 * j;
+        const st::Legs L = st::computeLegs(g, phi2, phi3);
+        const st::ForwardResult r = st::forwardKinematics(g, L.s);
+        worst = std::max({worst, std::abs(r.phi2 - phi2), std::abs(r.phi3 - phi3)});
+        max_it = std::max(max_it, r.iterations);
+        CHECK(r.residual < 1e-14);
+      }
+    INFO("phi3'' = " << pp << ": max tilt error " << worst << " rad, max iterations " << max_it);
+    CHECK(worst <= kRoundTripTol);
+    CHECK(max_it <= 10);
+  }
+}
+
+TEST_CASE("Leg velocities from the analytic Jacobian vs central differences of the lengths",
+          "[stewart]") {
+  std::mt19937 rng(547);
+  for (double pp : {0.0, kRecommendedPhi3pp}) {
+    const st::Geometry g = geometry(pp);
+    for (int trial = 0; trial < 100; ++trial) {
+      const double phi2 = uniform(rng, -0.6, 0.6), phi3 = uniform(rng, -0.6, 0.6);
+      const double w2 = uniform(rng, -2, 2), w3 = uniform(rng, -2, 2);
+      const Vector3d sdot = st::legVelocities(g, phi2, phi3, w2, w3);
+      const auto s = [&](double t) { return st::computeLegs(g, phi2 + w2 * t, phi3 + w3 * t).s; };
+      const Vector3d fd = (s(kFdStep) - s(-kFdStep)) / (2 * kFdStep);
+      CHECK((sdot - fd).norm() <= kFdTol);
+    }
+  }
+}
+
+TEST_CASE("Leg Jacobian vs forward-mode AutoDiff of the lengths (derivative, exact)", "[stewart]") {
+  using AD = Eigen::AutoDiffScalar<Eigen::Vector2d>;
+  std::mt19937 rng(5040);
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  const st::GeometryTpl<AD> gad = g.cast<AD>();
+  for (int trial = 0; trial < 50; ++trial) {
+    const double phi2 = uniform(rng, -0.6, 0.6), phi3 = uniform(rng, -0.6, 0.6);
+    const AD p2(phi2, 2, 0), p3(phi3, 2, 1);
+    const st::LegsTpl<AD> L = st::computeLegs(gad, p2, p3);
+    const Eigen::Matrix<double, 3, 2> J = st::legJacobian(g, phi2, phi3);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(std::abs(L.s(k).value() - st::computeLegs(g, phi2, phi3).s(k)) < 1e-16);
+      CHECK((L.s(k).derivatives().transpose() - J.row(k)).norm() <= kAdTol);
+    }
+  }
+}
+
+TEST_CASE("omega_{2/1} of the tilt rates vs central differences of C12 (dC12/dt C12^T = ssm(w))",
+          "[stewart]") {
+  std::mt19937 rng(2010);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double phi2 = uniform(rng, -1, 1), phi3 = uniform(rng, -kPi, kPi);
+    const double w2 = uniform(rng, -2, 2), w3 = uniform(rng, -2, 2);
+    const auto C = [&](double t) { return acuav::rotationZY(phi2 + w2 * t, phi3 + w3 * t); };
+    const Eigen::Matrix3d Cdot = (C(kFdStep) - C(-kFdStep)) / (2 * kFdStep);
+    const Vector3d w_fd = acuav::colm(Cdot * C(0).transpose());
+    CHECK((st::platformAngularVelocity(phi2, phi3, w2, w3) - w_fd).norm() <= kFdTol);
+  }
+}
+
+TEST_CASE("Virtual power: sum f_k sdot_k = M1c . omega_{2/1} for random tilts, rates and moments "
+          "(Eqs. 5.46-5.52; f_k > 0 pushes E_k away from D_k)",
+          "[stewart]") {
+  std::mt19937 rng(5052);
+  double worst = 0;
+  for (double pp : {kRecommendedPhi3pp, 0.9}) {
+    const st::Geometry g = geometry(pp);
+    for (int trial = 0; trial < 500; ++trial) {
+      const double phi2 = uniform(rng, -0.5, 0.5), phi3 = uniform(rng, -0.5, 0.5);
+      const double w2 = uniform(rng, -3, 3), w3 = uniform(rng, -3, 3);
+      const Vector3d M(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
+      const st::Legs L = st::computeLegs(g, phi2, phi3);
+      const Vector3d f = st::legForces(g, L, M);
+      // The leg forces reproduce the moment about Q (Eq. 5.46).
+      Vector3d M_back = Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) M_back += g.d0 * L.n.col(k).cross(f(k) * L.mu.col(k));
+      CHECK((M_back - M).norm() < 1e-13);
+      const double p_legs = f.dot(st::legVelocities(g, phi2, phi3, w2, w3));
+      const double p_moment = M.dot(st::platformAngularVelocity(phi2, phi3, w2, w3));
+      worst = std::max(worst, std::abs(p_legs - p_moment));
+      CHECK(std::abs(p_legs - p_moment) <= kPowerTol);
+    }
+  }
+  INFO("max virtual-power error " << worst << " W");
+  CHECK(worst <= kPowerTol);
+}
+
+TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (docs/stewart.md)",
+          "[stewart]") {
+  SECTION("phi3'' = 0, neutral pose: the legs cannot carry T1c3") {
+    const st::Geometry g = geometry(0.0);
+    CHECK(st::conditionNumber(st::computeLegs(g, 0.0, 0.0).H) > 1e15);
+    CHECK_THROWS_AS(st::legForces(g, 0.0, 0.0, Vector3d(0, 0, 0.01)),
+                    acuav::SingularConfigurationError);
+    CHECK_THROWS_WITH(st::legForces(g, 0.0, 0.0, Vector3d(0, 0, 0.01)),
+                      Catch::Contains("cond(H)") && Catch::Contains("phi2 = 0 rad"));
+  }
+  SECTION("phi3'' = 0: the whole line phi3 = 0 is singular (mirror symmetry about the x-z plane)") {
+    const st::Geometry g = geometry(0.0);
+    for (double phi2 : {-0.4, 0.1, 0.3})
+      CHECK_THROWS_AS(st::legForces(g, phi2, 0.0, Vector3d(0.01, 0, 0)),
+                      acuav::SingularConfigurationError);
+  }
+  SECTION("phi3'' != 0 moves the singular point of the phi2 = 0 line to phi3 = -phi3''") {
+    const st::Geometry g = geometry(kRecommendedPhi3pp);
+    CHECK_THROWS_AS(st::legForces(g, 0.0, -kRecommendedPhi3pp, Vector3d(0, 0, 0.01)),
+                    acuav::SingularConfigurationError);
+    CHECK_NOTHROW(st::legForces(g, 0.0, 0.0, Vector3d(0, 0, 0.01)));
+  }
+  SECTION("near-singular: the bound max_condition is a user choice") {
+    const st::Geometry g = geometry(0.0);
+    const st::Legs L = st::computeLegs(g, 0.0, 1e-3);  // cond ~ l0 / (sqrt2 b0 1e-3) ~ 770
+    const double c = st::conditionNumber(L.H);
+    CHECK(c == Approx(g.l0 / (std::sqrt(2.0) * g.b0 * std::sin(1e-3))).epsilon(1e-6));
+    st::ForceOptions opt;
+    opt.max_condition = 100;
+    CHECK_THROWS_AS(st::legForces(g, L, Vector3d(0, 0, 0.01), opt), acuav::SingularConfigurationError);
+    CHECK_NOTHROW(st::legForces(g, L, Vector3d(0, 0, 0.01)));
+  }
+  SECTION("M1c from the actuation torques divides by sin(phi2) (Eq. 5.28)") {
+    acuav::VecTau<double> Q(0.01, 0.02, -0.61, 0.61);
+    CHECK_THROWS_AS(st::m1cFromActuation(0.0, 0.3, Q), acuav::SingularConfigurationError);
+    CHECK_THROWS_WITH(st::m1cFromActuation(1e-9, 0.3, Q), Catch::Contains("sin(phi2)"));
+  }
+  SECTION("forward kinematics from the neutral pose with phi3'' = 0: rank-deficient Jacobian") {
+    const st::Geometry g = geometry(0.0);
+    const Vector3d s = st::computeLegs(g, 0.2, 0.1).s;
+    CHECK_THROWS_AS(st::forwardKinematics(g, s), acuav::SingularConfigurationError);
+    st::ForwardOptions opt;  // started off the singular line it finds the tilt
+    opt.initial_phi2 = 0.1;
+    opt.initial_phi3 = 0.05;
+    const st::ForwardResult r = st::forwardKinematics(g, s, opt);
+    CHECK(std::abs(r.phi2 - 0.2) < 1e-12);
+    CHECK(std::abs(r.phi3 - 0.1) < 1e-12);
+  }
+}
+
+TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (documented errors)",
+          "[stewart]") {
+  using Reason = st::ForwardKinematicsError::Reason;
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  const auto reason = [&](const Vector3d& s) {
+    try {
+      st::forwardKinematics(g, s);
+    } catch (const st::ForwardKinematicsError& e) {
+      return e.reason();
+    }
+    FAIL("no ForwardKinematicsError");
+    return Reason::kNoConvergence;
+  };
+  const Eigen::Vector2d range = g.lengthRange();
+  CHECK(reason(Vector3d(range(1) + 0.01, 0.15, 0.15)) == Reason::kInfeasible);  // too long
+  CHECK(reason(Vector3d(0.15, range(0) - 0.001, 0.15)) == Reason::kInfeasible); // too short
+  // Three lengths in range that no tilt produces (one leg is redundant, Section 2.2).
+  Vector3d s = st::computeLegs(g, 0.2, -0.1).s;
+  s(0) += 2e-3;
+  CHECK(reason(s) == Reason::kInfeasible);
+  CHECK_THROWS_WITH(st::forwardKinematics(g, s), Catch::Contains("not reachable by a tilt"));
+  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)), std::invalid_argument);
+  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, std::nan(""), 0.15)), std::invalid_argument);
+  st::ForwardOptions few;
+  few.max_iterations = 1;
+  CHECK_THROWS_AS(st::forwardKinematics(g, st::computeLegs(g, 0.4, 0.4).s, few),
+                  st::ForwardKinematicsError);
+  CHECK_THROWS_AS(st::computeLegs(g, std::nan(""), 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(st::legForces(g, 0.1, 0.1, Vector3d(0, INFINITY, 0)), std::invalid_argument);
+}
+
+TEST_CASE("M1c from the actuation torques, Eqs. (5.28)-(5.31) re-derived, equals C12 Mc2 "
+          "(definition, Eq. 5.24); the printed (5.30) has the wrong Tc22 sign (erratum 8)",
+          "[stewart]") {
+  std::mt19937 rng(5030);
+  for (int trial = 0; trial < 200; ++trial) {
+    const double phi2 = uniform(rng, 0.05, 1.2) * (trial % 2 ? 1 : -1);
+    const double phi3 = uniform(rng, -kPi, kPi);
+    // Mc2 in F2 with Mc22 = Tc22 and Mc23 = T233 + T243 (Eqs. 5.18-5.19).
+    const double Mc21 = uniform(rng, -1, 1), Tc22 = uniform(rng, -1, 1);
+    const double T233 = uniform(rng, -1, 1), T243 = uniform(rng, -1, 1);
+    const Vector3d M1c = acuav::rotationZY(phi2, phi3) * Vector3d(Mc21, Tc22, T233 + T243);
+    const acuav::VecTau<double> Q(M1c(2), Tc22, T233, T243);  // T1c3 = M1c3 (5.22)
+    CHECK((st::m1cFromActuation(phi2, phi3, Q) - M1c).norm() <= kActuationTol);
+    // The printed (5.30): [(T233+T243) s3 - T1c3 s3 c2 - Tc22 c3 s2] / s2 misses by 2 Tc22 c3.
+    const double s2 = std::sin(phi2), c2 = std::cos(phi2), s3 = std::sin(phi3), c3 = std::cos(phi3);
+    const double printed = ((T233 + T243) * s3 - Q(0) * s3 * c2 - Tc22 * c3 * s2) / s2;
+    CHECK(std::abs((M1c(1) - printed) - 2 * Tc22 * c3) < 1e-12);
+  }
+}
+
+TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core when m2 = 0, "
+          "J2 = 0 (independent formulation: the 30 x 30 Newton-Euler solve)",
+          "[stewart][core]") {
+  acuav::Model massless;
+  massless.m2 = 0;
+  massless.J21 = massless.J22 = massless.J23 = 0;
+  acuav::Model::ValidateOptions vopt;
+  vopt.allow_massless_platform = true;
+  massless.validate(vopt);
+  const acuav::Model real;
+
+  std::mt19937 rng(5031);
+  double worst_massless = 0, worst_real = 0, worst_real_rel = 0, worst_m2_only = 0;
+  acuav::Model m2_only;  // m2 = 0 but J2 of Table 6.1: isolates which term breaks (5.19)
+  m2_only.m2 = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    acuav::VecQ<double> q, qd;
+    for (int i = 0; i < 10; ++i) {
+      q(i) = uniform(rng, -0.4, 0.4);
+      qd(i) = uniform(rng, -1, 1);
+    }
+    q(acuav::kPhi2) = uniform(rng, 0.1, 0.5) * (trial % 2 ? 1 : -1);  // away from sin(phi2) = 0
+    qd(acuav::kTheta3) = -627.8 + uniform(rng, -50, 50);
+    qd(acuav::kTheta4) = 627.8 + uniform(rng, -50, 50);
+    const acuav::VecTau<double> Q(uniform(rng, -0.05, 0.05), uniform(rng, -0.05, 0.05),
+                                  -0.61 + uniform(rng, -0.05, 0.05), 0.61 + uniform(rng, -0.05, 0.05));
+    const Vector3d from_act = st::m1cFromActuation(q(acuav::kPhi2), q(acuav::kPhi3), Q);
+    {
+      const auto res = acuav::forwardDynamics(massless, q, qd, Q, acuav::LoadOptions{});
+      const Vector3d from_R = st::m1cFromReactions(res.R, Q);
+      worst_massless = std::max(worst_massless, (from_act - from_R).norm() / std::max(1.0, from_R.norm()));
+    }
+    {
+      const auto res = acuav::forwardDynamics(real, q, qd, Q, acuav::LoadOptions{});
+      const Vector3d from_R = st::m1cFromReactions(res.R, Q);
+      worst_real = std::max(worst_real, (from_act - from_R).norm());
+      worst_real_rel = std::max(worst_real_rel, (from_act - from_R).norm() / from_R.norm());
+    }
+    {
+      const auto res = acuav::forwardDynamics(m2_only, q, qd, Q, acuav::LoadOptions{});
+      worst_m2_only = std::max(worst_m2_only, (from_act - st::m1cFromReactions(res.R, Q)).norm());
+    }
+  }
+  std::printf("[stewart] M1c (5.29)-(5.31) vs R: m2 = J2 = 0: max rel. diff %.3g; "
+              "Table 6.1 m2, J2: max diff %.3g N m (max rel. %.3g); m2 = 0 only: %.3g N m\n",
+              worst_massless, worst_real, worst_real_rel, worst_m2_only);
+  CHECK(worst_massless <= kCoreTol);
+  CHECK(worst_real > 1e-6);  // with the real platform the two differ measurably
+}
+
+// Not run by default (hidden tag): prints the cond(H) table of docs/stewart.md.
+//   ./test_stewart "[.table]"
+TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/stewart.md)",
+          "[.table]") {
+  std::printf("| phi3'' [rad] | phi3'' [deg] | cond(H) at 0 | max cond, |phi|<=0.1 | "
+              "max cond, |phi|<=0.25 | max cond, |phi|<=0.5 (at phi2, phi3) | "
+              "min sigma(J)/d0, |phi|<=0.5 | FK from 0 fails / 441 | leg range [mm] |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (double pp : {0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 0.9, 1.0, kPi / 3, 1.25, kPi / 2}) {
+    const st::Geometry g = geometry(pp);
+    double c_neutral = st::conditionNumber(st::computeLegs(g, 0.0, 0.0).H);
+    double w01 = 0, w025 = 0, w05 = 0, at2 = 0, at3 = 0, sig = INFINITY, smin = INFINITY, smax = 0;
+    int fk_fail = 0;
+    const int n = 50;
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j) {
+        const double p2 = 0.5 * i / n, p3 = 0.5 * j / n;
+        const st::Legs L = st::computeLegs(g, p2, p3);
+        const double c = st::conditionNumber(L.H);
+        if (std::abs(p2) <= 0.1 + 1e-12 && std::abs(p3) <= 0.1 + 1e-12) w01 = std::max(w01, c);
+        if (std::abs(p2) <= 0.25 + 1e-12 && std::abs(p3) <= 0.25 + 1e-12) w025 = std::max(w025, c);
+        if (c > w05) w05 = c, at2 = p2, at3 = p3;
+        sig = std::min(sig, st::detail::minSingularValue(st::legJacobian(g, L)) / g.d0);
+        smin = std::min(smin, L.s.minCoeff());
+        smax = std::max(smax, L.s.maxCoeff());
+        if (i % 5 == 0 && j % 5 == 0) {  // the 21 x 21 grid of the round-trip test
+          try {
+            const st::ForwardResult r = st::forwardKinematics(g, L.s);
+            if (std::abs(r.phi2 - p2) > 1e-9 || std::abs(r.phi3 - p3) > 1e-9) ++fk_fail;
+          } catch (const std::exception&) {
+            ++fk_fail;
+          }
+        }
+      }
+    std::printf("| %.4f | %.1f | %.4g | %.4g | %.4g | %.4g (%.2f, %.2f) | %.3g | %d | %.1f - %.1f |\n",
+                pp, pp * 180 / kPi, c_neutral, w01, w025, w05, at2, at3, sig, fk_fail, smin * 1e3,
+                smax * 1e3);
+  }
+}
