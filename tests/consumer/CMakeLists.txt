@@ -1,0 +1,10 @@
+# A tiny separate project that uses an installed acuav through find_package, as a user would.
+cmake_minimum_required(VERSION 3.16)
+project(acuav_consumer LANGUAGES CXX)
+find_package(acuav CONFIG REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE acuav::acuav)
+if(TARGET acuav::cvode)
+  add_executable(consumer_cvode main_cvode.cpp)
+  target_link_libraries(consumer_cvode PRIVATE acuav::cvode)
+endif()
