@@ -1,14 +1,26 @@
 // The Stewart mechanism of Chapter 5 (include/acuav/mechanism/stewart.hpp) against closed forms,
 // an independent loop closure (Eigen::AngleAxis), finite differences, automatic differentiation,
-// the virtual-power identity, and the full Newton-Euler solution of the core (reactions R).
+// the virtual-power identity, and the full Newton-Euler solution of the core (reactions R); and
+// the `acuav stewart` subcommand against the C++ API. `./test_stewart "[.table]"` prints the
+// cond(H) table of docs/stewart.md.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <Eigen/Geometry>
-#include <unsupported/Eigen/AutoDiff>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
 #include <string>
+#include <unsupported/Eigen/AutoDiff>
+#include <vector>
 
 #include "acuav/acuav.hpp"
 #include "acuav/mechanism/stewart.hpp"
@@ -169,6 +181,33 @@ TEST_CASE("Leg Jacobian vs forward-mode AutoDiff of the lengths (derivative, exa
       CHECK(std::abs(L.s(k).value() - st::computeLegs(g, phi2, phi3).s(k)) < 1e-16);
       CHECK((L.s(k).derivatives().transpose() - J.row(k)).norm() <= kAdTol);
     }
+    // The other algorithms instantiate with the AutoDiff scalar and give the double values.
+    const acuav::Vec3<AD> M(AD(0.01), AD(-0.02), AD(0.003));
+    const acuav::Vec3<AD> f = st::legForces(gad, L, M);
+    const Vector3d fd = st::legForces(g, phi2, phi3, Vector3d(0.01, -0.02, 0.003));
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(f(k).value() - fd(k)) < 1e-12);
+    const acuav::VecTau<AD> Q(AD(0.01), AD(0.02), AD(-0.6), AD(0.61));
+    CHECK(std::abs(st::m1cFromActuation(p2, p3, Q)(0).value() -
+                   st::m1cFromActuation(phi2, phi3, acuav::VecTau<double>(0.01, 0.02, -0.6, 0.61))(0)) <
+          1e-14);
+  }
+}
+
+TEST_CASE("Forward kinematics through AutoDiff: d(phi)/ds = (J^T J)^-1 J^T (implicit function "
+          "theorem at a consistent solution)",
+          "[stewart]") {
+  using AD = Eigen::AutoDiffScalar<Eigen::Vector3d>;
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  const st::GeometryTpl<AD> gad = g.cast<AD>();
+  for (const auto& tilt : {Eigen::Vector2d(0.2, -0.1), Eigen::Vector2d(-0.4, 0.3)}) {
+    const Vector3d s = st::computeLegs(g, tilt(0), tilt(1)).s;
+    const acuav::Vec3<AD> s_ad(AD(s(0), 3, 0), AD(s(1), 3, 1), AD(s(2), 3, 2));
+    const st::ForwardResultTpl<AD> r = st::forwardKinematics(gad, s_ad);
+    const Eigen::Matrix<double, 3, 2> J = st::legJacobian(g, tilt(0), tilt(1));
+    const Eigen::Matrix<double, 2, 3> Jplus = (J.transpose() * J).inverse() * J.transpose();
+    CHECK(std::abs(r.phi2.value() - tilt(0)) < 1e-12);
+    CHECK((r.phi2.derivatives().transpose() - Jplus.row(0)).norm() < 1e-9);
+    CHECK((r.phi3.derivatives().transpose() - Jplus.row(1)).norm() < 1e-9);
   }
 }
 
@@ -186,7 +225,7 @@ TEST_CASE("omega_{2/1} of the tilt rates vs central differences of C12 (dC12/dt 
 }
 
 TEST_CASE("Virtual power: sum f_k sdot_k = M1c . omega_{2/1} for random tilts, rates and moments "
-          "(Eqs. 5.46-5.52; f_k > 0 pushes E_k away from D_k)",
+          "(Eqs. 5.46-5.52, f_k > 0 pushes E_k away from D_k)",
           "[stewart]") {
   std::mt19937 rng(5052);
   double worst = 0;
@@ -249,14 +288,15 @@ TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (do
     CHECK_THROWS_AS(st::m1cFromActuation(0.0, 0.3, Q), acuav::SingularConfigurationError);
     CHECK_THROWS_WITH(st::m1cFromActuation(1e-9, 0.3, Q), Catch::Contains("sin(phi2)"));
   }
-  SECTION("forward kinematics from the neutral pose with phi3'' = 0: rank-deficient Jacobian") {
+  SECTION("forward kinematics with phi3'' = 0: the neutral pose and the phi2 = 0 line") {
     const st::Geometry g = geometry(0.0);
-    const Vector3d s = st::computeLegs(g, 0.2, 0.1).s;
-    CHECK_THROWS_AS(st::forwardKinematics(g, s), acuav::SingularConfigurationError);
-    st::ForwardOptions opt;  // started off the singular line it finds the tilt
-    opt.initial_phi2 = 0.1;
-    opt.initial_phi3 = 0.05;
-    const st::ForwardResult r = st::forwardKinematics(g, s, opt);
+    // The neutral lengths: the Jacobian is rank-deficient at the solution.
+    CHECK_THROWS_AS(st::forwardKinematics(g, st::computeLegs(g, 0.0, 0.0).s),
+                    acuav::SingularConfigurationError);
+    // A pure yaw and its mirror image give the same lengths: the tilt is not determined.
+    CHECK((st::computeLegs(g, 0.0, 0.1).s - st::computeLegs(g, 0.0, -0.1).s).norm() < 1e-15);
+    // Elsewhere a damped step leaves the singular start and Gauss-Newton finds the tilt.
+    const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, 0.2, 0.1).s);
     CHECK(std::abs(r.phi2 - 0.2) < 1e-12);
     CHECK(std::abs(r.phi3 - 0.1) < 1e-12);
   }
@@ -294,7 +334,7 @@ TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (document
 }
 
 TEST_CASE("M1c from the actuation torques, Eqs. (5.28)-(5.31) re-derived, equals C12 Mc2 "
-          "(definition, Eq. 5.24); the printed (5.30) has the wrong Tc22 sign (erratum 8)",
+          "(definition, Eq. 5.24), and the printed (5.30) has the wrong Tc22 sign (erratum 8)",
           "[stewart]") {
   std::mt19937 rng(5030);
   for (int trial = 0; trial < 200; ++trial) {
@@ -316,18 +356,42 @@ TEST_CASE("M1c from the actuation torques, Eqs. (5.28)-(5.31) re-derived, equals
 TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core when m2 = 0, "
           "J2 = 0 (independent formulation: the 30 x 30 Newton-Euler solve)",
           "[stewart][core]") {
-  acuav::Model massless;
-  massless.m2 = 0;
-  massless.J21 = massless.J22 = massless.J23 = 0;
   acuav::Model::ValidateOptions vopt;
   vopt.allow_massless_platform = true;
+  acuav::Model massless;  // the assumption of Section 5.1: m2 = 0, J2 = 0
+  massless.m2 = 0;
+  massless.J21 = massless.J22 = massless.J23 = 0;
   massless.validate(vopt);
-  const acuav::Model real;
+  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0: m2 does not enter (5.19)
+  no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
+  no_J2.validate(vopt);
+  acuav::Model no_m2;  // J2 of Table 6.1, m2 = 0
+  no_m2.m2 = 0;
+  no_m2.validate(vopt);
+  const acuav::Model real;  // Table 6.1
+
+  // The largest |M1c(5.29-5.31) - M1c(R)| over the states, absolute [N m] and relative.
+  struct Diff {
+    double abs = 0, rel = 0;
+  };
+  const auto compare = [](const acuav::Model& m, const std::vector<acuav::VecQ<double>>& qs,
+                          const std::vector<acuav::VecQ<double>>& qds,
+                          const std::vector<acuav::VecTau<double>>& Qs) {
+    Diff d;
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      const auto res = acuav::forwardDynamics(m, qs[i], qds[i], Qs[i], acuav::LoadOptions{});
+      const Vector3d from_R = st::m1cFromReactions(res.R, Qs[i]);
+      const Vector3d from_act = st::m1cFromActuation(qs[i](acuav::kPhi2), qs[i](acuav::kPhi3), Qs[i]);
+      d.abs = std::max(d.abs, (from_act - from_R).norm());
+      d.rel = std::max(d.rel, (from_act - from_R).norm() / std::max(1e-3, from_R.norm()));
+    }
+    return d;
+  };
 
   std::mt19937 rng(5031);
-  double worst_massless = 0, worst_real = 0, worst_real_rel = 0, worst_m2_only = 0;
-  acuav::Model m2_only;  // m2 = 0 but J2 of Table 6.1: isolates which term breaks (5.19)
-  m2_only.m2 = 0;
+  // Random states, and states near hover (small rates, torques near the trim of Eq. 6.2).
+  std::vector<acuav::VecQ<double>> q_rand, qd_rand, q_hover, qd_hover;
+  std::vector<acuav::VecTau<double>> Q_rand, Q_hover;
   for (int trial = 0; trial < 100; ++trial) {
     acuav::VecQ<double> q, qd;
     for (int i = 0; i < 10; ++i) {
@@ -337,43 +401,152 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
     q(acuav::kPhi2) = uniform(rng, 0.1, 0.5) * (trial % 2 ? 1 : -1);  // away from sin(phi2) = 0
     qd(acuav::kTheta3) = -627.8 + uniform(rng, -50, 50);
     qd(acuav::kTheta4) = 627.8 + uniform(rng, -50, 50);
-    const acuav::VecTau<double> Q(uniform(rng, -0.05, 0.05), uniform(rng, -0.05, 0.05),
-                                  -0.61 + uniform(rng, -0.05, 0.05), 0.61 + uniform(rng, -0.05, 0.05));
-    const Vector3d from_act = st::m1cFromActuation(q(acuav::kPhi2), q(acuav::kPhi3), Q);
-    {
-      const auto res = acuav::forwardDynamics(massless, q, qd, Q, acuav::LoadOptions{});
-      const Vector3d from_R = st::m1cFromReactions(res.R, Q);
-      worst_massless = std::max(worst_massless, (from_act - from_R).norm() / std::max(1.0, from_R.norm()));
+    q_rand.push_back(q);
+    qd_rand.push_back(qd);
+    Q_rand.emplace_back(uniform(rng, -0.05, 0.05), uniform(rng, -0.05, 0.05),
+                        -0.61 + uniform(rng, -0.05, 0.05), 0.61 + uniform(rng, -0.05, 0.05));
+    q_hover.push_back(q);
+    qd_hover.push_back(0.1 * qd);
+    qd_hover.back()(acuav::kTheta3) = -627.79;
+    qd_hover.back()(acuav::kTheta4) = 627.79;
+    Q_hover.emplace_back(uniform(rng, -0.005, 0.005), uniform(rng, -0.005, 0.005),
+                         -0.61009 + uniform(rng, -0.005, 0.005), 0.61009 + uniform(rng, -0.005, 0.005));
+  }
+  const Diff massless_d = compare(massless, q_rand, qd_rand, Q_rand);
+  const Diff no_J2_d = compare(no_J2, q_rand, qd_rand, Q_rand);
+  const Diff no_m2_d = compare(no_m2, q_rand, qd_rand, Q_rand);
+  const Diff real_d = compare(real, q_rand, qd_rand, Q_rand);
+  const Diff real_hover = compare(real, q_hover, qd_hover, Q_hover);
+  // With the real platform the error is exactly |Mc23 - (T233 + T243)| / |sin(phi2)|.
+  for (std::size_t i = 0; i < q_rand.size(); ++i) {
+    const auto res = acuav::forwardDynamics(real, q_rand[i], qd_rand[i], Q_rand[i], acuav::LoadOptions{});
+    const double delta = res.R(acuav::kMc23) - (Q_rand[i](acuav::kT233) + Q_rand[i](acuav::kT243));
+    const double err = (st::m1cFromActuation(q_rand[i](acuav::kPhi2), q_rand[i](acuav::kPhi3), Q_rand[i]) -
+                        st::m1cFromReactions(res.R, Q_rand[i])).norm();
+    CHECK(err == Approx(std::abs(delta) / std::abs(std::sin(q_rand[i](acuav::kPhi2)))).epsilon(1e-9).margin(1e-12));
+  }
+  std::printf("[stewart] |M1c(5.29-5.31) - M1c(R)|: m2 = J2 = 0: %.3g N m; J2 = 0 only: %.3g N m; "
+              "m2 = 0 only: %.3g N m; Table 6.1: %.3g N m (rel. %.3g); Table 6.1 near hover: "
+              "%.3g N m (rel. %.3g)\n",
+              massless_d.abs, no_J2_d.abs, no_m2_d.abs, real_d.abs, real_d.rel, real_hover.abs,
+              real_hover.rel);
+  CHECK(massless_d.abs <= kCoreTol);
+  CHECK(no_J2_d.abs <= kCoreTol);  // (5.19) needs only J2 = 0 (the axial J23, in fact)
+  CHECK(no_m2_d.abs > 1e-6);       // with the platform inertia the two differ measurably
+  CHECK(real_d.abs > 1e-6);
+}
+
+namespace {
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs `acuav stewart ARGS` through the shell; stdout and stderr go through temporary files.
+CliRun runStewartCli(const std::string& args) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("acuav_test_stewart_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string out = (dir / "out").string(), err = (dir / "err").string();
+  const std::string cmd = std::string("'") + ACUAV_CLI_PATH + "' stewart " + args + " >'" + out +
+                          "' 2>'" + err + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  const auto slurp = [](const std::string& p) {
+    std::ifstream in(p);
+    std::ostringstream os;
+    os << in.rdbuf();
+    return os.str();
+  };
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on bad input or a "
+          "singular or infeasible pose (src/cli/cmd_stewart.cpp)",
+          "[stewart][cli]") {
+  if (std::string(ACUAV_CLI_PATH).empty() || !std::filesystem::exists(ACUAV_CLI_PATH)) {
+    WARN("acuav CLI not built; skipping");
+    return;
+  }
+  const std::string params =
+      (std::filesystem::temp_directory_path() / ("acuav_stewart_p_" + std::to_string(::getpid()) + ".json"))
+          .string();
+  std::ofstream(params) << "{\"phi3pp\": 1.0471975511965976}";
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-15 * std::max(1.0, std::abs(b)); };
+
+  SECTION("--tilt with --moment") {
+    const CliRun r = runStewartCli("--tilt=-0.3,0.2 --moment 0.01,-0.02,0.003 --params '" + params + "'");
+    REQUIRE(r.code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    const st::Legs L = st::computeLegs(g, -0.3, 0.2);
+    const Vector3d f = st::legForces(g, L, Vector3d(0.01, -0.02, 0.003));
+    for (int k = 0; k < 3; ++k) {
+      CHECK(close(j["s"][k].get<double>(), L.s(k)));
+      CHECK(close(j["f"][k].get<double>(), f(k)));
+      for (int i = 0; i < 3; ++i) CHECK(close(j["mu"][k][i].get<double>(), L.mu(i, k)));
     }
-    {
-      const auto res = acuav::forwardDynamics(real, q, qd, Q, acuav::LoadOptions{});
-      const Vector3d from_R = st::m1cFromReactions(res.R, Q);
-      worst_real = std::max(worst_real, (from_act - from_R).norm());
-      worst_real_rel = std::max(worst_real_rel, (from_act - from_R).norm() / from_R.norm());
-    }
-    {
-      const auto res = acuav::forwardDynamics(m2_only, q, qd, Q, acuav::LoadOptions{});
-      worst_m2_only = std::max(worst_m2_only, (from_act - st::m1cFromReactions(res.R, Q)).norm());
+    CHECK(close(j["cond"].get<double>(), st::conditionNumber(L.H)));
+  }
+  SECTION("--tilt without --moment prints no f, even at the singular neutral pose (phi3'' = 0)") {
+    const CliRun r = runStewartCli("--tilt 0,0");
+    REQUIRE(r.code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    CHECK(j.count("f") == 0);
+    CHECK(j["s"][0].get<double>() == Approx(0.125).epsilon(1e-15));
+    CHECK(j["cond"].get<double>() > 1e15);
+  }
+  SECTION("--lengths") {
+    const Vector3d s = st::computeLegs(g, 0.25, -0.35).s;
+    std::ostringstream args;
+    args.precision(17);
+    args << "--lengths " << s(0) << "," << s(1) << "," << s(2) << " --params '" << params << "'";
+    const CliRun r = runStewartCli(args.str());
+    REQUIRE(r.code == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    CHECK(std::abs(j["phi2"].get<double>() - 0.25) < 1e-12);
+    CHECK(std::abs(j["phi3"].get<double>() + 0.35) < 1e-12);
+    CHECK(j["iterations"].get<int>() >= 1);
+    CHECK(j["iterations"].get<int>() <= 10);
+  }
+  SECTION("bad input, singular and infeasible poses: exit 2 with one line") {
+    for (const std::string& args :
+         {std::string("--tilt 0.1"), std::string("--tilt 0.1,0.2,0.3"), std::string("--tilt nan,0"),
+          std::string("--tilt 0,inf"), std::string("--tilt 0.1,0.2 --moment 1,2"),
+          std::string("--tilt 0.1,0.2 --moment 1,nan,0"), std::string("--lengths 0.15,0.15"),
+          std::string("--tilt 0.1,0.2 --lengths 0.15,0.15,0.15"), std::string(""),
+          std::string("--tilt 0,0 --moment 0,0,0.01"),          // phi3'' = 0: singular
+          std::string("--tilt 0.3,0 --moment 0.01,0,0"),        // phi3'' = 0: the line phi3 = 0
+          std::string("--lengths 0.3,0.15,0.15"),               // outside the reachable range
+          std::string("--lengths 0.15,0.16,0.17 --params '" + params + "'"),  // no tilt gives them
+          std::string("--lengths 0.125,0.125,0.125"),           // phi3'' = 0, neutral: singular
+          std::string("--lengths 0.15,-0.1,0.15")}) {
+      const CliRun r = runStewartCli(args);
+      INFO("acuav stewart " << args << "\n" << r.err);
+      CHECK(r.code == 2);
+      CHECK(r.out.empty());
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') >= 1);
     }
   }
-  std::printf("[stewart] M1c (5.29)-(5.31) vs R: m2 = J2 = 0: max rel. diff %.3g; "
-              "Table 6.1 m2, J2: max diff %.3g N m (max rel. %.3g); m2 = 0 only: %.3g N m\n",
-              worst_massless, worst_real, worst_real_rel, worst_m2_only);
-  CHECK(worst_massless <= kCoreTol);
-  CHECK(worst_real > 1e-6);  // with the real platform the two differ measurably
+  std::filesystem::remove(params);
 }
 
 // Not run by default (hidden tag): prints the cond(H) table of docs/stewart.md.
 //   ./test_stewart "[.table]"
 TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/stewart.md)",
           "[.table]") {
-  std::printf("| phi3'' [rad] | phi3'' [deg] | cond(H) at 0 | max cond, |phi|<=0.1 | "
-              "max cond, |phi|<=0.25 | max cond, |phi|<=0.5 (at phi2, phi3) | "
-              "min sigma(J)/d0, |phi|<=0.5 | FK from 0 fails / 441 | leg range [mm] |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| phi3'' [rad] | phi3'' [deg] | cond(H) at 0 | max cond, box 0.1 | "
+              "max cond, box 0.25 | max cond, box 0.5 (at phi2, phi3) | "
+              "min sigma(J)/d0, box 0.5 | FK from 0 fails / 441 | leg range [mm], box 0.5 | "
+              "box with cond <= 100 |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (double pp : {0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 0.9, 1.0, kPi / 3, 1.25, kPi / 2}) {
     const st::Geometry g = geometry(pp);
-    double c_neutral = st::conditionNumber(st::computeLegs(g, 0.0, 0.0).H);
+    const double c_neutral = st::conditionNumber(st::computeLegs(g, 0.0, 0.0).H);
     double w01 = 0, w025 = 0, w05 = 0, at2 = 0, at3 = 0, sig = INFINITY, smin = INFINITY, smax = 0;
     int fk_fail = 0;
     const int n = 50;
@@ -397,8 +570,16 @@ TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/ste
           }
         }
       }
-    std::printf("| %.4f | %.1f | %.4g | %.4g | %.4g | %.4g (%.2f, %.2f) | %.3g | %d | %.1f - %.1f |\n",
+    // The largest box |phi2|, |phi3| <= r (step 0.01 rad, up to 1.5 rad) with cond(H) <= 100.
+    double r_ok = 1.5;
+    for (int i = -150; i <= 150; ++i)
+      for (int j = -150; j <= 150; ++j) {
+        const double p2 = 0.01 * i, p3 = 0.01 * j, r = std::max(std::abs(p2), std::abs(p3));
+        if (r < r_ok && st::conditionNumber(st::computeLegs(g, p2, p3).H) > 100) r_ok = r;
+      }
+    std::printf("| %.4f | %.1f | %.4g | %.4g | %.4g | %.4g (%.2f, %.2f) | %.3g | %d | %.1f - %.1f | "
+                "%.2f |\n",
                 pp, pp * 180 / kPi, c_neutral, w01, w025, w05, at2, at3, sig, fk_fail, smin * 1e3,
-                smax * 1e3);
+                smax * 1e3, r_ok);
   }
 }

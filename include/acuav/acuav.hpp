@@ -11,3 +11,4 @@
 #include "acuav/dynamics/newton_euler.hpp"
 #include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/dynamics/trim.hpp"
+#include "acuav/mechanism/stewart.hpp"

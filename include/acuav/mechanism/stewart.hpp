@@ -19,19 +19,22 @@
 /// (= Mc2, because Bc is massless): d0 sum_k f_k n_k x mu_k = M1c (Eq. 5.46). Hence the virtual
 /// power identity sum_k f_k sdot_k = M1c . omega_{2/1}.
 ///
-/// Depends on math/, fwd.hpp and state.hpp only; GeometryTpl::fromModel() needs acuav/model.hpp included by
-/// the caller.
+/// Depends on math/, fwd.hpp and state.hpp only; GeometryTpl::fromModel() needs acuav/model.hpp
+/// included by the caller. Tests: tests/test_stewart.cpp; background: docs/stewart.md.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "acuav/fwd.hpp"
 #include "acuav/math/rotation.hpp"
@@ -55,17 +58,31 @@ template <typename T> double value(const T& v) {
   else return value(v.value());
 }
 
+/// The shortest of 15 or 17 significant digits that reads back to the same double.
 inline std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+  for (int digits : {15, 17}) {
+    std::ostringstream os;
+    os.precision(digits);
+    os << v;
+    if (digits == 17 || std::strtod(os.str().c_str(), nullptr) == v) return os.str();
+  }
+  return {};
 }
 
 template <typename T> void requireFinite(const char* what, const T& v) {
   if (!std::isfinite(value(v)))
     throw std::invalid_argument(std::string("Stewart: ") + what + ": expected a finite number, got " +
                                 fmt(value(v)));
+}
+
+/// Smallest singular value of a 3 x 2 matrix, from the 2 x 2 Gram matrix in closed form.
+template <typename S> double minSingularValue(const Mat32<S>& J) {
+  const Eigen::Matrix<double, 3, 2> Jd = J.unaryExpr([](const S& v) { return value(v); });
+  const Eigen::Matrix2d G = Jd.transpose() * Jd;
+  const double half_tr = 0.5 * (G(0, 0) + G(1, 1));
+  const double det = G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0);
+  const double lmax = half_tr + std::sqrt(std::max(0.0, half_tr * half_tr - det));
+  return lmax > 0 ? std::sqrt(std::max(0.0, det / lmax)) : 0.0;
 }
 
 inline std::string pose(double phi2, double phi3, double phi3pp) {
@@ -350,8 +367,10 @@ using ForwardResult = ForwardResultTpl<double>;
 ///         ForwardKinematicsError(kInfeasible) if a length is outside lengthRange() or the
 ///         least-squares residual exceeds feasibility_tolerance (lengths no tilt produces);
 ///         ForwardKinematicsError(kNoConvergence) after max_iterations;
-///         SingularConfigurationError if the Jacobian is rank-deficient at an iterate (with
-///         phi3'' = 0 the neutral pose itself: start elsewhere or use phi3'' != 0).
+///         SingularConfigurationError if the Jacobian is rank-deficient at the solution (the
+///         lengths do not determine the tilt there; with phi3'' = 0 the neutral pose). A
+///         rank-deficient iterate on the way (the neutral start with phi3'' = 0) is left by a
+///         damped (Levenberg-Marquardt) step.
 template <typename S>
 ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
                                       ForwardOptions opt = {}) {
@@ -371,31 +390,36 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
   auto cost = [&](const LegsTpl<S>& L) { return detail::value((L.s - s).squaredNorm()); };
   Vec2<S> x(S(opt.initial_phi2), S(opt.initial_phi3));
   LegsTpl<S> L = computeLegs(g, x(0), x(1));
+  const double d0 = detail::value(g.d0);
+  const double sigma_singular = opt.min_singular_value * d0;
   int it = 0;
-  bool converged = false;
+  bool converged = false, met_singular = false;
   double last_step = std::numeric_limits<double>::infinity();
   while (it < opt.max_iterations) {
     const Vec3<S> r = L.s - s;
     const Mat32<S> J = legJacobian(g, L);
-    const Eigen::Matrix<double, 3, 2> Jd = J.unaryExpr([](const S& v) { return detail::value(v); });
-    const Eigen::Vector2d sv = Eigen::JacobiSVD<Eigen::Matrix<double, 3, 2>>(Jd).singularValues();
-    if (!(sv(1) >= opt.min_singular_value * detail::value(g.d0)))
-      throw SingularConfigurationError(
-          "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at " +
-          detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
-          " (sigma_min = " + detail::fmt(sv(1)) +
-          " m); the tilt is not determined by the lengths there (with phi3'' = 0 this is the "
-          "neutral pose: start elsewhere or use phi3'' != 0)");
-    const Eigen::Matrix<S, 2, 2> JtJ = J.transpose() * J;
-    Vec2<S> dx = -JtJ.inverse() * (J.transpose() * r);  // Gauss-Newton step, 2x2 normal equations
+    const double sigma_min = detail::minSingularValue(J);
+    const bool singular = !(sigma_min >= sigma_singular);
+    met_singular = met_singular || singular;
+    Eigen::Matrix<S, 2, 2> A = J.transpose() * J;  // Gauss-Newton: 2 x 2 normal equations
+    // A rank-deficient iterate (the neutral pose with phi3'' = 0) is left by a damped
+    // (Levenberg-Marquardt) step; a singular solution is rejected after the loop.
+    if (singular) A += Eigen::Matrix<S, 2, 2>::Identity() * S(1e-4 * d0 * d0);
+    Vec2<S> dx = -A.inverse() * (J.transpose() * r);
     last_step = detail::value(dx.template lpNorm<Eigen::Infinity>());
     if (last_step > opt.max_step) dx *= S(opt.max_step / last_step);
     ++it;
+    if (singular && last_step == 0) {  // at a singular point with zero gradient: checked below
+      converged = true;
+      break;
+    }
     // Rounding of s (about eps |s|) moves the solution by about eps |s| / sigma_min: no step
     // can be trusted below that floor.
-    const double noise_floor = 8 * std::numeric_limits<double>::epsilon() *
-                         detail::value(s.template lpNorm<Eigen::Infinity>()) / sv(1);
-    if (last_step <= 1e-8) {  // the quadratic phase: take the full step
+    const double noise_floor =
+        singular ? 0.0
+                 : 8 * std::numeric_limits<double>::epsilon() *
+                       detail::value(s.template lpNorm<Eigen::Infinity>()) / sigma_min;
+    if (!singular && last_step <= 1e-8) {  // the quadratic phase: take the full step
       x += dx;
       L = computeLegs(g, x(0), x(1));
       if (last_step <= opt.step_tolerance || last_step <= noise_floor) {
@@ -435,10 +459,19 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
         ForwardKinematicsError::Reason::kInfeasible,
         "Stewart: leg lengths (" + detail::fmt(detail::value(s(0))) + ", " +
             detail::fmt(detail::value(s(1))) + ", " + detail::fmt(detail::value(s(2))) +
-            ") m are not reachable by a tilt: the closest tilt " +
+            ") m are not reachable by a tilt: the iteration settled at " +
             detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
-            " misses them by " + detail::fmt(residual) + " m (tolerance " +
-            detail::fmt(opt.feasibility_tolerance) + " m)");
+            ", which misses them by " + detail::fmt(residual) + " m (tolerance " +
+            detail::fmt(opt.feasibility_tolerance) + " m)" +
+            (met_singular ? "; it passed a singular pose, so another start may find a tilt" : ""));
+  const double sigma_end = detail::minSingularValue(legJacobian(g, L));
+  if (!(sigma_end >= sigma_singular))
+    throw SingularConfigurationError(
+        "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at the solution " +
+        detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
+        " (sigma_min = " + detail::fmt(sigma_end) +
+        " m): the lengths do not determine the tilt there (with phi3'' = 0: the neutral pose, "
+        "and phi3 -> -phi3 at phi2 = 0 gives the same lengths; use phi3'' != 0)");
   ForwardResultTpl<S> res;
   res.phi2 = x(0);
   res.phi3 = x(1);
