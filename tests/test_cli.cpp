@@ -33,13 +33,23 @@ constexpr int kExitBadInput = 2;
 
 const std::string kCli = ACUAV_CLI_PATH;
 
+/// A per-process scratch directory, removed with its content when the test program exits.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir()
+      : path(std::filesystem::temp_directory_path() /
+             ("acuav_test_cli_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 std::filesystem::path tempDir() {
-  static const auto dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("acuav_test_cli_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 std::string writeTemp(const std::string& name, const std::string& content) {
@@ -350,6 +360,9 @@ TEST_CASE("CLI bad input: exit 2, one line on stderr naming the problem, nothing
       {"dynamics --q " + z10 + " --qd " + z10, "", "--torques"},
       {"dynamics" + ok + " --frobnicate", "", "--frobnicate"},
       {"dynamics" + ok + " --params /nonexistent/p.json", "", "/nonexistent/p.json"},
+      {"dynamics" + ok + " --params ''", "", "--params: expected a file name"},
+      {"dynamics" + ok + " --params " + tempDir().string(), "", "directory"},
+      {"dynamics" + ok + " --q " + z10, "", "--q"},  // given twice
       {"dynamics" + ok + " --params " + malformed, "", "malformed JSON at byte"},
       {"dynamics" + ok + " --params " + unknown, "", "did you mean 'omega_switch'"},
       {"dynamics" + ok + " --params " + typed, "", "parameter 'm1': expected a number"},
@@ -364,7 +377,7 @@ TEST_CASE("CLI bad input: exit 2, one line on stderr naming the problem, nothing
       {"trim --params " + unknown, "", "omega_swich"},
       {"trim --no-aero", "", "lift"},
       {"trim --bogus", "", "--bogus"},
-      {"nosuchcommand", "", "nosuchcommand"},
+      {"nosuchcommand", "", "subcommand"},  // CLI11: "A subcommand is required"
   };
   for (const Case& c : cases) {
     INFO("acuav " << c.args);

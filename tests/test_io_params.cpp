@@ -30,14 +30,26 @@ using acuav::io::toJson;
 
 constexpr double kCrossingRelTol = 1e-12;  // the two drag fits at omega_switch, relative
 
-/// A file in a per-process temporary directory, removed at scope exit.
+/// A per-process scratch directory, removed with its content when the test program exits.
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir()
+      : path(std::filesystem::temp_directory_path() /
+             ("acuav_test_io_" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
+/// A file in the scratch directory, removed at scope exit.
 struct TempFile {
   std::string path;
   explicit TempFile(const std::string& name, const std::string& content) {
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("acuav_test_io_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    path = (dir / name).string();
+    static const ScratchDir dir;
+    path = (dir.path / name).string();
     std::ofstream(path, std::ios::binary) << content;
   }
   ~TempFile() {
@@ -282,7 +294,9 @@ TEST_CASE("key errors name the key, the expectation and what came", "[io][errors
         {R"({"m1": null})", "got null"},
         {R"({"m1": [0.5]})", "got array [0.5]"},
         {R"({"m1": {"value": 0.5}})", "got object"}};
-    for (const auto& [text, got] : cases) {
+    for (const auto& c : cases) {
+      const std::string& text = c.first;
+      const std::string& got = c.second;
       INFO(text);
       const std::string msg = errorOf([&] { modelFromJson(text); });
       CHECK_THAT(msg, Catch::Contains("parameter 'm1': expected a number"));
@@ -335,7 +349,9 @@ TEST_CASE("Model::validate() errors come through and name the key", "[io][errors
       {R"({"l0": 0})", "parameter 'l0'"},           // lengths are positive
       {R"({"Kd": -0.1})", "parameter 'Kd'"},        // non-negative coefficients
       {R"({"omega_switch": -5})", "parameter 'omega_switch'"}};
-  for (const auto& [text, key] : cases) {
+  for (const auto& c : cases) {
+    const std::string& text = c.first;
+    const std::string& key = c.second;
     INFO(text);
     CHECK_THAT(errorOf([&] { modelFromJson(text); }), Catch::Contains(key));
   }

@@ -52,8 +52,8 @@ template <typename S> void requireNoGimbalLock(const VecQ<S>& q) {
     std::ostringstream os;
     os.precision(17);
     os << "singular configuration: gimbal lock of the base, pitch phi2' = " << value(q[kPitch])
-       << " rad (|cos| = " << std::abs(cp) << " < " << kGimbalLockTolerance
-       << "); the RFB-321 angles of Eq. (2.9) cannot represent this attitude";
+       << " rad (|cos| = " << std::abs(cp) << " < 1e-6); the RFB-321 angles of Eq. (2.9) "
+       << "cannot represent this attitude";
     throw SingularConfigurationError(os.str());
   }
 }

@@ -1,0 +1,203 @@
+/// \file common.hpp
+/// \brief Helpers shared by the `acuav` subcommands: strict number and vector parsing, the
+///        `--params` option (with warnings on stderr), the load switches (`--no-aero`, ...) and
+///        17-significant-digit output that never prints NaN.
+///
+/// Every parse error throws acuav::cli::UsageError with a one-line message that names the flag
+/// (or the input line) and says what was expected and what came; main() prints it and exits 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/io/params_json.hpp"
+#include "acuav/model.hpp"
+#include "acuav/state.hpp"
+#include "command.hpp"
+
+namespace acuav::cli {
+
+// ---- help texts ------------------------------------------------------------------------------
+
+/// Units and orderings, for the footers of --help.
+inline const char* kStateHelp =
+    "Units: SI throughout (m, kg, s, N, N m), angles in radians, rates in rad/s.\n"
+    "q  (10): x y z phi1' phi2' phi3' phi2 phi3 theta3 theta4  (Eq. 2.5)\n"
+    "         position of B [m]; roll, pitch, yaw of the base B1 (RFB-321); tilt phi2 and\n"
+    "         azimuth phi3 of the upper platform B2; spin angles of the lower (B3) and upper\n"
+    "         (B4) propeller. Pitch phi2' = +-pi/2 is singular (gimbal lock, exit 2).\n"
+    "qd (10): time derivatives of q, same order.\n"
+    "torques (4): T1c3 Tc22 T233 T243 [N m]  (Eq. 3.84): universal-joint torques about u3^(1)\n"
+    "         and u2^(2); motor torques of B2 on the lower (T233) and upper (T243) rotor.\n"
+    "R (20): F1c1 F1c2 F1c3 Fc21 Fc22 Fc23 F231 F232 F233 F241 F242 F243\n"
+    "        M1c1 M1c2 Mc21 Mc23 M231 M232 M241 M242  [N, N m]  (Eq. 3.85).\n"
+    "Negative numbers: write --q=-0.1,0,... or --q -0.1,0,... (both work).\n"
+    "Exit status: 0 success; 2 bad input (parameter file, vector, flag, singular configuration).";
+
+// ---- numbers ---------------------------------------------------------------------------------
+
+/// Formats with 17 significant digits, so that the printed decimal reads back to the same double.
+inline std::string formatNumber(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')").
+/// Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing junk,
+/// NaN, Inf and overflow (1e999).
+inline double parseFiniteNumber(const std::string& what, const std::string& token) {
+  const char* s = token.c_str();
+  while (std::isspace(static_cast<unsigned char>(*s))) ++s;
+  if (*s == '\0') throw UsageError(what + ": expected a number, got an empty field");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  const char* rest = end;
+  while (std::isspace(static_cast<unsigned char>(*rest))) ++rest;
+  if (end == s || *rest != '\0')
+    throw UsageError(what + ": expected a number, got '" + token + "'");
+  if (!std::isfinite(v)) {
+    const bool overflow = errno == ERANGE;
+    throw UsageError(what + ": expected a finite number, got '" + token + "'" +
+                     (overflow ? " (overflows a double)" : ""));
+  }
+  return v;
+}
+
+/// Splits `text` at commas and parses exactly `n` finite numbers.
+/// \param[in] flag    the option, e.g. "--q", used in the messages
+/// \param[in] names   optional element names (size n) for the messages, e.g. kCoordNames
+/// \throws UsageError "--q: expected 10 comma-separated numbers, got 9", or naming the element.
+inline std::vector<double> parseNumberList(const std::string& flag, const std::string& text,
+                                           std::size_t n, const char* const* names = nullptr) {
+  std::vector<std::string> fields;
+  std::string cur;
+  for (char c : text) {
+    if (c == ',') fields.push_back(cur), cur.clear();
+    else cur += c;
+  }
+  fields.push_back(cur);
+  // A single empty field means no numbers at all.
+  const bool empty = fields.size() == 1 &&
+                     fields[0].find_first_not_of(" \t\r\n") == std::string::npos;
+  const std::size_t got = empty ? 0 : fields.size();
+  if (got != n) {
+    std::ostringstream os;
+    os << flag << ": expected " << n << " comma-separated numbers, got " << got;
+    throw UsageError(os.str());
+  }
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::ostringstream what;
+    what << flag << ": element " << i;
+    if (names) what << " (" << names[i] << ")";
+    out[i] = parseFiniteNumber(what.str(), fields[i]);
+  }
+  return out;
+}
+
+/// parseNumberList() into a fixed-size Eigen vector.
+template <int N>
+Eigen::Matrix<double, N, 1> parseVector(const std::string& flag, const std::string& text,
+                                        const char* const* names = nullptr) {
+  const std::vector<double> v = parseNumberList(flag, text, N, names);
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data());
+}
+
+/// Throws SingularConfigurationError if any entry is NaN/Inf; call before printing results.
+template <typename Derived>
+void requireFiniteOutput(const Eigen::MatrixBase<Derived>& v, const std::string& what) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v(i)))
+      throw SingularConfigurationError(what + "[" + std::to_string(i) +
+                                       "] is not finite: the configuration is singular or the "
+                                       "parameters are degenerate");
+}
+
+/// "[a, b, c]" with 17 significant digits.
+template <typename Derived>
+std::string jsonArray(const Eigen::MatrixBase<Derived>& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += formatNumber(v(i));
+  }
+  return s + "]";
+}
+
+// ---- --params --------------------------------------------------------------------------------
+
+/// The `--params P.json` option: the Table 6.1 model unless a file is given.
+struct ModelOption {
+  std::string path;              ///< empty: Table 6.1 defaults
+  CLI::Option* option = nullptr;  ///< set by add(); tells "--params ''" from no --params
+
+  /// Adds `--params` to `app`.
+  void add(CLI::App& app) {
+    option = app.add_option("--params", path,
+                   "JSON parameter file: an object whose keys are the model parameters "
+                   "(m1 ... omega_switch, gamma, phi3pp; see docs/cli.md). Any subset overrides "
+                   "Table 6.1; default: Table 6.1")
+        ->type_name("P.json");
+  }
+
+  /// Loads the model. Warnings of the file (e.g. the triangle inequality, erratum 5) go to
+  /// stderr as "acuav: warning: ...". The Table 6.1 defaults are used silently.
+  /// \throws InvalidParameterError for every problem with the file (main exits 2).
+  Model load() const {
+    if (path.empty()) {
+      if (option && option->count() > 0)
+        throw UsageError("--params: expected a file name, got an empty string");
+      return Model::thesis();
+    }
+    std::vector<std::string> warnings;
+    Model m = io::loadModel(path, &warnings);
+    for (const auto& w : warnings) std::cerr << "acuav: warning: " << path << ": " << w << "\n";
+    return m;
+  }
+};
+
+// ---- load switches ---------------------------------------------------------------------------
+
+/// `--no-aero` and the finer `--no-lift --no-drag-moment --no-downwash --no-damping
+/// --no-translational-drag`. Gravity and actuation are always on.
+struct LoadFlags {
+  bool no_aero = false, no_lift = false, no_drag_moment = false, no_downwash = false,
+       no_damping = false, no_translational_drag = false;
+
+  void add(CLI::App& app) {
+    app.add_flag("--no-aero", no_aero,
+                 "switch off every load but gravity and actuation (all five below)");
+    app.add_flag("--no-lift", no_lift, "switch off rotor lift, Eqs. (3.47)-(3.50)");
+    app.add_flag("--no-drag-moment", no_drag_moment,
+                 "switch off the rotor drag moment, Eqs. (3.51)-(3.55)");
+    app.add_flag("--no-downwash", no_downwash, "switch off downwash on the fins, Eqs. (3.28)-(3.46)");
+    app.add_flag("--no-damping", no_damping, "switch off the roll/pitch damping of B1, Eq. (4.23)");
+    app.add_flag("--no-translational-drag", no_translational_drag,
+                 "switch off the translational drag at C1, Eq. (4.24)");
+  }
+
+  LoadOptions options() const {
+    if (no_aero) return LoadOptions::none();
+    LoadOptions o;
+    o.lift = !no_lift;
+    o.drag_moment = !no_drag_moment;
+    o.downwash = !no_downwash;
+    o.damping = !no_damping;
+    o.translational_drag = !no_translational_drag;
+    return o;
+  }
+};
+
+}  // namespace acuav::cli
