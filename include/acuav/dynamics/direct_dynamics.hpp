@@ -1,6 +1,12 @@
 /// \file direct_dynamics.hpp
 /// \brief Direct dynamics, Section 3.5: solve Eq. (3.86) for qdd (10) and R (20), and the affine
 ///        split qdd = G(q) Q + h(q, qd) that gives the B-hat and f-bar of Eq. (4.11).
+///
+/// Two solves of the same 30 equations:
+///  - forwardDynamics(): the structured solve of structured_solve.hpp (qdd from the Kane
+///    projection, then R body by body), about 9x faster; the default everywhere;
+///  - forwardDynamicsDense(): the literal Eq. (3.86), a dense LU of [N -D] with a condition
+///    estimate; the baseline and a cross-check (tests/test_structured_solve.cpp).
 #pragma once
 
 #include <Eigen/LU>
@@ -8,56 +14,23 @@
 #include <sstream>
 #include <string>
 
+#include "acuav/dynamics/checks.hpp"
 #include "acuav/dynamics/newton_euler.hpp"
+#include "acuav/dynamics/structured_solve.hpp"
 
 namespace acuav {
-
-/// The result of forwardDynamics().
-template <typename S>
-struct DynamicsResultTpl {
-  VecQ<S> qdd;  ///< generalized accelerations (dim 10)
-  VecR<S> R;    ///< structural reactions (dim 20), order of state.hpp
-};
-using DynamicsResult = DynamicsResultTpl<double>;
 
 /// Scratch of one direct-dynamics evaluation: every stage's output, preallocated (fixed size).
 template <typename S>
 struct DynamicsWorkspaceTpl {
-  KinematicsTpl<S> kin;         ///< filled by computeKinematics()
-  LoadsTpl<S> loads;            ///< filled by computeLoads()
-  AugmentedSystemTpl<S> sys;    ///< filled by assembleAugmentedMatrix()
-  Eigen::PartialPivLU<Mat30<S>> lu;  ///< factorisation of [N -D]
+  KinematicsTpl<S> kin;         ///< dense path: filled by computeKinematics()
+  LoadsTpl<S> loads;            ///< dense path: filled by computeLoads()
+  AugmentedSystemTpl<S> sys;    ///< dense path: filled by assembleAugmentedMatrix()
+  Eigen::PartialPivLU<Mat30<S>> lu;  ///< dense path: factorisation of [N -D]
+  ReducedWorkspaceTpl<S> reduced;    ///< structured path (forwardDynamics): kinematics, M, h
 };
 
-/// Smallest |cos(pitch)| accepted; the RFB-321 base angles are singular at pitch = +-90 deg.
-constexpr double kGimbalLockTolerance = 1e-6;
-/// Smallest reciprocal condition estimate of [N -D] accepted.
-constexpr double kMinReciprocalCondition = 1e-14;
-
 namespace detail {
-/// Throws std::invalid_argument if any entry is NaN or Inf, naming the vector and the index.
-template <typename Vec> void requireFinite(const Vec& v, const char* name) {
-  for (int i = 0; i < v.size(); ++i)
-    if (!std::isfinite(value(v[i]))) {
-      std::ostringstream os;
-      os << name << "[" << i << "]: expected a finite number, got " << value(v[i]);
-      throw std::invalid_argument(os.str());
-    }
-}
-
-template <typename S> void requireNoGimbalLock(const VecQ<S>& q) {
-  using std::cos;
-  const double cp = std::cos(value(q[kPitch]));
-  if (std::abs(cp) < kGimbalLockTolerance) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "singular configuration: gimbal lock of the base, pitch phi2' = " << value(q[kPitch])
-       << " rad (|cos| = " << std::abs(cp) << " < 1e-6); the RFB-321 angles of Eq. (2.9) "
-       << "cannot represent this attitude";
-    throw SingularConfigurationError(os.str());
-  }
-}
-
 template <typename S> void factorise(DynamicsWorkspaceTpl<S>& ws, const VecQ<S>& q) {
   ws.lu.compute(ws.sys.K);
   const double rc = value(ws.lu.rcond());
@@ -88,14 +61,34 @@ void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& 
   detail::factorise(ws, q);
 }
 
-/// Direct dynamics, Eq. (3.86): [qdd; R] = [N -D]^-1 (A Q + f). Allocation-free.
+/// Direct dynamics, Eq. (3.86), by the structured solve: qdd and R of the 30 Newton-Euler
+/// equations. Allocation-free.
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError (see above).
+/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+///         a mass matrix that is not positive definite, or a non-finite result.
 template <typename S>
 DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                                      const VecTau<S>& Q, const LoadOptions& opt,
                                      DynamicsWorkspaceTpl<S>& ws) {
+  return forwardDynamicsStructured(model, q, qd, Q, opt, ws.reduced);
+}
+
+/// As above with an internal workspace.
+template <typename S>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                                     const VecTau<S>& Q, const LoadOptions& opt = {}) {
+  ReducedWorkspaceTpl<S> ws;
+  return forwardDynamicsStructured(model, q, qd, Q, opt, ws);
+}
+
+/// Direct dynamics by the literal Eq. (3.86): [qdd; R] = [N -D]^-1 (A Q + f), dense LU of the
+/// 30x30 matrix with a reciprocal-condition check. Allocation-free.
+/// \throws as prepareDynamics(), and SingularConfigurationError on a non-finite result.
+template <typename S>
+DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
+                                          const VecQ<S>& qd, const VecTau<S>& Q,
+                                          const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
   detail::requireFinite(Q, "Q");
   prepareDynamics(model, q, qd, opt, ws);
   Vec30<S> rhs = ws.sys.f;
@@ -103,16 +96,17 @@ DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q,
   const Vec30<S> x = ws.lu.solve(rhs);
   DynamicsResultTpl<S> out{x.template head<kNq>(), x.template tail<kNR>()};
   if (!out.qdd.allFinite() || !out.R.allFinite())
-    throw SingularConfigurationError("forwardDynamics: non-finite result (qdd or R)");
+    throw SingularConfigurationError("forwardDynamicsDense: non-finite result (qdd or R)");
   return out;
 }
 
 /// As above with an internal workspace.
 template <typename S>
-DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                                     const VecTau<S>& Q, const LoadOptions& opt = {}) {
+DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
+                                          const VecQ<S>& qd, const VecTau<S>& Q,
+                                          const LoadOptions& opt = {}) {
   DynamicsWorkspaceTpl<S> ws;
-  return forwardDynamics(model, q, qd, Q, opt, ws);
+  return forwardDynamicsDense(model, q, qd, Q, opt, ws);
 }
 
 /// qdd = G(q) Q + h(q, qd) and R = GR Q + hR: the affine dependence on the torques.

@@ -1,0 +1,145 @@
+// acuav_bench: Google Benchmark suite of the dynamics paths, with MuJoCo's mj_forward on the
+// same model as the peer (docs/performance.md). Before any timing, main() checks that the
+// timed paths agree (structured / reduced vs dense LU to 1e-10, MuJoCo vs acuav to 1e-6) and
+// aborts otherwise.
+#include <benchmark/benchmark.h>
+
+#include "bench_common.hpp"
+
+namespace {
+
+using namespace acuav_bench;
+using acuav::LoadOptions;
+
+const acuav::Model kModel;  // Table 6.1
+const LoadOptions kLoads = LoadOptions::all();
+
+void BM_ForwardDynamics(benchmark::State& st) {  // acuav::forwardDynamics as shipped
+  BenchState s;
+  acuav::DynamicsWorkspaceTpl<double> ws;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto r = acuav::forwardDynamics(kModel, s.q, s.qd, s.Q, kLoads, ws);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ForwardDynamics);
+
+void BM_ForwardDynamicsDenseLU(benchmark::State& st) {  // assemble 30x30 + PartialPivLU
+  BenchState s;
+  DenseLuPath path;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto r = path(kModel, s.q, s.qd, s.Q, kLoads);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ForwardDynamicsDenseLU);
+
+void BM_ForwardDynamicsStructured(benchmark::State& st) {  // qdd and R, structured
+  BenchState s;
+  acuav::ReducedWorkspace ws;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto r = acuav::forwardDynamicsStructured(kModel, s.q, s.qd, s.Q, kLoads, ws);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ForwardDynamicsStructured);
+
+void BM_ReducedDynamics(benchmark::State& st) {  // qdd only
+  BenchState s;
+  acuav::ReducedWorkspace ws;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto r = acuav::reducedDynamics(kModel, s.q, s.qd, s.Q, kLoads, ws);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_ReducedDynamics);
+
+void BM_Kinematics(benchmark::State& st) {
+  BenchState s;
+  acuav::KinematicsTpl<double> kin;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    acuav::computeKinematics(kModel, s.q, s.qd, kin);
+    benchmark::DoNotOptimize(kin);
+  }
+}
+BENCHMARK(BM_Kinematics);
+
+void BM_Loads(benchmark::State& st) {
+  BenchState s;
+  const auto kin = acuav::computeKinematics(kModel, s.q, s.qd);
+  acuav::LoadsTpl<double> loads;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.qd.data());
+    acuav::computeLoads(kModel, s.qd, kin, kLoads, loads);
+    benchmark::DoNotOptimize(loads);
+  }
+}
+BENCHMARK(BM_Loads);
+
+// d qdd / d(q, qd, Q) with 24 fixed-size directions, through the reduced path. (The 30x30 path
+// cannot take 24 fixed directions: its Matrix<AutoDiffScalar<24>, 30, 30> is 180 kB, over
+// Eigen's 128 kB EIGEN_STACK_ALLOCATION_LIMIT; integration/jacobian.hpp uses passes of 10.)
+void BM_AutodiffJacobian(benchmark::State& st) {
+  BenchState s;
+  const acuav::ModelTpl<AD> m_ad = kModel.cast<AD>();
+  acuav::ReducedWorkspaceTpl<AD> ws;
+  auto solver = [&](const acuav::ModelTpl<AD>& m, const VecQ<AD>& q, const VecQ<AD>& qd,
+                    const VecTau<AD>& Q) { return acuav::reducedDynamics(m, q, qd, Q, kLoads, ws); };
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto J = autodiffJacobian(m_ad, s.q, s.qd, s.Q, solver);
+    benchmark::DoNotOptimize(J);
+  }
+}
+BENCHMARK(BM_AutodiffJacobian);
+
+void BM_Rk4Step(benchmark::State& st) {  // one RK4 step (4 x forwardDynamics), h = 1 ms
+  const BenchState s0;
+  Rk4Step step(kModel, s0.Q, kLoads);
+  StateX x0;
+  x0 << s0.q, s0.qd;
+  for (auto _ : st) {
+    StateX x = x0;  // restart at the benchmark point: no drift
+    benchmark::DoNotOptimize(x.data());
+    step(x, 1e-3);
+    benchmark::DoNotOptimize(x.data());
+  }
+  st.SetLabel(Rk4Step::kLibrary ? "acuav::Rk4Integrator::step" : "inline RK4");
+}
+BENCHMARK(BM_Rk4Step);
+
+#ifdef ACUAV_BENCH_MUJOCO
+// mj_forward on the same model, state and applied loads (xfrc_applied set once: MuJoCo does
+// not compute the aerodynamic loads; acuav's timings include them).
+void BM_MujocoForward(benchmark::State& st) {
+  BenchState s;
+  const acuav::Model cm = consistentModel();
+  MujocoPeer peer(cm);
+  const auto kin = acuav::computeKinematics(cm, s.q, s.qd);
+  acuav::LoadsTpl<double> loads;
+  acuav::computeLoads(cm, s.qd, kin, kLoads, loads);
+  peer.setState(s.q, s.qd, s.Q, kin, &loads);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(peer.data()->qpos);
+    mj_forward(peer.model(), peer.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_MujocoForward);
+#endif
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  checkAgreementOrAbort(true);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

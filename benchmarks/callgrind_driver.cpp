@@ -1,0 +1,84 @@
+// acuav_callgrind_driver PATH N: calls one path N times on the benchmark state, for
+// instruction counts with valgrind --tool=callgrind (see run_callgrind.sh, which takes the
+// difference of two runs, N2 - N1 calls, so that start-up and the agreement check cancel).
+// PATH: forward | dense | structured | reduced | kinematics | loads | autodiff | rk4 | mujoco
+#include <cstring>
+#include <string>
+
+#include "bench_common.hpp"
+
+using namespace acuav_bench;
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: %s PATH N\n", argv[0]);
+    return 1;
+  }
+  const std::string path = argv[1];
+  const long n = std::atol(argv[2]);
+  checkAgreementOrAbort(false);
+  const acuav::Model model;
+  const acuav::LoadOptions opt = acuav::LoadOptions::all();
+  BenchState s;
+  volatile double sink = 0;
+  if (path == "forward") {
+    acuav::DynamicsWorkspaceTpl<double> ws;
+    for (long i = 0; i < n; ++i) sink = sink + acuav::forwardDynamics(model, s.q, s.qd, s.Q, opt, ws).qdd[0];
+  } else if (path == "dense") {
+    DenseLuPath p;
+    for (long i = 0; i < n; ++i) sink = sink + p(model, s.q, s.qd, s.Q, opt).qdd[0];
+  } else if (path == "structured") {
+    acuav::ReducedWorkspace ws;
+    for (long i = 0; i < n; ++i)
+      sink = sink + acuav::forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws).qdd[0];
+  } else if (path == "reduced") {
+    acuav::ReducedWorkspace ws;
+    for (long i = 0; i < n; ++i) sink = sink + acuav::reducedDynamics(model, s.q, s.qd, s.Q, opt, ws)[0];
+  } else if (path == "kinematics") {
+    acuav::KinematicsTpl<double> k;
+    for (long i = 0; i < n; ++i) {
+      acuav::computeKinematics(model, s.q, s.qd, k);
+      sink = sink + k.a0[3][0];
+    }
+  } else if (path == "loads") {
+    const auto k = acuav::computeKinematics(model, s.q, s.qd);
+    acuav::LoadsTpl<double> L;
+    for (long i = 0; i < n; ++i) {
+      acuav::computeLoads(model, s.qd, k, opt, L);
+      sink = sink + L.force[0][0];
+    }
+  } else if (path == "autodiff") {
+    const acuav::ModelTpl<AD> m_ad = model.cast<AD>();
+    acuav::ReducedWorkspaceTpl<AD> ws;
+    auto solver = [&](const acuav::ModelTpl<AD>& m, const VecQ<AD>& q, const VecQ<AD>& qd,
+                      const VecTau<AD>& Q) { return acuav::reducedDynamics(m, q, qd, Q, opt, ws); };
+    for (long i = 0; i < n; ++i) sink = sink + autodiffJacobian(m_ad, s.q, s.qd, s.Q, solver)(0, 0);
+  } else if (path == "rk4") {
+    Rk4Step step(model, s.Q, opt);
+    StateX x0;
+    x0 << s.q, s.qd;
+    for (long i = 0; i < n; ++i) {
+      StateX x = x0;
+      step(x, 1e-3);
+      sink = sink + x[0];
+    }
+#ifdef ACUAV_BENCH_MUJOCO
+  } else if (path == "mujoco") {
+    const acuav::Model cm = consistentModel();
+    MujocoPeer peer(cm);
+    const auto k = acuav::computeKinematics(cm, s.q, s.qd);
+    acuav::LoadsTpl<double> L;
+    acuav::computeLoads(cm, s.qd, k, opt, L);
+    peer.setState(s.q, s.qd, s.Q, k, &L);
+    for (long i = 0; i < n; ++i) {
+      mj_forward(peer.model(), peer.data());
+      sink = sink + peer.data()->qacc[0];
+    }
+#endif
+  } else {
+    std::fprintf(stderr, "unknown path '%s'\n", path.c_str());
+    return 1;
+  }
+  std::printf("%s x %ld done (%g)\n", path.c_str(), n, static_cast<double>(sink));
+  return 0;
+}

@@ -1,0 +1,142 @@
+// The structured solve of structured_solve.hpp (qdd from the Kane form, R body by body) against
+// the dense PartialPivLU solution of the full 30x30 augmented system, and the residual of that
+// 30x30 system with the structured (qdd, R).
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "acuav/acuav.hpp"
+#include "acuav/dynamics/structured_solve.hpp"
+
+namespace {
+constexpr double kAgreeTol = 1e-10;     // issue acceptance: <= 1e-10 relative (qdd and R)
+constexpr double kResidualTol = 1e-10;  // issue acceptance: K x - (A Q + f) <= 1e-10
+constexpr int kRandomStates = 200;
+
+using Vq = acuav::VecQ<double>;
+using Vt = acuav::VecTau<double>;
+
+struct RandomState {
+  Vq q, qd;
+  Vt Q;
+};
+
+RandomState randomState(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomState s;
+  for (int i = 0; i < acuav::kNq; ++i) {
+    s.q[i] = 3.0 * u(rng);
+    s.qd[i] = 5.0 * u(rng);
+  }
+  s.q[acuav::kRoll] = 1.4 * u(rng);
+  s.q[acuav::kPitch] = 1.4 * u(rng);
+  s.q[acuav::kPhi2] = u(rng);
+  s.q[acuav::kPhi3] = u(rng);
+  s.qd[acuav::kTheta3] = 1200.0 * u(rng);
+  s.qd[acuav::kTheta4] = 1200.0 * u(rng);
+  for (int i = 0; i < acuav::kNQ; ++i) s.Q[i] = u(rng);
+  return s;
+}
+
+double relErr(const Eigen::VectorXd& a, const Eigen::VectorXd& ref) {
+  return (a - ref).norm() / std::max(ref.norm(), 1e-300);
+}
+}  // namespace
+
+TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on random states, "
+          "loads on and off",
+          "[structured]") {
+  const acuav::Model model;
+  std::mt19937 rng(424242);
+  acuav::ReducedWorkspace ws;
+  acuav::DynamicsWorkspaceTpl<double> dws;
+  double worst_qdd = 0, worst_R = 0;
+  for (int n = 0; n < kRandomStates; ++n) {
+    const RandomState s = randomState(rng);
+    for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
+      const acuav::DynamicsResult ref = acuav::forwardDynamicsDense(model, s.q, s.qd, s.Q, opt, dws);
+      const acuav::DynamicsResult st = acuav::forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws);
+      const double eq = relErr(st.qdd, ref.qdd), eR = relErr(st.R, ref.R);
+      worst_qdd = std::max(worst_qdd, eq);
+      worst_R = std::max(worst_R, eR);
+      INFO("state " << n << " loads " << (opt.lift ? "on" : "off") << ": qdd " << eq << ", R " << eR);
+      REQUIRE(eq <= kAgreeTol);
+      REQUIRE(eR <= kAgreeTol);
+      // Forces and moments separately: the moments are much smaller than the forces.
+      REQUIRE(relErr(st.R.tail<8>(), ref.R.tail<8>()) <= kAgreeTol);
+    }
+  }
+  WARN("worst relative difference structured vs dense LU: qdd " << worst_qdd << ", R " << worst_R);
+}
+
+TEST_CASE("the structured (qdd, R) solves the 30x30 system: residual K x - (A Q + f) <= 1e-10",
+          "[structured]") {
+  using namespace acuav;
+  const Model model;
+  std::mt19937 rng(99);
+  ReducedWorkspace ws;
+  double worst = 0;
+  for (int n = 0; n < kRandomStates; ++n) {
+    const RandomState s = randomState(rng);
+    for (const LoadOptions opt : {LoadOptions::none(), LoadOptions::all()}) {
+      const DynamicsResult r = forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws);
+      AugmentedSystemTpl<double> sys;
+      assembleAugmentedMatrix(model, ws.kin, ws.loads, sys);
+      Vec30<double> x;
+      x << r.qdd, r.R;
+      const Vec30<double> b = sys.A * s.Q + sys.f;
+      const Vec30<double> res = sys.K * x - b;
+      // Absolute residual [N, N m]; the right-hand side is O(1..100) here.
+      const double e = res.cwiseAbs().maxCoeff();
+      worst = std::max(worst, e / std::max(1.0, b.cwiseAbs().maxCoeff()));
+      INFO("state " << n << ": max |K x - (A Q + f)| = " << e << ", max |b| = " << b.cwiseAbs().maxCoeff());
+      REQUIRE(e <= kResidualTol * std::max(1.0, b.cwiseAbs().maxCoeff()));
+      REQUIRE(e <= kResidualTol * 100);
+    }
+  }
+  WARN("worst scaled residual: " << worst);
+}
+
+TEST_CASE("structured solve: hover trim gives qdd = 0 and the reactions carry the upper weight",
+          "[structured]") {
+  using namespace acuav;
+  const Model model;
+  const HoverTrim t = hoverTrim(model);
+  Vq q, qd;
+  hoverState(t, q, qd);
+  const DynamicsResult r = forwardDynamicsStructured(model, q, qd, Vt(0, 0, t.T233, t.T243));
+  CHECK(r.qdd.cwiseAbs().maxCoeff() <= 1e-9);
+  // At rest with zero tilt the upper assembly is in equilibrium under Fc2 (= F1c, the force of
+  // B1 on the cross-link), its weight and the lift: F1c3 = (m2 + m3 + m4) g - lift = -m1 g.
+  const double lift = liftMagnitude(model, t.omega3) + liftMagnitude(model, t.omega4);
+  CHECK(r.R[kF1c3] == Approx((model.m2 + model.m3 + model.m4) * model.g - lift).epsilon(1e-9));
+  CHECK(r.R[kF1c3] == Approx(-model.m1 * model.g).epsilon(1e-6));
+}
+
+TEST_CASE("structured solve: singular and invalid configurations", "[structured][errors]") {
+  using namespace acuav;
+  const Model model;
+  Vq q = Vq::Zero(), qd = Vq::Zero();
+  const Vt Q = Vt::Zero();
+  ReducedWorkspace ws;
+  SECTION("gimbal lock of the base") {
+    q[kPitch] = -1.5707963267948966;
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), SingularConfigurationError);
+  }
+  SECTION("the LLT fails (mass matrix not positive definite)") {
+    Model bad;
+    bad.m1 = -2.0;  // unvalidated: the total mass becomes negative
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), SingularConfigurationError);
+    Model bad2;
+    bad2.J11 = -1.0;
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad2, q, qd, Q, {}, ws), SingularConfigurationError);
+  }
+  SECTION("a non-finite result") {
+    qd[kPitch] = 1e200;
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), SingularConfigurationError);
+  }
+  SECTION("non-finite input") {
+    q[kX] = std::numeric_limits<double>::infinity();
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), std::invalid_argument);
+  }
+}
