@@ -87,7 +87,8 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   W1.col(kYaw) << -s2, c2 * s1, c1 * c2;
   // B2 in F2, Eq. (2.25) / (2.58): omega2 = C21 omega1 + Ry(phi2)^T u3 phi3d + u2 phi2d.
   Mat3x10<S>& W2 = k.Omega[kB2];
-  W2.noalias() = C21 * W1;
+  W2.setZero();
+  W2.template middleCols<3>(kRoll).noalias() = C21 * W1.template middleCols<3>(kRoll);
   W2.col(kPhi2) << zero, one, zero;
   W2.col(kPhi3) << -sp2, zero, cp2;
   // B3, B4 in F2, Eqs. (2.31), (2.38): add the spin about u3^(2).
@@ -95,7 +96,13 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   k.Omega[kB3](2, kTheta3) = one;
   k.Omega[kB4] = W2;
   k.Omega[kB4](2, kTheta4) = one;
-  for (int b = 0; b < 4; ++b) k.omega[b].noalias() = k.Omega[b] * qd;
+  // Only the columns phi1'..phi3 (and the spin) are nonzero.
+  k.omega[kB1].noalias() = W1.template middleCols<3>(kRoll) * qd.template segment<3>(kRoll);
+  k.omega[kB2].noalias() = W2.template middleCols<5>(kRoll) * qd.template segment<5>(kRoll);
+  k.omega[kB3] = k.omega[kB2];
+  k.omega[kB3][2] += qd[kTheta3];
+  k.omega[kB4] = k.omega[kB2];
+  k.omega[kB4][2] += qd[kTheta4];
 
   // --- Angular acceleration bias terms, Eq. (2.56) -----------------------------------------
   const S r1d = qd[kRoll], r2d = qd[kPitch], r3d = qd[kYaw];
@@ -120,14 +127,23 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   const Vec3<S> rBQ(zero, zero, model.l0);
   const std::array<S, 3> shaft = {model.c2, model.h0, model.h0 + model.h1};  // Q -> C2, P1, P2
 
+  // omega x (d u3) = -(d u3)~ omega = d (omega_2, -omega_1, 0): rows of W scaled and swapped.
+  auto crossUp = [&](const S& d, const auto& W) {
+    Mat3<S> out;
+    out.row(0) = d * W.row(1);
+    out.row(1) = -d * W.row(0);
+    out.row(2).setZero();
+    return out;
+  };
+  const auto W1a = W1.template middleCols<3>(kRoll);  // the nonzero columns of Omega_1
   Mat3x10<S>& V1 = k.V[kB1];
   V1.setZero();
   V1.template leftCols<3>() = C10;
-  V1.noalias() -= ssm(rBC1) * W1;  // omega1 x rBC1 = -rBC1~ omega1
+  V1.template middleCols<3>(kRoll) = crossUp(model.c1, W1a);  // omega1 x rBC1
   // Velocity of Q resolved in F2 (shared by B2, B3, B4).
   Mat3x10<S> VQ2 = Mat3x10<S>::Zero();
   VQ2.template leftCols<3>() = C20;
-  VQ2.noalias() -= C21 * (ssm(rBQ) * W1);
+  VQ2.template middleCols<3>(kRoll).noalias() = C21 * crossUp(model.l0, W1a);
   for (int b = 1; b < 4; ++b) {
     k.V[b] = VQ2;
     // omega2 x (d u3) = d (-u3~) omega2: only rows 0, 1 are nonzero.
@@ -135,7 +151,9 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
     k.V[b].row(0) += d * W2.row(1);
     k.V[b].row(1) -= d * W2.row(0);
   }
-  for (int b = 0; b < 4; ++b) k.v[b].noalias() = k.V[b] * qd;
+  // V' has no rotor columns (c3 = c4 = 0, Eq. 2.69), and B1's none beyond phi3'.
+  k.v[kB1].noalias() = V1.template leftCols<6>() * qd.template head<6>();
+  for (int b = 1; b < 4; ++b) k.v[b].noalias() = k.V[b].template leftCols<8>() * qd.template head<8>();
 
   // --- Linear acceleration bias terms, Eq. (2.106) -----------------------------------------
   // a_P = a_O + alpha x r + omega x (omega x r); the qdd part of alpha is in V'.
