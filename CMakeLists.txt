@@ -52,8 +52,11 @@ add_library(acuav_warnings INTERFACE)
 target_compile_options(acuav_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${ACUAV_WERROR}>:-Werror>)
 if(ACUAV_SANITIZE)
+  # GCC 12 reports false -Wmaybe-uninitialized in libstdc++ (std::function, std::regex) once the
+  # sanitizers instrument it; that warning stays on in the normal -Werror build.
   target_compile_options(acuav_warnings INTERFACE -fsanitize=address,undefined
-                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                         -Wno-maybe-uninitialized)
   target_link_options(acuav_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
