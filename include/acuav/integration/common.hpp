@@ -1,0 +1,306 @@
+/// \file common.hpp
+/// \brief What the integrators share (needs Eigen only): the state x = [q; qd] (20), the
+///        right-hand side xd = [qd; qdd(q, qd, Q(t, q, qd))], output times, events (roots),
+///        statistics, the results and the errors. cvode.hpp and rk4.hpp build on it.
+///
+/// The actuation is a callable `Q(t, q, qd) -> VecTau<double>` (a torque schedule, or later a
+/// controller). The integrators take it as a template parameter, so that the inner loop has no
+/// std::function. It must be a pure function of its arguments: CVODE calls it at trial times
+/// and states that are later rejected, and not in time order.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "acuav/dynamics/direct_dynamics.hpp"
+#include "acuav/state.hpp"
+
+namespace acuav {
+
+constexpr int kNx = 2 * kNq;  ///< state x = [q; qd]
+using VecX = Eigen::Matrix<double, kNx, 1>;
+
+/// Names of the 20 state components: the coordinates of Eq. (2.5), then their rates "x_dot", ...
+inline const std::array<std::string, kNx>& stateNames() {
+  static const std::array<std::string, kNx> names = [] {
+    std::array<std::string, kNx> n;
+    for (int i = 0; i < kNq; ++i) {
+      n[i] = kCoordNames[i];
+      n[kNq + i] = std::string(kCoordNames[i]) + "_dot";
+    }
+    return n;
+  }();
+  return names;
+}
+
+/// x = [q; qd].
+inline VecX stackState(const VecQ<double>& q, const VecQ<double>& qd) {
+  VecX x;
+  x << q, qd;
+  return x;
+}
+
+// ---- errors ----------------------------------------------------------------------------------
+
+/// A state component became NaN or infinite. The message names t and the component; the
+/// integrators throw it before such a state reaches an observer (no NaN rows are written).
+class NonFiniteStateError : public std::runtime_error {
+ public:
+  NonFiniteStateError(double t, int component, double value, const std::string& where)
+      : std::runtime_error(message(t, component, value, where)), t_(t), component_(component) {}
+  double time() const { return t_; }       ///< time of the state [s]
+  int component() const { return component_; }  ///< index into x = [q; qd] (0..19)
+
+ private:
+  static std::string message(double t, int c, double v, const std::string& where) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "non-finite state at t = " << t << " s: " << stateNames()[c] << " (x[" << c
+       << "]) = " << v << " (" << where
+       << "); the run is stopped. The motion has diverged or the step is too large";
+    return os.str();
+  }
+  double t_;
+  int component_;
+};
+
+/// Any failure of an integrator that is not an exception of the user's callables.
+class IntegrationError : public std::runtime_error {
+ public:
+  IntegrationError(const std::string& msg, double t) : std::runtime_error(msg), t_(t) {}
+  double time() const { return t_; }  ///< the integrator's time when it failed [s]
+
+ private:
+  double t_;
+};
+
+namespace detail {
+/// Shortest round-trip-free formatting for messages ("0", "1.2", "1e-08").
+inline std::string shortNumber(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+/// Throws NonFiniteStateError for the first non-finite entry of x.
+inline void requireFiniteState(double t, const VecX& x, const char* where) {
+  for (int i = 0; i < kNx; ++i)
+    if (!std::isfinite(x[i])) throw NonFiniteStateError(t, i, x[i], where);
+}
+/// Throws std::invalid_argument unless v is finite (and > 0 when `positive`).
+inline void requireOption(double v, const char* name, bool positive) {
+  if (!std::isfinite(v) || (positive && !(v > 0))) {
+    std::ostringstream os;
+    os.precision(17);
+    os << name << ": expected a " << (positive ? "positive " : "") << "finite number, got " << v;
+    throw std::invalid_argument(os.str());
+  }
+}
+
+/// Checks the arguments of integrate(): t0 finite, x0 finite, t_out finite, sorted, >= t0.
+inline void validateRequest(double t0, const VecX& x0, const std::vector<double>& t_out) {
+  requireOption(t0, "t0", false);
+  requireFiniteState(t0, x0, "initial state");
+  double prev = t0;
+  for (std::size_t i = 0; i < t_out.size(); ++i) {
+    if (!std::isfinite(t_out[i]) || t_out[i] < prev) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "t_out[" << i << "]: expected a finite time >= " << prev
+         << " (sorted, not before t0), got " << t_out[i];
+      throw std::invalid_argument(os.str());
+    }
+    prev = t_out[i];
+  }
+}
+}  // namespace detail
+
+// ---- output times ----------------------------------------------------------------------------
+
+/// t0, t0 + dt, ..., with the last time exactly t_end (the last interval may be shorter).
+/// Times are computed as t0 + k dt (no accumulated round-off); a time within 1e-9 dt of t_end
+/// is replaced by t_end.
+/// \throws std::invalid_argument unless t0, t_end are finite, t_end >= t0 and dt > 0.
+inline std::vector<double> outputTimes(double t0, double t_end, double dt) {
+  detail::requireOption(t0, "t0", false);
+  detail::requireOption(t_end, "t_end", false);
+  detail::requireOption(dt, "dt_out", true);
+  if (t_end < t0) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "t_end: expected a time >= t0 = " << t0 << ", got " << t_end;
+    throw std::invalid_argument(os.str());
+  }
+  const double n = std::floor((t_end - t0) / dt + 1e-9);
+  if (n > 1e8) throw std::invalid_argument("dt_out: more than 1e8 output rows; choose a larger interval");
+  std::vector<double> t;
+  t.reserve(static_cast<std::size_t>(n) + 2);
+  for (long k = 0; k <= static_cast<long>(n); ++k) t.push_back(t0 + static_cast<double>(k) * dt);
+  if (t_end - t.back() > 1e-9 * dt) t.push_back(t_end);
+  else t.back() = t_end;
+  return t;
+}
+
+// ---- events ----------------------------------------------------------------------------------
+
+/// Root functions g_i(t, q, qd); the run stops at the first zero crossing of any of them
+/// (terminal events), and the state at that time is the last output. They are evaluated once
+/// or a few times per step, not in the RHS, so a std::function is fine here.
+struct Events {
+  using Function = std::function<double(double t, const VecQ<double>& q, const VecQ<double>& qd)>;
+  struct Root {
+    std::string name;   ///< for the messages and the report ("ground", ...)
+    Function g;         ///< the root function; the event is g = 0
+    int direction = 0;  ///< +1 only rising crossings, -1 only falling, 0 both
+  };
+  std::vector<Root> roots;
+
+  /// Appends one root function.
+  void add(std::string name, Function g, int direction = 0) {
+    roots.push_back({std::move(name), std::move(g), direction});
+  }
+  int count() const { return static_cast<int>(roots.size()); }
+  bool empty() const { return roots.empty(); }
+  /// Writes count() values into out.
+  void evaluate(double t, const VecQ<double>& q, const VecQ<double>& qd, double* out) const {
+    for (std::size_t i = 0; i < roots.size(); ++i) out[i] = roots[i].g(t, q, qd);
+  }
+};
+
+/// Ground: stops when z falls below z_min (g = z - z_min, falling crossings).
+inline void addGroundEvent(Events& ev, double z_min) {
+  ev.add("ground (z < " + detail::shortNumber(z_min) + " m)",
+         [z_min](double, const VecQ<double>& q, const VecQ<double>&) { return q[kZ] - z_min; }, -1);
+}
+
+/// Base tilt limit: stops when the angle between u3^(1) and the vertical exceeds max_rad.
+/// cos(tilt) = (C01)_33 = cos(phi1') cos(phi2'), Eq. (2.9).
+inline void addBaseTiltEvent(Events& ev, double max_rad) {
+  const double c = std::cos(max_rad);
+  ev.add("base tilt limit (" + detail::shortNumber(max_rad) + " rad)",
+         [c](double, const VecQ<double>& q, const VecQ<double>&) {
+           return std::cos(q[kRoll]) * std::cos(q[kPitch]) - c;
+         }, -1);
+}
+
+/// Platform tilt limit: stops when |phi2| (the tilt of B2 relative to B1) exceeds max_rad.
+inline void addPlatformTiltEvent(Events& ev, double max_rad) {
+  ev.add("platform tilt limit |phi2| (" + detail::shortNumber(max_rad) + " rad)",
+         [max_rad](double, const VecQ<double>& q, const VecQ<double>&) {
+           return max_rad - std::abs(q[kPhi2]);
+         }, -1);
+}
+
+/// A zero crossing that stopped the run.
+struct EventHit {
+  double t;          ///< time of the root [s]
+  int index;         ///< which root function (index into Events::roots)
+  std::string name;  ///< Events::roots[index].name
+};
+
+// ---- statistics and result -------------------------------------------------------------------
+
+/// Counters of one integrate() call (CVODE's own counters for CVODE; RK4 counts its own).
+struct IntegratorStats {
+  long steps = 0;                    ///< internal steps taken
+  long rhs_evals = 0;                ///< RHS evaluations by the integrator proper
+  long rhs_evals_jacobian = 0;       ///< RHS evaluations for difference-quotient Jacobians
+  long error_test_failures = 0;      ///< local error test failures
+  long jacobian_evals = 0;           ///< Jacobian evaluations (exact or difference quotient)
+  long nonlinear_iterations = 0;     ///< Newton (or fixed-point) iterations
+  long nonlinear_conv_failures = 0;  ///< nonlinear convergence failures
+  long root_evals = 0;               ///< root-function evaluations
+  long restarts = 0;                 ///< restarts at breakpoints (discontinuities of Q)
+  double last_step = 0;              ///< size of the last step [s]
+  double t_reached = 0;              ///< time reached [s]
+  double wall_seconds = 0;           ///< wall time of integrate() [s]
+  long totalRhsEvals() const { return rhs_evals + rhs_evals_jacobian; }
+};
+
+/// The outcome of integrate().
+struct IntegrationResult {
+  double t_final = 0;                ///< the last output time (t_end, or the event time)
+  VecX x_final = VecX::Zero();       ///< the state at t_final
+  long rows = 0;                     ///< observer calls
+  std::optional<EventHit> event;     ///< set when an event stopped the run
+  IntegratorStats stats;
+};
+
+/// Multi-line human-readable statistics.
+inline std::string formatStats(const IntegratorStats& s) {
+  std::ostringstream os;
+  os << "steps " << s.steps << ", rhs evals " << s.rhs_evals << " (+" << s.rhs_evals_jacobian
+     << " for difference-quotient Jacobians), error-test failures " << s.error_test_failures
+     << ", Jacobian evals " << s.jacobian_evals << ", nonlinear iterations "
+     << s.nonlinear_iterations << " (" << s.nonlinear_conv_failures << " convergence failures)";
+  if (s.root_evals) os << ", root evals " << s.root_evals;
+  if (s.restarts) os << ", restarts " << s.restarts;
+  os.precision(6);
+  os << ", last step " << s.last_step << " s, t reached " << s.t_reached << " s";
+  return os.str();
+}
+
+// ---- trajectories ----------------------------------------------------------------------------
+
+/// An observer that keeps every output row in memory.
+struct Trajectory {
+  std::vector<double> t;
+  std::vector<VecX> x;
+  void operator()(double ti, const VecX& xi) {
+    t.push_back(ti);
+    x.push_back(xi);
+  }
+  std::size_t size() const { return t.size(); }
+};
+
+// ---- the right-hand side ---------------------------------------------------------------------
+
+/// Actuation that ignores time and state: a constant torque vector. Usable with every scalar,
+/// so the exact Jacobian sees dQ/dx = 0.
+struct ConstantTorque {
+  static constexpr bool kDifferentiable = true;  ///< see integration/jacobian.hpp
+  VecTau<double> Q = VecTau<double>::Zero();
+  template <typename S>
+  VecTau<S> operator()(double, const VecQ<S>&, const VecQ<S>&) const { return Q.template cast<S>(); }
+};
+
+namespace detail {
+/// The time at which the actuation is evaluated inside a segment that ends at a breakpoint
+/// `segment_end`: t itself, or the last double before the breakpoint, so that a step that ends
+/// exactly on a discontinuity of Q sees its left limit (the value of the segment it belongs to).
+inline double actuationTime(double t, double segment_end) {
+  return t < segment_end ? t : std::nextafter(segment_end, -std::numeric_limits<double>::infinity());
+}
+
+/// Sets `var = value` when it goes out of scope (the integrators' per-run state).
+struct ResetOnExit {
+  double& var;
+  double value;
+  ~ResetOnExit() { var = value; }
+};
+
+/// The RHS of the first-order system: xd = [qd; qdd]. Throws what forwardDynamics throws.
+template <typename Actuation>
+void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
+                 const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {
+  const VecQ<double> q = x.head<kNq>();
+  const VecQ<double> qd = x.tail<kNq>();
+  const VecTau<double> Q = actuation(t, q, qd);
+  const DynamicsResult r = forwardDynamics(model, q, qd, Q, loads, ws);
+  xd.head<kNq>() = qd;
+  xd.tail<kNq>() = r.qdd;
+}
+}  // namespace detail
+
+}  // namespace acuav

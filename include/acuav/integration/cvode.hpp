@@ -1,0 +1,487 @@
+/// \file cvode.hpp
+/// \brief The CVODE integrator (SUNDIALS 6.4) for x = [q; qd] (20). The ONLY header of acuav
+///        that includes SUNDIALS; link `acuav::cvode`.
+///
+/// \code
+///   acuav::CvodeOptions opt;                 // BDF, rtol 1e-8, atol 1e-10
+///   acuav::CvodeIntegrator sim(model, [](double t, const auto& q, const auto& qd) { ... }, loads, opt);
+///   acuav::Trajectory traj;
+///   sim.integrate(0.0, x0, acuav::outputTimes(0, 10, 0.01), traj);
+/// \endcode
+///
+/// Ownership: the SUNContext, the state N_Vector, the dense SUNMatrix, the linear solver, the
+/// (optional) fixed-point nonlinear solver and the CVODE memory are owned by unique_ptr
+/// members, declared so that they are destroyed in the order CVodeFree, SUNNonlinSolFree,
+/// SUNLinSolFree, SUNMatDestroy, N_VDestroy, SUNContext_Free. The integrator is neither
+/// copyable nor movable (CVODE keeps a pointer to it as user data).
+///
+/// Errors:
+///  - An exception thrown by the actuation, the dynamics (e.g. SingularConfigurationError), the
+///    Jacobian or an event function never crosses CVODE's C frames: the trampoline stores it,
+///    returns -1, and integrate() rethrows the same exception after CVode() returns.
+///  - A non-finite state stops the run with NonFiniteStateError (names t and the component).
+///  - Every CVODE failure flag becomes a CvodeError naming the flag (e.g. CV_TOO_MUCH_WORK),
+///    the time it happened and CVODE's own message (captured; nothing is printed on stderr).
+/// After any of these, stats() still gives the counters up to the failure.
+#pragma once
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "acuav/integration/common.hpp"
+#include "acuav/integration/jacobian.hpp"
+
+namespace acuav {
+
+/// Linear multistep family.
+enum class CvodeMethod {
+  kBdf,   ///< backward differentiation formulas, orders 1-5 (CV_BDF): the robust default
+  kAdams  ///< Adams-Moulton, orders 1-12 (CV_ADAMS): non-stiff problems
+};
+
+/// The Newton iteration matrix I - gamma J.
+enum class CvodeJacobian {
+  kDifferenceQuotient,  ///< CVODE's internal difference quotients (20 extra RHS calls per J)
+  kExact                ///< automatic differentiation through ModelTpl<AutoDiffScalar>
+};
+
+/// The nonlinear solver of the implicit step.
+enum class CvodeNonlinearSolver {
+  kNewton,     ///< modified Newton with a dense direct linear solver (default)
+  kFixedPoint  ///< functional iteration; no Jacobian (the classical Adams choice)
+};
+
+struct CvodeOptions {
+  CvodeMethod method = CvodeMethod::kBdf;
+  double rtol = 1e-8;       ///< relative tolerance (> 0)
+  double atol = 1e-10;      ///< absolute tolerance, every component (> 0)
+  long max_steps = 500000;  ///< steps allowed per output interval (CVodeSetMaxNumSteps)
+  double max_step = 0;      ///< largest step [s]; 0: no limit
+  double initial_step = 0;  ///< first step [s]; 0: CVODE's estimate
+  int max_order = 0;        ///< 0: the method's maximum (5 BDF, 12 Adams)
+  CvodeJacobian jacobian = CvodeJacobian::kDifferenceQuotient;
+  CvodeNonlinearSolver nonlinear_solver = CvodeNonlinearSolver::kNewton;
+};
+
+/// A CVODE return flag < 0.
+class CvodeError : public IntegrationError {
+ public:
+  CvodeError(const std::string& msg, double t, int flag, std::string flag_name)
+      : IntegrationError(msg, t), flag_(flag), flag_name_(std::move(flag_name)) {}
+  int flag() const { return flag_; }                         ///< e.g. -1
+  const std::string& flagName() const { return flag_name_; } ///< e.g. "CV_TOO_MUCH_WORK"
+
+ private:
+  int flag_;
+  std::string flag_name_;
+};
+
+namespace detail {
+/// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"). CVodeGetReturnFlagName() returns
+/// malloc'ed memory; it is freed here (TOOLCHAIN.md).
+inline std::string cvodeFlagName(int flag) {
+  char* p = CVodeGetReturnFlagName(flag);
+  std::string s = p ? p : "CV_UNKNOWN";
+  std::free(p);
+  return s;
+}
+
+struct SunContextDeleter {
+  void operator()(SUNContext c) const { SUNContext_Free(&c); }
+};
+struct NVectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct SunMatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+struct SunLinSolDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct SunNonlinSolDeleter {
+  void operator()(SUNNonlinearSolver s) const { SUNNonlinSolFree(s); }
+};
+struct CvodeMemDeleter {
+  void operator()(void* mem) const { CVodeFree(&mem); }
+};
+}  // namespace detail
+
+/// CVODE on xd = [qd; qdd(q, qd, Q(t, q, qd))].
+/// \tparam Actuation callable `VecTau<double>(double t, const VecQ<double>& q, const VecQ<double>& qd)`;
+///         a pure function of its arguments (see integration/common.hpp).
+template <typename Actuation>
+class CvodeIntegrator {
+ public:
+  /// Sets up CVODE once; integrate() may then be called any number of times.
+  /// \throws std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
+  CvodeIntegrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
+                  const CvodeOptions& opts = {})
+      : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
+    detail::requireOption(opts.rtol, "rtol", true);
+    detail::requireOption(opts.atol, "atol", true);
+    detail::requireOption(opts.max_step, "max_step", false);
+    detail::requireOption(opts.initial_step, "initial_step", false);
+    if (opts.max_steps <= 0)
+      throw std::invalid_argument("max_steps: expected a positive count, got " +
+                                  std::to_string(opts.max_steps));
+    if (opts.max_step < 0 || opts.initial_step < 0)
+      throw std::invalid_argument("max_step, initial_step: expected >= 0 (0 = default)");
+    if (opts.max_order < 0)
+      throw std::invalid_argument("max_order: expected >= 0, got " + std::to_string(opts.max_order));
+
+    SUNContext ctx = nullptr;
+    if (SUNContext_Create(nullptr, &ctx) != 0 || !ctx)
+      throw CvodeError("CVODE: SUNContext_Create failed", 0.0, -1, "SUNContext_Create");
+    ctx_.reset(ctx);
+    y_.reset(N_VNew_Serial(kNx, ctx));
+    if (!y_) throw CvodeError("CVODE: N_VNew_Serial failed", 0.0, -1, "N_VNew_Serial");
+    N_VConst(0.0, y_.get());
+    mem_.reset(CVodeCreate(opts.method == CvodeMethod::kBdf ? CV_BDF : CV_ADAMS, ctx));
+    if (!mem_) throw CvodeError("CVODE: CVodeCreate failed", 0.0, -1, "CVodeCreate");
+    check(CVodeSetErrHandlerFn(mem_.get(), &CvodeIntegrator::errorHandler, this), "CVodeSetErrHandlerFn");
+    check(CVodeInit(mem_.get(), &CvodeIntegrator::rhsTrampoline, 0.0, y_.get()), "CVodeInit");
+    check(CVodeSetUserData(mem_.get(), this), "CVodeSetUserData");
+    check(CVodeSStolerances(mem_.get(), opts.rtol, opts.atol), "CVodeSStolerances");
+    check(CVodeSetMaxNumSteps(mem_.get(), opts.max_steps), "CVodeSetMaxNumSteps");
+    if (opts.max_step > 0) check(CVodeSetMaxStep(mem_.get(), opts.max_step), "CVodeSetMaxStep");
+    if (opts.initial_step > 0) check(CVodeSetInitStep(mem_.get(), opts.initial_step), "CVodeSetInitStep");
+    if (opts.max_order > 0) check(CVodeSetMaxOrd(mem_.get(), opts.max_order), "CVodeSetMaxOrd");
+    if (opts.nonlinear_solver == CvodeNonlinearSolver::kNewton) {
+      A_.reset(SUNDenseMatrix(kNx, kNx, ctx));
+      if (!A_) throw CvodeError("CVODE: SUNDenseMatrix failed", 0.0, -1, "SUNDenseMatrix");
+      ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
+      if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
+      check(CVodeSetLinearSolver(mem_.get(), ls_.get(), A_.get()), "CVodeSetLinearSolver");
+      if (opts.jacobian == CvodeJacobian::kExact) {
+        jacobian_ = std::make_unique<StateJacobian<Actuation>>(model_, loads_);
+        check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
+      }
+    } else {
+      nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
+      if (!nls_) throw CvodeError("CVODE: SUNNonlinSol_FixedPoint failed", 0.0, -1, "SUNNonlinSol_FixedPoint");
+      check(CVodeSetNonlinearSolver(mem_.get(), nls_.get()), "CVodeSetNonlinearSolver");
+    }
+  }
+
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+  CvodeIntegrator(CvodeIntegrator&&) = delete;
+  CvodeIntegrator& operator=(CvodeIntegrator&&) = delete;
+
+  /// Terminal events (root functions); an empty set switches them off.
+  void setEvents(Events events) { events_ = std::move(events); }
+  /// Times where Q(t) is discontinuous (steps) or has kinks. CVODE stops exactly there and
+  /// restarts (CVodeReInit), instead of stepping across with failed error tests; a step that
+  /// ends on a breakpoint evaluates Q at the last double before it (its left limit).
+  void setBreakpoints(std::vector<double> t) {
+    for (double b : t)
+      if (!std::isfinite(b)) throw std::invalid_argument("breakpoints: expected finite times");
+    std::sort(t.begin(), t.end());
+    t.erase(std::unique(t.begin(), t.end()), t.end());
+    breakpoints_ = std::move(t);
+  }
+
+  /// Integrates from (t0, x0) and calls `observer(t, x)` at every time of `t_out` (sorted,
+  /// >= t0; t_out[i] == t0 gives x0). Stops early at the first event; the state at the event
+  /// is then the last observer call. The RHS is never evaluated beyond t_out.back().
+  /// \throws std::invalid_argument for bad arguments, NonFiniteStateError, CvodeError, and
+  ///         every exception of the actuation, the dynamics, the events and the observer.
+  template <typename Observer>
+  IntegrationResult integrate(double t0, const VecX& x0, const std::vector<double>& t_out,
+                              Observer&& observer) {
+    wall0_ = std::chrono::steady_clock::now();
+    detail::validateRequest(t0, x0, t_out);
+    const detail::ResetOnExit reset{segment_end_, kNoBreakpoint};  // also when a callback throws
+    IntegrationResult res;
+    totals_ = IntegratorStats{};
+    stats_ = IntegratorStats{};
+    stats_.t_reached = t0;
+    res.t_final = t0;
+    res.x_final = x0;
+    pending_ = nullptr;
+    last_message_.clear();
+    warnings_.clear();
+    t_cur_ = t0;
+    if (t_out.empty()) return res;
+
+    Eigen::Map<VecX>(N_VGetArrayPointer(y_.get())) = x0;
+    check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
+    const int nroots = events_.count();
+    check(CVodeRootInit(mem_.get(), nroots, nroots ? &CvodeIntegrator::rootTrampoline : nullptr),
+          "CVodeRootInit");
+    if (nroots) {
+      std::vector<int> dir(events_.roots.size());
+      for (std::size_t i = 0; i < dir.size(); ++i) dir[i] = events_.roots[i].direction;
+      check(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
+      check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
+    }
+
+    const double t_final = t_out.back();
+    auto bp = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t0);
+    while (bp != breakpoints_.end() && *bp - t0 <= 1e-12 * std::max(1.0, std::abs(t0))) ++bp;
+    double stop_set = std::numeric_limits<double>::quiet_NaN();
+    std::size_t i = 0;
+    for (; i < t_out.size() && t_out[i] == t0; ++i) emit(res, observer, t0, x0);
+
+    bool fresh = true;  // no step since the last (re)initialisation
+    auto tooClose = [](double a, double b) { return b - a <= 1e-12 * std::max(1.0, std::abs(a)); };
+    for (; i < t_out.size(); ++i) {
+      const double tout = t_out[i];
+      if (fresh && tooClose(t_cur_, tout)) {  // CVODE cannot start a step this short (CV_TOO_CLOSE)
+        emit(res, observer, tout, Eigen::Map<const VecX>(N_VGetArrayPointer(y_.get())));
+        continue;
+      }
+      for (;;) {
+        const bool at_bp = bp != breakpoints_.end() && *bp < t_final && !tooClose(*bp, t_final);
+        const double stop = at_bp ? *bp : t_final;
+        if (!(stop == stop_set)) {
+          check(CVodeSetStopTime(mem_.get(), stop), "CVodeSetStopTime");
+          stop_set = stop;
+        }
+        double t = t_cur_;
+        segment_end_ = at_bp ? stop : kNoBreakpoint;
+        const int flag = CVode(mem_.get(), std::min(tout, stop), y_.get(), &t, CV_NORMAL);
+        t_cur_ = t;
+        fresh = false;
+        if (pending_) fail();                  // an exception of a callback
+        if (flag < 0) fail(flag, tout);      // a CVODE failure
+        const VecX x = Eigen::Map<const VecX>(N_VGetArrayPointer(y_.get()));
+        guard([&] { detail::requireFiniteState(t, x, "CVODE output"); });
+        if (flag == CV_ROOT_RETURN) {
+          std::vector<int> found(static_cast<std::size_t>(nroots), 0);
+          CVodeGetRootInfo(mem_.get(), found.data());
+          int which = 0;
+          while (which < nroots && found[static_cast<std::size_t>(which)] == 0) ++which;
+          if (which == nroots) which = 0;
+          res.event = EventHit{t, which, events_.roots[static_cast<std::size_t>(which)].name};
+          emit(res, observer, t, x);
+          finish(res);
+          return res;
+        }
+        if (at_bp && (flag == CV_TSTOP_RETURN || t >= stop)) {  // a discontinuity of Q: restart there
+          addCounters(totals_);
+          ++totals_.restarts;
+          check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
+          stop_set = std::numeric_limits<double>::quiet_NaN();
+          fresh = true;
+          while (bp != breakpoints_.end() && !(*bp > t && !tooClose(t, *bp))) ++bp;
+          if (t < tout && !tooClose(t, tout)) continue;
+        }
+        emit(res, observer, tout, x);
+        break;
+      }
+    }
+    finish(res);
+    return res;
+  }
+
+  /// Counters of the last integrate() call (also after it threw).
+  const IntegratorStats& stats() const { return stats_; }
+  /// CVODE's time when integrate() last returned or threw [s].
+  double currentTime() const { return t_cur_; }
+  /// CVODE's warnings of the last run (e.g. "t + h = t"), captured instead of printed.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  const Model& model() const { return model_; }
+  const LoadOptions& loads() const { return loads_; }
+  const CvodeOptions& options() const { return opts_; }
+  Actuation& actuation() { return actuation_; }
+  const Actuation& actuation() const { return actuation_; }
+
+  /// The RHS as CVODE sees it (for tests and for comparisons with other integrators).
+  void rhs(double t, const VecX& x, VecX& xd) { evaluate(t, x, xd); }
+
+ private:
+  // ---- C callbacks: nothing may propagate out of them ---------------------------------------
+  static int rhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->x_ = Eigen::Map<const VecX>(N_VGetArrayPointer(y));
+      self->evaluate(t, self->x_, self->xd_);
+      Eigen::Map<VecX>(N_VGetArrayPointer(ydot)) = self->xd_;
+      return 0;
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jacobianTrampoline(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
+                                N_Vector, N_Vector, N_Vector) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->x_ = Eigen::Map<const VecX>(N_VGetArrayPointer(y));
+      detail::requireFiniteState(t, self->x_, "Jacobian argument");
+      self->jacobian_->compute(self->actuation_, detail::actuationTime(t, self->segment_end_), self->x_,
+                               self->jac_);
+      Eigen::Map<MatX>(SUNDenseMatrix_Data(J)) = self->jac_;  // column-major, ld = rows
+      return 0;
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int rootTrampoline(sunrealtype t, N_Vector y, sunrealtype* g, void* user) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->x_ = Eigen::Map<const VecX>(N_VGetArrayPointer(y));
+      detail::requireFiniteState(t, self->x_, "event argument");
+      const VecQ<double> q = self->x_.template head<kNq>(), qd = self->x_.template tail<kNq>();
+      self->events_.evaluate(t, q, qd, g);
+      return 0;
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static void errorHandler(int code, const char* module, const char* function, char* msg,
+                           void* user) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      std::string text = std::string(module ? module : "CVODE") + "::" + (function ? function : "") +
+                         ": " + (msg ? msg : "");
+      if (code == CV_WARNING) {
+        if (self->warnings_.size() < 20) self->warnings_.push_back(std::move(text));
+      } else {
+        self->last_message_ = std::move(text);
+      }
+    } catch (...) {
+      // Out of memory while formatting a message: drop the message, never throw into C.
+    }
+  }
+
+  // ---- helpers ------------------------------------------------------------------------------
+  void evaluate(double t, const VecX& x, VecX& xd) {
+    detail::requireFiniteState(t, x, "RHS argument");
+    detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
+  }
+
+
+
+  template <typename Observer>
+  void emit(IntegrationResult& res, Observer& observer, double t, const VecX& x) {
+    res.t_final = t;
+    res.x_final = x;
+    ++res.rows;
+    guard([&] { observer(t, x); });  // an observer's exception propagates (C++ frames only)
+  }
+
+  void check(int flag, const char* function) {
+    if (flag < 0) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "CVODE: " << function << " failed with " << detail::cvodeFlagName(flag) << " (" << flag
+         << ") at t = " << t_cur_ << " s";
+      if (!last_message_.empty()) os << ": " << last_message_;
+      throw CvodeError(os.str(), t_cur_, flag, detail::cvodeFlagName(flag));
+    }
+  }
+
+  /// Runs f; on an exception, records the statistics first and rethrows.
+  template <typename F>
+  void guard(F&& f) {
+    try {
+      f();
+    } catch (...) {
+      collect();
+      throw;
+    }
+  }
+
+  [[noreturn]] void fail() {
+    collect();
+    std::exception_ptr e = pending_;
+    pending_ = nullptr;
+    std::rethrow_exception(e);
+  }
+
+  [[noreturn]] void fail(int flag, double tout) {
+    collect();
+    const std::string name = detail::cvodeFlagName(flag);
+    std::ostringstream os;
+    os.precision(17);
+    os << "CVODE failed with " << name << " (" << flag << ") at t = " << t_cur_
+       << " s while integrating towards t = " << tout << " s";
+    if (flag == CV_TOO_MUCH_WORK)
+      os << " (more than max_steps = " << opts_.max_steps << " steps in one output interval)";
+    if (!last_message_.empty()) os << ": " << last_message_;
+    throw CvodeError(os.str(), t_cur_, flag, name);
+  }
+
+  /// Adds CVODE's counters (reset by every CVodeReInit) to `s`.
+  void addCounters(IntegratorStats& s) const {
+    long v = 0;
+    void* m = mem_.get();
+    if (CVodeGetNumSteps(m, &v) == CV_SUCCESS) s.steps += v;
+    if (CVodeGetNumRhsEvals(m, &v) == CV_SUCCESS) s.rhs_evals += v;
+    if (CVodeGetNumErrTestFails(m, &v) == CV_SUCCESS) s.error_test_failures += v;
+    if (CVodeGetNumNonlinSolvIters(m, &v) == CV_SUCCESS) s.nonlinear_iterations += v;
+    if (CVodeGetNumNonlinSolvConvFails(m, &v) == CV_SUCCESS) s.nonlinear_conv_failures += v;
+    if (ls_) {
+      if (CVodeGetNumJacEvals(m, &v) == CV_SUCCESS) s.jacobian_evals += v;
+      if (CVodeGetNumLinRhsEvals(m, &v) == CV_SUCCESS) s.rhs_evals_jacobian += v;
+    }
+    if (events_.count() && CVodeGetNumGEvals(m, &v) == CV_SUCCESS) s.root_evals += v;
+  }
+
+  void collect() {
+    segment_end_ = kNoBreakpoint;
+    stats_ = totals_;
+    addCounters(stats_);
+    double h = 0;
+    if (CVodeGetLastStep(mem_.get(), &h) == CV_SUCCESS) stats_.last_step = h;
+    stats_.t_reached = t_cur_;
+    stats_.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  }
+
+  void finish(IntegrationResult& res) {
+    collect();
+    res.stats = stats_;
+  }
+
+  // ---- data ---------------------------------------------------------------------------------
+  Model model_;
+  Actuation actuation_;
+  LoadOptions loads_;
+  CvodeOptions opts_;
+  Events events_;
+  std::vector<double> breakpoints_;
+  DynamicsWorkspaceTpl<double> ws_;                      ///< RHS scratch (allocation-free RHS)
+  std::unique_ptr<StateJacobian<Actuation>> jacobian_;  ///< only with CvodeJacobian::kExact
+  VecX x_ = VecX::Zero(), xd_ = VecX::Zero();           ///< RHS argument and result copies
+  MatX jac_ = MatX::Zero();
+  std::exception_ptr pending_;          ///< an exception caught in a C callback
+  std::string last_message_;            ///< CVODE's last error message
+  std::vector<std::string> warnings_;   ///< CVODE's warnings (at most 20)
+  double t_cur_ = 0;
+  static constexpr double kNoBreakpoint = std::numeric_limits<double>::infinity();
+  double segment_end_ = kNoBreakpoint;  ///< breakpoint ending the current segment (left limits of Q)
+  std::chrono::steady_clock::time_point wall0_;  ///< start of the current integrate()
+  IntegratorStats totals_, stats_;
+  // SUNDIALS objects, destroyed in reverse order: mem_, nls_, ls_, A_, y_, ctx_.
+  std::unique_ptr<std::remove_pointer_t<SUNContext>, detail::SunContextDeleter> ctx_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::NVectorDeleter> y_;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::SunMatrixDeleter> A_;
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, detail::SunLinSolDeleter> ls_;
+  std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, detail::SunNonlinSolDeleter> nls_;
+  std::unique_ptr<void, detail::CvodeMemDeleter> mem_;
+};
+
+}  // namespace acuav

@@ -1,0 +1,111 @@
+/// \file jacobian.hpp
+/// \brief The exact 20x20 Jacobian d xd / d x of the first-order system xd = [qd; qdd], by
+///        forward-mode automatic differentiation through ModelTpl<AutoDiffScalar> (Eigen only).
+///
+/// Method: forwardDynamics() (the structured solve of the core) runs in
+/// Eigen::AutoDiffScalar with 10 derivative directions, twice: d/dq, then d/dqd. (One pass of
+/// 20 directions would make the workspace's fixed-size 30x30 AutoDiff matrices exceed Eigen's
+/// 128 kB limit; two passes of 10 cost the same.) This is the Jacobian of exactly the RHS
+/// the integrators evaluate. forwardDynamicsDense() is NOT usable this way: Eigen's
+/// triangular solves (inside PartialPivLU::solve) skip right-hand-side entries whose value is
+/// exactly zero and so drop their derivatives, which makes its AutoDiff derivatives wrong at
+/// symmetric states such as hover. tests/test_sim_cvode.cpp checks this Jacobian against
+/// central differences at hover and at a generic state.
+///
+/// The actuation's own dependence on the state, dQ/dx, is taken
+///  - exactly, when the callable declares `static constexpr bool kDifferentiable = true` and
+///    accepts AutoDiff arguments (`Q(double t, const VecQ<AD>& q, const VecQ<AD>& qd) ->
+///    VecTau<AD>`, a template operator() as in ConstantTorque or io::TorqueSchedule). The
+///    declaration is needed because std::is_invocable cannot tell: Eigen's converting
+///    constructors make every `const VecQ<double>&` parameter look invocable with AutoDiff;
+///  - otherwise by central differences of the double callable (2 x 20 calls of Q, not of the
+///    dynamics); for a schedule that ignores the state these are exactly zero.
+#pragma once
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>  // after Eigen/Core (it does not include it itself)
+
+#include <memory>
+#include <type_traits>
+
+#include "acuav/integration/common.hpp"
+
+namespace acuav {
+
+using MatX = Eigen::Matrix<double, kNx, kNx>;  ///< d xd / d x
+
+namespace detail {
+template <typename A, typename = void>
+struct DeclaresDifferentiable : std::false_type {};
+template <typename A>
+struct DeclaresDifferentiable<A, std::void_t<decltype(A::kDifferentiable)>>
+    : std::bool_constant<A::kDifferentiable> {};
+}  // namespace detail
+
+template <typename Actuation>
+class StateJacobian {
+ public:
+  /// Ten directions per pass: q, then qd. (One pass with 20 would make the 30x30 AutoDiff
+  /// matrices exceed Eigen's fixed-size limit of 128 kB; two passes of 10 cost the same.)
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;
+  /// True when Q is evaluated with AutoDiff arguments (exact dQ/dx).
+  static constexpr bool kActuationDifferentiable =
+      detail::DeclaresDifferentiable<Actuation>::value &&
+      std::is_invocable_r_v<VecTau<AD>, Actuation&, double, const VecQ<AD>&, const VecQ<AD>&>;
+
+  StateJacobian(const Model& model, const LoadOptions& loads)
+      : model_ad_(model.cast<AD>()), loads_(loads), ws_ad_(std::make_unique<DynamicsWorkspaceTpl<AD>>()) {}
+
+  /// J = d xd / d x at (t, x). Allocation-free. Throws what forwardDynamics throws
+  /// (non-finite input, gimbal lock, a singular system).
+  template <typename Derived>
+  void compute(Actuation& actuation, double t, const VecX& x, Eigen::MatrixBase<Derived>& J) {
+    Eigen::Matrix<double, kNQ, kNx> dQ = Eigen::Matrix<double, kNQ, kNx>::Zero();
+    VecTau<double> Q0 = VecTau<double>::Zero();
+    if constexpr (!kActuationDifferentiable) {
+      const VecQ<double> q0 = x.head<kNq>(), qd0 = x.tail<kNq>();
+      Q0 = actuation(t, q0, qd0);
+      for (int j = 0; j < kNx; ++j) {
+        const double h = 6e-6 * std::max(1.0, std::abs(x[j]));
+        VecX xp = x, xm = x;
+        xp[j] += h;
+        xm[j] -= h;
+        const VecQ<double> qp = xp.head<kNq>(), qdp = xp.tail<kNq>();
+        const VecQ<double> qm = xm.head<kNq>(), qdm = xm.tail<kNq>();
+        dQ.col(j) = (actuation(t, qp, qdp) - actuation(t, qm, qdm)) / (2 * h);
+      }
+    }
+    J.template topLeftCorner<kNq, kNq>().setZero();
+    J.template topRightCorner<kNq, kNq>().setIdentity();
+    for (int pass = 0; pass < 2; ++pass) {  // 0: d/dq, 1: d/dqd
+      VecQ<AD> q, qd;
+      for (int i = 0; i < kNq; ++i) {
+        q[i] = pass == 0 ? AD(x[i], kNq, i) : AD(x[i], VecQ<double>::Zero());
+        qd[i] = pass == 1 ? AD(x[kNq + i], kNq, i) : AD(x[kNq + i], VecQ<double>::Zero());
+      }
+      VecTau<AD> Q;
+      if constexpr (kActuationDifferentiable) {
+        Q = actuation(t, q, qd);
+      } else {
+        for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).segment(pass * kNq, kNq).transpose());
+      }
+      const DynamicsResultTpl<AD> r = forwardDynamics(model_ad_, q, qd, Q, loads_, *ws_ad_);
+      for (int i = 0; i < kNq; ++i)
+        J.row(kNq + i).segment(pass * kNq, kNq) = r.qdd[i].derivatives().transpose();
+    }
+  }
+
+  /// By value, for linearization and tests.
+  MatX operator()(Actuation& actuation, double t, const VecX& x) {
+    MatX J;
+    compute(actuation, t, x, J);
+    return J;
+  }
+
+ private:
+  ModelTpl<AD> model_ad_;
+  LoadOptions loads_;
+  std::unique_ptr<DynamicsWorkspaceTpl<AD>> ws_ad_;  ///< AutoDiff scratch (~0.4 MB), allocated once
+};
+
+}  // namespace acuav

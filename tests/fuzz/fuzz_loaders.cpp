@@ -1,0 +1,27 @@
+// libFuzzer target for the parameter and scenario loaders (include/acuav/io).
+// Build and run: scripts/run_fuzz.sh [runs]. Every input must end in a documented exception
+// (std::invalid_argument and subclasses) or a valid object: never a crash, a hang, UB, a leak
+// or another exception type.
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "acuav/io/params_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    std::vector<std::string> warnings;
+    const acuav::Model m = acuav::io::modelFromJson(text, &warnings);
+    if (!(m.m1 > 0)) std::abort();  // validated models have positive masses
+  } catch (const std::invalid_argument&) {
+  }
+  try {
+    const nlohmann::json j = acuav::io::detail::parseText(text);
+    (void)acuav::io::scenarioFromJson(j, "fuzz.json", "/nonexistent");
+  } catch (const std::invalid_argument&) {
+  }
+  return 0;
+}

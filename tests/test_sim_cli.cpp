@@ -1,0 +1,168 @@
+// `acuav simulate` end to end: the CSV it writes (header, rows, precision), the temporary
+// file, and exit status 2 with one line for every bad input. Skipped when the CLI is not built.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "acuav/io/trajectory_csv.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+const std::string kHeader =
+    "t,x,y,z,phi1p,phi2p,phi3p,phi2,phi3,theta3,theta4,x_dot,y_dot,z_dot,phi1p_dot,phi2p_dot,"
+    "phi3p_dot,phi2_dot,phi3_dot,theta3_dot,theta4_dot,T1c3,Tc22,T233,T243";
+
+struct Run {
+  int status = -1;
+  std::string err;
+};
+
+bool haveCli() {
+  const std::string cli = ACUAV_CLI_PATH;
+  if (cli.empty() || !fs::exists(cli)) {
+    WARN("acuav CLI not built (ACUAV_CLI_PATH = '" << cli << "'): skipped");
+    return false;
+  }
+  return true;
+}
+
+/// One directory per process: ctest -j runs the test cases of this file in parallel.
+fs::path workDir() {
+  static const struct Dir {
+    fs::path path = fs::temp_directory_path() / ("acuav_test_sim_cli." + std::to_string(::getpid()));
+    Dir() { fs::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } dir;
+  return dir.path;
+}
+
+/// Runs `acuav simulate ARGS`, stderr captured.
+Run simulate(const std::string& args) {
+  const fs::path err = workDir() / "stderr.txt";
+  const std::string cmd = std::string("'") + ACUAV_CLI_PATH + "' simulate " + args + " 2> '" + err.string() + "'";
+  Run r;
+  const int rc = std::system(cmd.c_str());
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream f(err);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+}  // namespace
+
+TEST_CASE("acuav simulate --scenario hover writes the CSV of docs/scenarios.md and renames its temporary file", "[sim][cli]") {
+  if (!haveCli()) return;
+  const fs::path out = workDir() / "hover.csv";
+  fs::remove(out);
+  const Run r = simulate("--scenario hover --t-end 1 --dt-out 0.1 --out '" + out.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.err, Contains("steps") && Contains("rhs evals") && Contains("wall"));
+  const acuav::io::CsvTable t = acuav::io::readCsv(out.string());
+  std::string joined;
+  for (std::size_t i = 0; i < t.header.size(); ++i) joined += (i ? "," : "") + t.header[i];
+  CHECK(joined == kHeader);
+  REQUIRE(t.rows.size() == 11);
+  CHECK(t.rows.back()[0] == 1.0);
+  CHECK(t.rows[0][20] == Approx(627.79).epsilon(1e-4));  // theta4_dot at the trim
+  for (const auto& e : fs::directory_iterator(workDir()))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+
+  // Full precision: 17 significant digits in the file.
+  std::ifstream f(out);
+  std::string header, row0;
+  std::getline(f, header);
+  std::getline(f, row0);
+  CHECK_THAT(row0, Contains("627.7892708527"));
+
+  // --reactions appends the twenty R.
+  const Run rr = simulate("--scenario hover --t-end 0.1 --dt-out 0.1 --reactions --rtol 1e-9 --atol 1e-11 --out '" + out.string() + "'");
+  REQUIRE(rr.status == 0);
+  const acuav::io::CsvTable tr = acuav::io::readCsv(out.string());
+  REQUIRE(tr.header.size() == 45);
+  CHECK(tr.header[25] == "F1c1");
+  CHECK(tr.header[44] == "M242");
+}
+
+TEST_CASE("acuav simulate: rk4, cvode-adams and a scenario FILE run; the open-loop scenario moves every state",
+          "[sim][cli]") {
+  if (!haveCli()) return;
+  const fs::path out = workDir() / "ol.csv";
+  const std::string file = std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/open_loop.json";
+  for (const char* integ : {"rk4", "cvode-adams", "cvode-bdf"}) {
+    const Run r = simulate("--scenario '" + file + "' --integrator " + integ + " --out '" + out.string() + "'");
+    INFO(integ << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const acuav::io::CsvTable t = acuav::io::readCsv(out.string());
+    REQUIRE(t.rows.size() == 501);
+    for (std::size_t c = 1; c <= 20; ++c) {
+      if (c == 9 || c == 10) continue;  // the rotor angles move anyway
+      INFO("column " << t.header[c]);
+      CHECK(t.rows.back()[c] != t.rows.front()[c]);
+    }
+  }
+}
+
+TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", "[sim][cli]") {
+  if (!haveCli()) return;
+  const fs::path out = workDir() / "bad.csv";
+  fs::remove(out);
+  const std::string o = " --out '" + out.string() + "'";
+  const std::string bad_file = (workDir() / "bad_scenario.json").string();
+  {
+    std::ofstream f(bad_file);
+    f << R"({"time": {"t_end": 1, "dt_out": 0.1}, "torques": {"Tc22": {"points": [[0, "a"]]}}})";
+  }
+  const std::pair<std::string, std::string> cases[] = {
+      {"--scenario hover --t-end -1" + o, "--t-end"},
+      {"--scenario hover --t-end nan" + o, "--t-end"},
+      {"--scenario hover --dt-out 0" + o, "--dt-out"},
+      {"--scenario hover --rtol -1" + o, "--rtol"},
+      {"--scenario hover --integrator euler" + o, "--integrator"},
+      {"--scenario no_such_scenario" + o, "unknown scenario"},
+      {"--scenario /no/such/file.json" + o, "no such scenario file"},
+      {"--scenario '" + bad_file + "'" + o, "torques.Tc22.points[0][1]"},
+      {"--scenario hover --out /no/such/dir/x.csv", "--out"},
+      {"--scenario hover --no-aero" + o, "initial.from"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const Run r = simulate(args);
+    INFO(args << " -> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(needle));
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("acuav simulate: a failed run (max steps 1) exits 1, names CV_TOO_MUCH_WORK and leaves no file", "[sim][cli]") {
+  if (!haveCli()) return;
+  const fs::path out = workDir() / "fail.csv";
+  fs::remove(out);
+  const Run r = simulate("--scenario open-loop --max-steps 1 --out '" + out.string() + "'");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("CV_TOO_MUCH_WORK"));
+  CHECK_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(workDir()))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}

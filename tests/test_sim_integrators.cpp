@@ -1,0 +1,203 @@
+// Integrators against each other and against closed forms: CVODE (BDF, Adams) vs RK4 on a
+// free flight, RK4's cost per step (four RHS calls, no heap allocation), output times,
+// breakpoints, and events against the free-fall time sqrt(2 h / g).
+#if defined(__GNUC__) && !defined(__clang__)
+// The replaced global operator new/delete below pair malloc with free; GCC's inliner cannot
+// see that and warns at every inlined delete.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "acuav/integration/cvode.hpp"
+#include "acuav/integration/rk4.hpp"
+#include "sim_helpers.hpp"
+
+// ---- heap allocation counter (this test executable only) --------------------------------------
+// Every non-aligned form of the global operator new/delete is replaced (all on malloc/free), so
+// that AddressSanitizer sees matching pairs. Nothing here allocates over-aligned memory.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  ++g_allocations;
+  return std::malloc(n ? n : 1);
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace acuav;
+
+namespace {
+constexpr double kAgreeTol = 1e-7;  ///< CVODE (rtol 1e-10) vs RK4 (h = 2e-4), per component, relative to max(1, |x|)
+
+/// Max over components of |a - b| / max(1, |a|).
+double scaledDifference(const VecX& a, const VecX& b) {
+  double d = 0;
+  for (int i = 0; i < kNx; ++i) d = std::max(d, std::abs(a[i] - b[i]) / std::max(1.0, std::abs(a[i])));
+  return d;
+}
+}  // namespace
+
+// The flight starts from a random perturbation of hover (angles within 3 mrad, rates within
+// 5 mrad/s, rotor speeds within 50 rad/s of the trim): open-loop hover is unstable (+2.8 1/s),
+// so larger perturbations tumble the vehicle within 2 s, through the gimbal lock of the base
+// angles, where no two integrators agree.
+TEST_CASE("CVODE BDF at rtol 1e-10 and RK4 at h = 2e-4 agree to 1e-7 on a 2 s free flight from a random state (independent integrators)",
+          "[sim][cvode][rk4]") {
+  const Model model;
+  const VecX x0 = test::randomState(20240611u, 0.01);
+  const HoverTrim trim = hoverTrim(model);
+  const ConstantTorque Q{VecTau<double>(0, 0, trim.T233, trim.T243)};
+  const std::vector<double> times = outputTimes(0.0, 2.0, 0.25);
+
+  CvodeOptions opt;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  CvodeIntegrator<ConstantTorque> cvode(model, Q, LoadOptions::all(), opt);
+  Trajectory a;
+  const IntegrationResult ra = cvode.integrate(0.0, x0, times, a);
+
+  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{2e-4});
+  Trajectory b;
+  const IntegrationResult rb = rk4.integrate(0.0, x0, times, b);
+
+  REQUIRE(a.size() == times.size());
+  REQUIRE(b.size() == times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    CHECK(a.t[i] == times[i]);
+    CHECK(b.t[i] == times[i]);
+    INFO("t = " << times[i]);
+    CHECK(scaledDifference(a.x[i], b.x[i]) <= kAgreeTol);
+  }
+  // The state has really moved (not a trivial agreement).
+  CHECK((ra.x_final - x0).head<8>().norm() > 0.01);
+  CHECK(std::abs(ra.x_final[kPhi2] - x0[kPhi2]) > 1e-3);
+  CHECK(rb.stats.steps == 10000);
+  CHECK(rb.stats.rhs_evals == 4 * rb.stats.steps);
+  CHECK(ra.stats.steps > 0);
+  CHECK(ra.stats.rhs_evals > 0);
+}
+
+TEST_CASE("CVODE Adams (Newton and fixed point) agrees with BDF at rtol 1e-10 (independent methods)", "[sim][cvode]") {
+  const Model model;
+  const VecX x0 = test::randomState(7u, 0.01);
+  const ConstantTorque Q{VecTau<double>(0, 0, -0.61, 0.61)};
+  const std::vector<double> times = outputTimes(0.0, 1.0, 0.5);
+  CvodeOptions bdf;
+  bdf.rtol = 1e-10;
+  bdf.atol = 1e-12;
+  CvodeOptions adams = bdf;
+  adams.method = CvodeMethod::kAdams;
+  CvodeOptions fixed = adams;
+  fixed.nonlinear_solver = CvodeNonlinearSolver::kFixedPoint;
+  Trajectory tb, ta, tf;
+  CvodeIntegrator<ConstantTorque>(model, Q, {}, bdf).integrate(0.0, x0, times, tb);
+  CvodeIntegrator<ConstantTorque>(model, Q, {}, adams).integrate(0.0, x0, times, ta);
+  CvodeIntegrator<ConstantTorque> sf(model, Q, {}, fixed);
+  sf.integrate(0.0, x0, times, tf);
+  CHECK(sf.stats().jacobian_evals == 0);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    CHECK(scaledDifference(tb.x[i], ta.x[i]) <= kAgreeTol);
+    CHECK(scaledDifference(tb.x[i], tf.x[i]) <= kAgreeTol);
+  }
+}
+
+TEST_CASE("RK4 step makes exactly four RHS calls and no heap allocation (allocation counter)", "[sim][rk4]") {
+  const Model model;
+  const ConstantTorque Q{VecTau<double>(0, 0, -0.6, 0.6)};
+  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{1e-3});
+  VecX x = test::randomState(3u);
+  rk4.step(0.0, x, 1e-3);  // warm-up
+  rk4.resetStats();
+  const long before = g_allocations.load();
+  double t = 0;
+  for (int i = 0; i < 1000; ++i, t += 1e-3) rk4.step(t, x, 1e-3);
+  const long after = g_allocations.load();
+  CHECK(after - before == 0);
+  CHECK(rk4.stats().steps == 1000);
+  CHECK(rk4.stats().rhs_evals == 4000);
+}
+
+TEST_CASE("RK4 lands exactly on output times off its grid and on breakpoints", "[sim][rk4]") {
+  const Model model;
+  const ConstantTorque Q{VecTau<double>(0, 0, -0.6, 0.6)};
+  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{1e-3});
+  rk4.setBreakpoints({0.0105, 0.0305});
+  const std::vector<double> times = {0.0, 0.0025, 0.01, 0.0333, 0.05};
+  Trajectory tr;
+  const IntegrationResult r = rk4.integrate(0.0, test::randomState(5u), times, tr);
+  REQUIRE(tr.size() == times.size());
+  for (std::size_t i = 0; i < times.size(); ++i) CHECK(tr.t[i] == times[i]);
+  // 50 grid steps, plus one extra step for each of 0.0025, 0.0105, 0.0305 and 0.0333.
+  CHECK(r.stats.steps == 54);
+}
+
+TEST_CASE("Ground event: free fall from h hits z = 0 at sqrt(2 h / g) in CVODE and RK4 (closed form)",
+          "[sim][events]") {
+  const Model model;
+  const double h = 2.0;
+  const double t_hit = std::sqrt(2 * h / model.g);
+  VecX x0 = VecX::Zero();
+  x0[kZ] = h;
+  Events ev;
+  addGroundEvent(ev, 0.0);
+
+  CvodeOptions opt;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::none(), opt);
+  cvode.setEvents(ev);
+  Trajectory a;
+  const IntegrationResult ra = cvode.integrate(0.0, x0, outputTimes(0, 5, 0.1), a);
+  REQUIRE(ra.event);
+  CHECK(ra.event->index == 0);
+  CHECK(ra.event->t == Approx(t_hit).epsilon(1e-8));
+  CHECK(a.t.back() == ra.event->t);
+  CHECK(std::abs(a.x.back()[kZ]) < 1e-8);
+  CHECK(ra.stats.root_evals > 0);
+
+  Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+  rk4.setEvents(ev);
+  Trajectory b;
+  const IntegrationResult rb = rk4.integrate(0.0, x0, outputTimes(0, 5, 0.1), b);
+  REQUIRE(rb.event);
+  CHECK(rb.event->t == Approx(t_hit).epsilon(1e-9));
+  CHECK(std::abs(b.x.back()[kZ]) < 1e-9);
+}
+
+TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end; bad arguments are rejected", "[sim]") {
+  const auto t = outputTimes(0.0, 1.0, 0.3);
+  REQUIRE(t.size() == 5);
+  CHECK(t[3] == Approx(0.9));
+  CHECK(t.back() == 1.0);
+  const auto u = outputTimes(0.0, 10.0, 0.01);
+  CHECK(u.size() == 1001);
+  CHECK(u.back() == 10.0);
+  CHECK(outputTimes(2.0, 2.0, 0.1).size() == 1);
+  CHECK_THROWS_AS(outputTimes(0.0, -1.0, 0.1), std::invalid_argument);
+  CHECK_THROWS_AS(outputTimes(0.0, 1.0, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(outputTimes(0.0, std::nan(""), 0.1), std::invalid_argument);
+}
