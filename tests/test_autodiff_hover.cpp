@@ -124,3 +124,85 @@ TEST_CASE("Gimbal lock of the base (pitch = +-90 deg) and NaN input throw, never
   qd[3] = 0;
   REQUIRE_THROWS_WITH(acuav::forwardDynamics(m, q, qd, Tau(0, 0, INFINITY, 0)), Catch::Contains("Q[2]"));
 }
+
+namespace {
+using AD10 = Eigen::AutoDiffScalar<Eigen::Matrix<double, 10, 1>>;
+
+/// d qdd / d q (wrt = 0) or d qdd / d qd (wrt = 1) by forward-mode autodiff through `solve`.
+template <typename Solve>
+Eigen::Matrix<double, 10, 10> autodiffJacobian(const acuav::ModelTpl<AD10>& mad, const Vq& q,
+                                               const Vq& qd, const Tau& Q, int wrt, Solve solve) {
+  acuav::VecQ<AD10> qa, qda;
+  for (int i = 0; i < 10; ++i) {
+    qa[i] = wrt == 0 ? AD10(q[i], 10, i) : AD10(q[i]);
+    qda[i] = wrt == 1 ? AD10(qd[i], 10, i) : AD10(qd[i]);
+  }
+  const acuav::VecTau<AD10> Qa = Q.cast<AD10>();
+  const auto r = solve(mad, qa, qda, Qa);
+  Eigen::Matrix<double, 10, 10> J;
+  for (int i = 0; i < 10; ++i) J.row(i) = r.qdd[i].derivatives().transpose();
+  return J;
+}
+
+Eigen::Matrix<double, 10, 10> centralJacobian(const acuav::Model& m, const Vq& q, const Vq& qd,
+                                              const Tau& Q, int wrt) {
+  Eigen::Matrix<double, 10, 10> J;
+  for (int j = 0; j < 10; ++j) {
+    Vq qp = q, qm = q, qdp = qd, qdm = qd;
+    const double h = 1e-5 * (wrt == 1 ? std::max(1.0, std::abs(qd[j])) : 1.0);
+    (wrt == 0 ? qp : qdp)[j] += h;
+    (wrt == 0 ? qm : qdm)[j] -= h;
+    J.col(j) = (acuav::forwardDynamics(m, qp, qdp, Q).qdd - acuav::forwardDynamics(m, qm, qdm, Q).qdd) / (2 * h);
+  }
+  return J;
+}
+}  // namespace
+
+TEST_CASE("Autodiff d qdd / d(q, qd) of the structured and the dense solve equal central "
+          "differences, at hover (every fin on the edge of the flow, many exact zeros) and at "
+          "random states", "[autodiff]") {
+  const acuav::Model m;
+  const acuav::ModelTpl<AD10> mad = m.cast<AD10>();
+  const acuav::HoverTrim trim = acuav::hoverTrim(m);
+  std::vector<std::array<Vq, 2>> states;
+  std::vector<Tau> torques;
+  {
+    Vq q, qd;
+    acuav::hoverState(trim, q, qd);
+    states.push_back({q, qd});
+    Tau Q;
+    Q << 0, 0, trim.T233, trim.T243;
+    torques.push_back(Q);
+  }
+  std::mt19937 rng(43);
+  for (int t = 0; t < 4; ++t) {
+    Vq q, qd;
+    Tau Q;
+    randomState(rng, q, qd, Q);
+    states.push_back({q, qd});
+    torques.push_back(Q);
+  }
+  auto structured = [](const auto& mm, const auto& q, const auto& qd, const auto& Q) {
+    return acuav::forwardDynamics(mm, q, qd, Q);
+  };
+  auto dense = [](const auto& mm, const auto& q, const auto& qd, const auto& Q) {
+    return acuav::forwardDynamicsDense(mm, q, qd, Q);
+  };
+  double worst = 0;
+  for (std::size_t s = 0; s < states.size(); ++s) {
+    for (int wrt = 0; wrt < 2; ++wrt) {
+      const auto Jfd = centralJacobian(m, states[s][0], states[s][1], torques[s], wrt);
+      const double scale = std::max(1.0, Jfd.cwiseAbs().maxCoeff());
+      const auto Js = autodiffJacobian(mad, states[s][0], states[s][1], torques[s], wrt, structured);
+      const auto Jd = autodiffJacobian(mad, states[s][0], states[s][1], torques[s], wrt, dense);
+      INFO("state " << s << (wrt ? " d/dqd" : " d/dq"));
+      const double es = (Js - Jfd).cwiseAbs().maxCoeff() / scale;
+      const double ed = (Jd - Jfd).cwiseAbs().maxCoeff() / scale;
+      worst = std::max({worst, es, ed});
+      CHECK(es <= 1e-6);
+      CHECK(ed <= 1e-6);
+      CHECK((Js - Jd).cwiseAbs().maxCoeff() <= 1e-9 * scale);
+    }
+  }
+  WARN("max relative |autodiff - central differences| of d qdd/d(q, qd): " << worst);
+}

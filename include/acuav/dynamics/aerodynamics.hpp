@@ -100,16 +100,20 @@ void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S
     L.f_dw = S(50) * m.CD * m.lf * m.hf * thrust / (pi * hz * hz);
     const Vec3<S> n_dw = -k.C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
     const S depth = -(m.c1 + (m.tp + m.hf) / S(2));
-    for (int f = 0; f < 4; ++f) {
-      // n_fk = Rz((k-1) pi/2) u1^(1): +u1, +u2, -u1, -u2, Eqs. (3.35), (3.38).
-      Vec3<S> n = Vec3<S>::Zero();
-      n[f % 2] = (f < 2) ? S(1) : S(-1);
-      const S proj = n_dw.dot(n);
-      if (!(detail::value(proj) < 0.0)) continue;  // only fins facing the flow count
-      const Vec3<S> F = L.f_dw * proj * n;        // Eqs. (3.39), (3.42)
-      const Vec3<S> r = Vec3<S>(zero, zero, depth) + m.b0 * n;  // Eq. (3.45)
+    // Fins n_fk = Rz((k-1) pi/2) u1^(1) = +u1, +u2, -u1, -u2 (Eqs. 3.35, 3.38); only a fin that
+    // faces the flow (p_k = n_dw . n_fk < 0) is loaded, F_k = f_dw p_k n_fk at
+    // r_k = depth u3 + b0 n_fk (Eqs. 3.39, 3.42, 3.44, 3.45). The two fins of an opposite pair
+    // (n, -n) have p = +-(n_dw . n), so exactly one of them counts and their sum is
+    //   F = f_dw (min(p, 0) - min(-p, 0)) n = f_dw p n,   M = (depth u3) x F
+    // (the b0 n x n terms vanish). The pair form is the same load without the branch: smooth
+    // at zero tilt, where the per-fin test p < 0 would drop every fin and, with it, the
+    // derivative of the load for autodiff (docs/model.md, downwash).
+    for (int axis = 0; axis < 2; ++axis) {
+      Vec3<S> F = Vec3<S>::Zero();
+      F[axis] = L.f_dw * n_dw[axis];  // f_dw (n_dw . u_axis) u_axis
+      const Vec3<S> r(zero, zero, depth);
       L.force[kB1] += F;
-      L.moment[kB1] += r.cross(F);  // Eq. (3.44)
+      L.moment[kB1] += r.cross(F);
     }
   }
   // Passive damping of roll and pitch, Eq. (4.23).

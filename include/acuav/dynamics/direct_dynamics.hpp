@@ -13,6 +13,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "acuav/dynamics/checks.hpp"
 #include "acuav/dynamics/newton_euler.hpp"
@@ -42,6 +43,31 @@ template <typename S> void factorise(DynamicsWorkspaceTpl<S>& ws, const VecQ<S>&
     for (int i = 0; i < kNq; ++i) os << (i ? ", " : "") << value(q[i]);
     os << "]";
     throw SingularConfigurationError(os.str());
+  }
+}
+
+/// X = K^-1 B with the LU factors of ws.lu. For double, Eigen's solve. For any other scalar
+/// (Eigen::AutoDiffScalar) a plain substitution: Eigen's blocked triangular solves skip a
+/// right-hand-side entry whose *value* is exactly zero (TriangularSolverVector.h,
+/// `if (rhs[i] != 0)`), which drops that entry's derivatives and gives wrong Jacobians at
+/// symmetric states such as hover (tests/test_autodiff_hover.cpp).
+template <typename S, int C>
+Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
+                                const Eigen::Matrix<S, 30, C>& B) {
+  if constexpr (std::is_same_v<S, double>) {
+    return lu.solve(B);
+  } else {
+    Eigen::Matrix<S, 30, C> X = lu.permutationP() * B;
+    const Mat30<S>& LU = lu.matrixLU();
+    for (int c = 0; c < C; ++c) {
+      for (int i = 1; i < 30; ++i)  // unit lower triangle
+        for (int k = 0; k < i; ++k) X(i, c) -= LU(i, k) * X(k, c);
+      for (int i = 29; i >= 0; --i) {  // upper triangle
+        for (int k = i + 1; k < 30; ++k) X(i, c) -= LU(i, k) * X(k, c);
+        X(i, c) /= LU(i, i);
+      }
+    }
+    return X;
   }
 }
 }  // namespace detail
@@ -84,6 +110,9 @@ DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q,
 
 /// Direct dynamics by the literal Eq. (3.86): [qdd; R] = [N -D]^-1 (A Q + f), dense LU of the
 /// 30x30 matrix with a reciprocal-condition check. Allocation-free.
+/// With Eigen::AutoDiffScalar the 30x30 workspace lives on the stack: Eigen's default
+/// EIGEN_STACK_ALLOCATION_LIMIT (128 kB) admits at most 16 derivative directions here; for more,
+/// use forwardDynamics() (the structured solve has no 30x30 matrix) or raise the limit.
 /// \throws as prepareDynamics(), and SingularConfigurationError on a non-finite result.
 template <typename S>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
@@ -93,7 +122,7 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
   prepareDynamics(model, q, qd, opt, ws);
   Vec30<S> rhs = ws.sys.f;
   rhs.noalias() += ws.sys.A * Q;
-  const Vec30<S> x = ws.lu.solve(rhs);
+  const Vec30<S> x = detail::luSolve(ws.lu, rhs);
   DynamicsResultTpl<S> out{x.template head<kNq>(), x.template tail<kNR>()};
   if (!out.qdd.allFinite() || !out.R.allFinite())
     throw SingularConfigurationError("forwardDynamicsDense: non-finite result (qdd or R)");
@@ -124,8 +153,8 @@ AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const 
                               const LoadOptions& opt = {}) {
   DynamicsWorkspaceTpl<S> ws;
   prepareDynamics(model, q, qd, opt, ws);
-  const Mat30x4<S> X = ws.lu.solve(ws.sys.A);
-  const Vec30<S> x = ws.lu.solve(ws.sys.f);
+  const Mat30x4<S> X = detail::luSolve(ws.lu, ws.sys.A);
+  const Vec30<S> x = detail::luSolve(ws.lu, ws.sys.f);
   AffineSplitTpl<S> out;
   out.G = X.template topRows<kNq>();
   out.GR = X.template bottomRows<kNR>();
