@@ -9,6 +9,7 @@ open-loop figures (Section 6.2):
   velocities_2.png  Fig. 6.6  second set of velocity states: phi1'_dot ... phi3_dot
   velocities_3.png  Fig. 6.7  third set of velocity states:  theta3_dot, theta4_dot
   reactions.png     (only when the CSV has the --reactions columns)
+  stewart.png       leg lengths s1..s3 and leg forces f1..f3 (only with the --stewart columns)
 
 Usage:  /usr/bin/python3 scripts/plot_trajectory.py traj.csv --out-dir DIR [--title TEXT]
 
@@ -131,6 +132,37 @@ def plot_reactions(cols, out_dir, suptitle):
     return path
 
 
+STEWART_LENGTHS = ["s1", "s2", "s3"]
+STEWART_FORCES = ["f1", "f2", "f3"]
+
+
+def plot_stewart(cols, out_dir, suptitle):
+    """Actuator sizing: leg strokes (length minus the initial length) and leg forces."""
+    t = cols["t"]
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 8))
+    for k, name in enumerate(STEWART_LENGTHS):
+        axes[0].plot(t, cols[name], label="%s (leg %d)" % (name, k + 1), linewidth=1.2)
+        axes[1].plot(t, 1e3 * (cols[name] - cols[name][0]), label="%s - %s(t0)" % (name, name), linewidth=1.2)
+    for k, name in enumerate(STEWART_FORCES):
+        axes[2].plot(t, cols[name], label="%s (leg %d)" % (name, k + 1), linewidth=1.2)
+    axes[0].set_ylabel("leg length [m]")
+    axes[1].set_ylabel("stroke [mm]")
+    axes[2].set_ylabel("leg force [N]\n(+: pushes the platform)")
+    axes[2].set_xlabel("t [s]")
+    peak = max(float(np.max(np.abs(cols[n]))) for n in STEWART_FORCES)
+    stroke = max(float(np.max(cols[n]) - np.min(cols[n])) for n in STEWART_LENGTHS)
+    for ax in axes:
+        ax.grid(True, alpha=0.35)
+        ax.legend(loc="upper left", fontsize=8, ncol=3)
+    fig.suptitle("Stewart legs (Eqs. 5.36-5.52): stroke range %.3g mm, peak |f| %.3g N" % (1e3 * stroke, peak)
+                 + ("\n" + suptitle if suptitle else ""), fontsize=11)
+    fig.tight_layout()
+    path = os.path.join(out_dir, "stewart.png")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("csv", help="trajectory CSV written by `acuav simulate`")
@@ -144,6 +176,8 @@ def main(argv=None):
     written = [plot_group(cols, f, title, panels, args.out_dir, args.title) for f, title, panels in FIGURES]
     if all(r in cols for r in REACTIONS):
         written.append(plot_reactions(cols, args.out_dir, args.title))
+    if all(c in cols for c in STEWART_LENGTHS + STEWART_FORCES):
+        written.append(plot_stewart(cols, args.out_dir, args.title))
     for p in written:
         print(p)
     return 0
