@@ -56,7 +56,7 @@ if(ACUAV_SANITIZE)
   # sanitizers instrument it; that warning stays on in the normal -Werror build.
   target_compile_options(acuav_warnings INTERFACE -fsanitize=address,undefined
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-                         -Wno-maybe-uninitialized)
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(acuav_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 

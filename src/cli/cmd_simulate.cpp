@@ -22,12 +22,12 @@
 #include "acuav/control/simulate.hpp"  // includes integration/cvode.hpp
 #include "acuav/io/control_scenario_json.hpp"
 #endif
-#include "acuav/integration/rk4.hpp"
 #include "acuav/io/atomic_file.hpp"
 #include "acuav/io/scenario_json.hpp"
 #include "acuav/io/stewart_columns.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "common.hpp"
+#include "scenario_integrator.hpp"
 #include "scenario_lookup.hpp"
 
 namespace acuav::cli {
@@ -166,7 +166,7 @@ struct RunOverrides {
 };
 
 std::vector<double> checkedOutputTimes(double t0, double t_end, double dt_out) {
-  const std::vector<double> times = outputTimes(t0, t_end, dt_out);
+  std::vector<double> times = outputTimes(t0, t_end, dt_out);
   if (times.size() > 50'000'000)
     throw UsageError("--dt-out: " + std::to_string(times.size()) + " rows; choose a larger interval");
   return times;
@@ -256,34 +256,15 @@ int runOpenLoop(const SimulateArgs& a, const std::string& path) {
   Progress progress{s.t0, s.t_end, a.quiet};
   const io::IntegratorSettings& I = s.integrator;
   const std::string label = integratorLabel(I);
-  IntegrationResult res;
-  if (I.kind == io::IntegratorKind::kRk4) {
-    Rk4Integrator<io::TorqueSchedule> sim(s.model, s.torques, s.loads, Rk4Options{I.rk4_step});
+  const IntegrationResult res = withScenarioIntegrator(s, [&](auto& sim) {
     try {
-      res = runIntegrator(sim, s, writer, times, progress);
+      return runIntegrator(sim, s, writer, times, progress);
+    } catch (const UsageError&) {
+      throw;
     } catch (const std::exception& e) {
       failRun(s.name, label, sim.stats(), e);
     }
-  } else {
-#if defined(ACUAV_HAVE_CVODE)
-    CvodeOptions o;
-    o.method = I.kind == io::IntegratorKind::kCvodeAdams ? CvodeMethod::kAdams : CvodeMethod::kBdf;
-    o.rtol = I.rtol;
-    o.atol = I.atol;
-    o.max_steps = I.max_steps;
-    o.max_step = I.max_step;
-    o.jacobian = I.exact_jacobian ? CvodeJacobian::kExact : CvodeJacobian::kDifferenceQuotient;
-    CvodeIntegrator<io::TorqueSchedule> sim(s.model, s.torques, s.loads, o);
-    try {
-      res = runIntegrator(sim, s, writer, times, progress);
-    } catch (const std::exception& e) {
-      failRun(s.name, label, sim.stats(), e);
-    }
-#else
-    throw UsageError(std::string("--integrator ") + io::integratorName(I.kind) +
-                     ": this acuav was built without SUNDIALS (CVODE); use --integrator rk4");
-#endif
-  }
+  });
   out->commit();
   reportRun(s.name, label, s.t0, res, a.out);
   return 0;

@@ -78,7 +78,7 @@ void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S
     L.force[b].setZero();
     L.moment[b].setZero();
   }
-  const S w3 = qd[kTheta3], w4 = qd[kTheta4];
+  const S &w3 = qd[kTheta3], &w4 = qd[kTheta4];
   L.lift3 = opt.lift ? liftMagnitude(m, w3) : zero;
   L.lift4 = opt.lift ? liftMagnitude(m, w4) : zero;
   L.drag3 = opt.drag_moment ? dragMagnitude(m, w3) : zero;

@@ -87,7 +87,7 @@ class StateJacobian {
       if constexpr (kActuationDifferentiable) {
         Q = actuation(t, q, qd);
       } else {
-        for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).segment(pass * kNq, kNq).transpose());
+        for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).segment(Eigen::Index(pass) * kNq, kNq).transpose());
       }
       const DynamicsResultTpl<AD> r = forwardDynamics(model_ad_, q, qd, Q, loads_, *ws_ad_);
       for (int i = 0; i < kNq; ++i)

@@ -105,8 +105,8 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   k.omega[kB4][2] += qd[kTheta4];
 
   // --- Angular acceleration bias terms, Eq. (2.56) -----------------------------------------
-  const S r1d = qd[kRoll], r2d = qd[kPitch], r3d = qd[kYaw];
-  const S p2d = qd[kPhi2], p3d = qd[kPhi3];
+  const S &r1d = qd[kRoll], &r2d = qd[kPitch], &r3d = qd[kYaw];
+  const S &p2d = qd[kPhi2], &p3d = qd[kPhi3];
   // d/dt of W1 times qd (the Gamma_1kj qd_k qd_j of Eq. 2.42).
   k.alpha0[kB1] << -r3d * r2d * c2,
       -r2d * r1d * s1 - r3d * r2d * s2 * s1 + r3d * r1d * c2 * c1,
@@ -147,7 +147,7 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   for (int b = 1; b < 4; ++b) {
     k.V[b] = VQ2;
     // omega2 x (d u3) = d (-u3~) omega2: only rows 0, 1 are nonzero.
-    const S d = shaft[b - 1];
+    const S& d = shaft[b - 1];
     k.V[b].row(0) += d * W2.row(1);
     k.V[b].row(1) -= d * W2.row(0);
   }

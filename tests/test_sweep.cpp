@@ -1,0 +1,315 @@
+// `acuav sweep` and `acuav sweep-merge` end to end (docs/cli.md, "acuav sweep"), run as child
+// processes. Each test names its reference:
+//  - a sweep row against `acuav simulate` of the same scenario with the value written into the
+//    file (an independent path: its own file, its own trajectory CSV): the same doubles;
+//  - --jobs 1 against --jobs 2 and 0: the same bytes;
+//  - the merged shards against the unsharded output: the same bytes;
+//  - the exit status 2 with one line on stderr, and the previous --out left as it was, for bad
+//    input (the contract of docs/cli.md).
+// Skipped when the CLI is not built.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "acuav/io/trajectory_csv.hpp"
+#include "cli_run.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string kOpenLoop = std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/open_loop.json";
+const std::string kAmplitude = "torques.T1c3.points[1][1]";  // the held value of the T1c3 ramp [N m]
+
+using acuav::test::haveCli;
+using Run = acuav::test::CliRun;
+
+fs::path workDir() { return acuav::test::cliWorkDir("test_sweep"); }
+std::string path(const std::string& name) { return (workDir() / name).string(); }
+Run runCli(const std::string& args) { return acuav::test::runCli(args, workDir()); }
+std::string slurp(const std::string& file) { return acuav::test::readText(file); }
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+std::vector<std::string> split(const std::string& line, char sep = ',') {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  for (std::string x; std::getline(ss, x, sep);) f.push_back(x);
+  if (!line.empty() && line.back() == sep) f.emplace_back();
+  return f;
+}
+
+/// A sweep output: the first line, the header and the rows as fields.
+struct Sweep {
+  std::string first;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    FAIL("no column " << name);
+    return 0;
+  }
+};
+
+Sweep readSweep(const std::string& file) {
+  std::ifstream f(file);
+  Sweep s;
+  std::string line;
+  std::getline(f, s.first);
+  std::getline(f, line);
+  s.header = split(line);
+  while (std::getline(f, line)) {
+    s.rows.push_back(split(line));
+    REQUIRE(s.rows.back().size() == s.header.size());
+  }
+  return s;
+}
+
+void writeFile(const std::string& file, const std::string& text) {
+  std::ofstream f(file, std::ios::binary);
+  f << text;
+}
+
+/// The open-loop scenario with the held T1c3 value set to `amplitude`, as a new file.
+std::string openLoopWith(double amplitude, const std::string& name) {
+  std::ifstream in(kOpenLoop);
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  j["torques"]["T1c3"]["points"][1][1] = amplitude;
+  const std::string file = path(name);
+  writeFile(file, j.dump(2));
+  return file;
+}
+
+/// "steps 141, rhs evals 175 (+100 for ...": the counters `acuav simulate` prints.
+void simulateCounters(const std::string& err, long& steps, long& rhs) {
+  const std::size_t s = err.find("steps "), r = err.find("rhs evals "), p = err.find("(+", r);
+  REQUIRE(s != std::string::npos);
+  REQUIRE(r != std::string::npos);
+  steps = std::stol(err.substr(s + 6));
+  rhs = std::stol(err.substr(r + 10)) + std::stol(err.substr(p + 2));
+}
+
+}  // namespace
+
+TEST_CASE("acuav sweep: a row equals the final state of acuav simulate of the same scenario with that value "
+          "written into the file",
+          "[sweep][cli]") {
+  if (!haveCli()) return;
+  const std::string out = path("ab.csv");
+  const Run r = runCli("sweep --scenario open-loop --t-end 2 --vary '" + kAmplitude + "=3e-5,7e-5' --quiet --out '" + out + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const Sweep s = readSweep(out);
+  REQUIRE(s.rows.size() == 2);
+  CHECK(s.header.front() == "run");
+  CHECK(s.header[1] == kAmplitude);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double amplitude = k == 0 ? 3e-5 : 7e-5;
+    const auto& row = s.rows[k];
+    CHECK(row[0] == std::to_string(k));
+    CHECK(std::stod(row[1]) == amplitude);
+    CHECK(row[s.col("status")] == "ok");
+    CHECK(row[s.col("reason")].empty());
+
+    // Reference: `acuav simulate` on a file that holds the value.
+    const std::string traj = path("traj.csv");
+    const Run sim = runCli("simulate --scenario '" + openLoopWith(amplitude, "ol.json") + "' --t-end 2 --quiet --out '" + traj + "'");
+    INFO(sim.err);
+    REQUIRE(sim.status == 0);
+    const acuav::io::CsvTable t = acuav::io::readCsv(traj);
+    const std::vector<double>& last = t.rows.back();
+    CHECK(std::stod(row[s.col("t_final")]) == last[0]);
+    CHECK(last[0] == 2.0);
+    for (const char* c : {"x", "y", "z", "phi1p", "phi2p", "phi3p"}) {
+      INFO(c);
+      CHECK(std::stod(row[s.col(c)]) == last[t.column(c)]);
+    }
+    double max_roll = 0, max_pitch = 0, max_phi2 = 0;
+    for (const auto& tr : t.rows) {
+      max_roll = std::max(max_roll, std::abs(tr[t.column("phi1p")]));
+      max_pitch = std::max(max_pitch, std::abs(tr[t.column("phi2p")]));
+      max_phi2 = std::max(max_phi2, std::abs(tr[t.column("phi2")]));
+    }
+    CHECK(std::stod(row[s.col("max_abs_phi1p")]) == max_roll);
+    CHECK(std::stod(row[s.col("max_abs_phi2p")]) == max_pitch);
+    CHECK(std::stod(row[s.col("max_abs_phi2")]) == max_phi2);
+    CHECK(max_roll > 0);
+    long steps = 0, rhs = 0;
+    simulateCounters(sim.err, steps, rhs);
+    CHECK(std::stol(row[s.col("steps")]) == steps);
+    CHECK(std::stol(row[s.col("rhs_evals")]) == rhs);
+  }
+}
+
+TEST_CASE("acuav sweep: --jobs 1 and 2 and 0 write the same bytes and the grid is row-major with the first --vary slowest",
+          "[sweep][cli]") {
+  if (!haveCli()) return;
+  const std::string grid = " --scenario open-loop --t-end 1 --vary '" + kAmplitude +
+                           "=0:1e-4:5' --vary torques.Tc22.points.1.1=0,5e-8,1e-7 --quiet";
+  std::string ref;
+  for (const char* jobs : {"1", "2", "0"}) {
+    const std::string out = path(std::string("jobs") + jobs + ".csv");
+    const Run r = runCli("sweep" + grid + " --jobs " + jobs + " --out '" + out + "'");
+    INFO("--jobs " << jobs << ": " << r.err);
+    REQUIRE(r.status == 0);
+    const std::string bytes = slurp(out);
+    if (ref.empty()) ref = bytes;
+    CHECK(bytes == ref);
+  }
+  const Sweep s = readSweep(path("jobs1.csv"));
+  CHECK_THAT(s.first, Contains("# acuav-sweep/1 runs=15 ") && Contains("vary=torques.T1c3.points[1][1]=0:0.0001:5") &&
+                          Contains("vary=torques.Tc22.points[1][1]=0,4.9999999999999998e-08,9.9999999999999995e-08"));
+  REQUIRE(s.rows.size() == 15);
+  CHECK(s.header[2] == "torques.Tc22.points[1][1]");
+  for (std::size_t i = 0; i < 15; ++i) {
+    INFO("run " << i);
+    CHECK(s.rows[i][0] == std::to_string(i));
+    CHECK(std::stod(s.rows[i][1]) == (i / 3 == 4 ? 1e-4 : 1e-4 * static_cast<double>(i / 3) / 4));
+    CHECK(std::stod(s.rows[i][2]) == std::vector<double>{0, 5e-8, 1e-7}[i % 3]);
+    CHECK(s.rows[i][s.col("status")] == "ok");
+  }
+  // The torques move the vehicle: different points, different final yaw.
+  CHECK(s.rows[0][s.col("phi3p")] != s.rows[14][s.col("phi3p")]);
+}
+
+TEST_CASE("acuav sweep --shard K/N: the merged shards are the bytes of the unsharded sweep", "[sweep][cli]") {
+  if (!haveCli()) return;
+  const std::string grid = " --scenario open-loop --t-end 1 --vary '" + kAmplitude + "=0:1e-4:10' --quiet";
+  const std::string full = path("full.csv");
+  REQUIRE(runCli("sweep" + grid + " --out '" + full + "'").status == 0);
+  std::string shards;
+  for (int k = 1; k <= 3; ++k) {
+    const std::string out = path("shard" + std::to_string(k) + ".csv");
+    const Run r = runCli("sweep" + grid + " --jobs 2 --shard " + std::to_string(k) + "/3 --out '" + out + "'");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const Sweep s = readSweep(out);
+    for (const auto& row : s.rows) CHECK(std::stoi(row[0]) % 3 == k - 1);  // round robin
+    CHECK(s.rows.size() == (k == 1 ? 4u : 3u));
+    shards = " '" + out + "'" + shards;  // given in reverse order
+  }
+  const std::string merged = path("merged.csv");
+  const Run m = runCli("sweep-merge --out '" + merged + "'" + shards);
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  CHECK(slurp(merged) == slurp(full));
+
+  // More shards than runs: the empty shards merge too.
+  std::string many;
+  for (int k = 1; k <= 12; ++k) {
+    const std::string out = path("many" + std::to_string(k) + ".csv");
+    REQUIRE(runCli("sweep" + grid + " --shard " + std::to_string(k) + "/12 --out '" + out + "'").status == 0);
+    many += " '" + out + "'";
+  }
+  REQUIRE(runCli("sweep-merge --out '" + merged + "'" + many).status == 0);
+  CHECK(slurp(merged) == slurp(full));
+}
+
+TEST_CASE("acuav sweep: a failed run and a run ended by an event are rows and not an abort", "[sweep][cli]") {
+  if (!haveCli()) return;
+  const std::string scenario = path("steps.json");
+  writeFile(scenario, R"({"time": {"t_end": 0.5, "dt_out": 0.1}, "initial": {"from": "hover"},
+    "torques": {"T1c3": 1e-4, "T233": -0.3, "T243": 0.3},
+    "integrator": {"method": "cvode-bdf", "max_steps": 500000}, "events": {"z_min": -0.01}})");
+  const std::string out = path("steps.csv");
+  const Run r = runCli("sweep --scenario '" + scenario + "' --vary integrator.max_steps=1,500000 --jobs 2 --out '" + out + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.err, Contains("0 ok, 1 stopped by an event, 1 failed"));
+  const Sweep s = readSweep(out);
+  REQUIRE(s.rows.size() == 2);
+  CHECK(s.rows[0][1] == "1");  // an integer stays an integer (integrator.max_steps)
+  CHECK(s.rows[0][s.col("status")] == "failed");
+  CHECK_THAT(s.rows[0][s.col("reason")], Contains("CV_TOO_MUCH_WORK"));
+  CHECK(s.rows[0][s.col("t_final")] == "0");
+  CHECK(s.rows[1][s.col("status")] == "event");
+  CHECK_THAT(s.rows[1][s.col("reason")], Contains("ground"));
+  const double t = std::stod(s.rows[1][s.col("t_final")]);
+  CHECK(t > 0);
+  CHECK(t < 0.5);
+  CHECK(std::stod(s.rows[1][s.col("z")]) == Approx(-0.01).margin(1e-6));
+}
+
+TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leaves --out as it was", "[sweep][cli]") {
+  if (!haveCli()) return;
+  const std::string out = path("keep.csv");
+  const std::string o = " --out '" + out + "'";
+  const std::string ol = "sweep --scenario open-loop --t-end 0.5 --quiet ";
+  const std::pair<std::string, std::string> cases[] = {
+      {ol + "--vary '" + kAmplitude + "'" + o, "expected PATH=SPEC"},
+      {ol + "--vary '" + kAmplitude + "=1:2'" + o, "a:b:n"},
+      {ol + "--vary '" + kAmplitude + "=0:1:0'" + o, "n of a:b:n"},
+      {ol + "--vary '" + kAmplitude + "=1,,2'" + o, "value 2"},
+      {ol + "--vary '" + kAmplitude + "=1,nan'" + o, "finite"},
+      {ol + "--vary torques.T1c3.amplitude=1:2:3" + o, "no key 'amplitude' in 'torques.T1c3'"},
+      {ol + "--vary 'torques.T1c3.points[7][1]=1'" + o, "has 2 elements"},
+      {ol + "--vary torques.T233=1,2" + o, "expected a number"},
+      {ol + "--vary time.t_end=1 --vary time.t_end=2" + o, "varied twice"},
+      {ol + "--vary time.t_end=1,-1" + o, "sweep run 1 (time.t_end = -1)"},
+      {ol + "--shard 0/2" + o, "--shard"},
+      {ol + "--shard 3/2" + o, "--shard"},
+      {ol + "--shard 1" + o, "--shard"},
+      {ol + "--jobs -1" + o, "--jobs"},
+      {ol + "--jobs=-1" + o, "--jobs"},
+      {ol + "--t-end -1" + o, "--t-end"},
+      {"sweep --scenario no_such_scenario" + o, "unknown scenario"},
+      {ol + "--out /no/such/dir/x.csv", "--out"},
+  };
+  for (const auto& [args, needle] : cases) {
+    writeFile(out, "previous output\n");
+    const Run r = runCli(args);
+    INFO(args << " -> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(needle));
+    CHECK(slurp(out) == "previous output\n");
+  }
+
+  // sweep-merge: files of two different sweeps, a run twice, runs missing, not a sweep file.
+  const std::string a = path("a.csv"), b = path("b.csv"), c = path("c.csv");
+  REQUIRE(runCli(ol + "--vary '" + kAmplitude + "=0,1e-5' --shard 1/2 --out '" + a + "'").status == 0);
+  REQUIRE(runCli(ol + "--vary '" + kAmplitude + "=0,2e-5' --shard 2/2 --out '" + b + "'").status == 0);
+  REQUIRE(runCli(ol + "--vary 'torques.Tc22.points[1][1]=0,1e-8' --shard 2/2 --out '" + c + "'").status == 0);
+  const std::string a2 = path("a2.csv");
+  writeFile(a2, slurp(a));
+  writeFile(path("junk.csv"), "run,x\n0,1\n");
+  std::string renamed = slurp(b);  // b's first line with another column header
+  renamed.replace(renamed.find("\nrun,") + 5, 1, "T");
+  const std::string b2 = path("b2.csv");
+  writeFile(b2, slurp(a).substr(0, slurp(a).find('\n') + 1) + renamed.substr(renamed.find('\n') + 1));
+  const std::pair<std::string, std::string> merges[] = {
+      {"'" + a + "' '" + b + "'", "another sweep"},
+      {"'" + a + "' '" + c + "'", "another sweep"},
+      {"'" + a + "' '" + b2 + "'", "the column header differs"},
+      {"'" + a + "' '" + a2 + "'", "run 0 appears twice"},
+      {"'" + a + "' '" + a + "'", "given twice"},
+      {"'" + a + "'", "1 of 2 runs missing (runs 1)"},
+      {"'" + path("junk.csv") + "'", "not an acuav sweep output"},
+      {"'" + path("none.csv") + "'", "cannot open"},
+  };
+  for (const auto& [args, needle] : merges) {
+    writeFile(out, "previous output\n");
+    const Run r = runCli("sweep-merge" + o + " " + args);
+    INFO(args << " -> " << r.err);
+    CHECK(r.status == 2);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Contains(needle));
+    CHECK(slurp(out) == "previous output\n");
+  }
+  for (const auto& e : fs::directory_iterator(workDir()))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
