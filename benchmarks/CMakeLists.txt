@@ -12,6 +12,19 @@ target_link_libraries(acuav_bench PRIVATE acuav acuav_warnings benchmark::benchm
 add_executable(acuav_callgrind_driver callgrind_driver.cpp)
 target_link_libraries(acuav_callgrind_driver PRIVATE acuav acuav_warnings)
 
+# The CVODE benchmarks of the open-loop scenario need acuav::cvode (SUNDIALS) and acuav::io
+# (nlohmann-json, for io::loadScenario of examples/scenarios/open_loop.json).
+if(TARGET acuav_cvode AND TARGET acuav_io)
+  message(STATUS "acuav benchmarks: CVODE found, BM_CvodeOpenLoop5s/10s enabled")
+  foreach(t acuav_bench acuav_callgrind_driver)
+    target_link_libraries(${t} PRIVATE acuav_cvode acuav_io)
+    target_compile_definitions(${t} PRIVATE ACUAV_BENCH_HAVE_CVODE=1
+                               ACUAV_BENCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+  endforeach()
+else()
+  message(STATUS "acuav benchmarks: SUNDIALS or nlohmann-json missing, BM_CvodeOpenLoop disabled")
+endif()
+
 if(mujoco_FOUND)
   # Debian 12's libmujoco-dev 2.2.2 lists /usr/include/libqhull_r/ in the target's include
   # directories without depending on libqhull-dev; CMake refuses a missing path. MuJoCo's public

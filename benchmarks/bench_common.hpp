@@ -20,6 +20,16 @@
 #define ACUAV_BENCH_HAVE_RK4 1
 #endif
 
+#if defined(ACUAV_BENCH_HAVE_CVODE)
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "acuav/integration/cvode.hpp"
+#include "acuav/io/scenario_json.hpp"
+#define ACUAV_BENCH_CVODE 1
+#endif
+
 #if __has_include(<mujoco/mujoco.h>) && defined(ACUAV_BENCH_HAVE_MUJOCO)
 #include "mujoco_model.hpp"
 #define ACUAV_BENCH_MUJOCO 1
@@ -114,6 +124,68 @@ struct Rk4Step {
 };
 #endif
 using StateX = Eigen::Matrix<double, 20, 1>;
+
+#ifdef ACUAV_BENCH_CVODE
+/// CVODE settings compared on the open-loop scenario. Every one keeps the requested tolerances
+/// (rtol 1e-8, the scenario's atol 1e-12); they differ only in how CVODE meets them.
+struct CvodeSetting {
+  const char* name;  ///< "bdf-dq", ... (benchmark argument names, driver paths)
+  acuav::CvodeMethod method;
+  acuav::CvodeJacobian jacobian;
+  acuav::CvodeNonlinearSolver nonlinear_solver;
+};
+inline const std::vector<CvodeSetting>& cvodeSettings() {
+  using M = acuav::CvodeMethod;
+  using J = acuav::CvodeJacobian;
+  using N = acuav::CvodeNonlinearSolver;
+  static const std::vector<CvodeSetting> v = {
+      {"bdf-dq", M::kBdf, J::kDifferenceQuotient, N::kNewton},  // the library's defaults
+      {"bdf-exact", M::kBdf, J::kExact, N::kNewton},
+      {"adams-dq", M::kAdams, J::kDifferenceQuotient, N::kNewton},
+      {"adams-exact", M::kAdams, J::kExact, N::kNewton},
+      {"adams-fixedpoint", M::kAdams, J::kDifferenceQuotient, N::kFixedPoint},
+  };
+  return v;
+}
+inline const CvodeSetting* findCvodeSetting(const std::string& name) {
+  for (const auto& c : cvodeSettings())
+    if (name == c.name) return &c;
+  return nullptr;
+}
+
+constexpr double kOpenLoopRtol = 1e-8;  ///< the tolerance of the issue's target
+
+/// The open-loop scenario (examples/scenarios/open_loop.json, io::loadScenario) with t_end
+/// overridden and rtol 1e-8 in place of the file's 1e-10; atol stays the file's 1e-12. The
+/// integrator is set up once (as the CLI does: breakpoints at the ramps' corners, the file's
+/// events); run() is one complete integrate() from t0 with the file's output grid (dt_out
+/// 0.01 s) and an observer that keeps nothing.
+struct OpenLoopCvode {
+  acuav::io::Scenario s;
+  std::vector<double> times;
+  std::unique_ptr<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>> sim;
+
+  OpenLoopCvode(double t_end, const CvodeSetting& c)
+      : s(acuav::io::loadScenario(std::string(ACUAV_BENCH_SCENARIO_DIR) + "/open_loop.json")) {
+    s.t_end = t_end;
+    times = acuav::outputTimes(s.t0, s.t_end, s.dt_out);
+    acuav::CvodeOptions o;
+    o.method = c.method;
+    o.rtol = kOpenLoopRtol;
+    o.atol = s.integrator.atol;
+    o.max_steps = s.integrator.max_steps;
+    o.jacobian = c.jacobian;
+    o.nonlinear_solver = c.nonlinear_solver;
+    sim = std::make_unique<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>>(s.model, s.torques,
+                                                                              s.loads, o);
+    sim->setBreakpoints(s.torques.breakpoints());
+    sim->setEvents(s.events.build());
+  }
+  acuav::IntegrationResult run() {
+    return sim->integrate(s.t0, s.x0(), times, [](double, const acuav::VecX&) {});
+  }
+};
+#endif
 
 inline double relErr(const Eigen::VectorXd& a, const Eigen::VectorXd& ref) {
   return (a - ref).norm() / ref.norm();

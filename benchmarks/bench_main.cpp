@@ -133,12 +133,42 @@ void BM_MujocoForward(benchmark::State& st) {
 BENCHMARK(BM_MujocoForward);
 #endif
 
+#ifdef ACUAV_BENCH_CVODE
+// The open-loop scenario through CVODE at rtol 1e-8 (bench_common.hpp: OpenLoopCvode): one
+// complete integrate() per iteration, the integrator set up once outside the loop. The counters
+// are CVODE's own: steps, RHS evaluations (integrator + difference-quotient Jacobians) and
+// Jacobian evaluations.
+void BM_CvodeOpenLoop(benchmark::State& st, double t_end, const CvodeSetting* c) {
+  OpenLoopCvode run(t_end, *c);
+  acuav::IntegrationResult r;
+  for (auto _ : st) {
+    r = run.run();
+    benchmark::DoNotOptimize(r.x_final.data());
+  }
+  st.counters["steps"] = static_cast<double>(r.stats.steps);
+  st.counters["rhs"] = static_cast<double>(r.stats.totalRhsEvals());
+  st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
+}
+
+void registerCvodeBenchmarks() {
+  for (const double t_end : {5.0, 10.0})
+    for (const CvodeSetting& c : cvodeSettings()) {
+      const std::string name = std::string("BM_CvodeOpenLoop") + (t_end == 5.0 ? "5s/" : "10s/") + c.name;
+      benchmark::RegisterBenchmark(name.c_str(), BM_CvodeOpenLoop, t_end, &c)
+          ->Unit(benchmark::kMillisecond);
+    }
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   checkAgreementOrAbort(true);
+#ifdef ACUAV_BENCH_CVODE
+  registerCvodeBenchmarks();
+#endif
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

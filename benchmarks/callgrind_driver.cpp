@@ -2,6 +2,9 @@
 // instruction counts with valgrind --tool=callgrind (see run_callgrind.sh, which takes the
 // difference of two runs, N2 - N1 calls, so that start-up and the agreement check cancel).
 // PATH: forward | dense | structured | reduced | kinematics | loads | autodiff | rk4 | mujoco
+//       | cvode5[:SETTING] | cvode10[:SETTING]: N complete runs of the open-loop scenario (5 s or
+//       10 s, rtol 1e-8) through CVODE, SETTING one of bench_common.hpp's cvodeSettings()
+//       (default bdf-dq); prints CVODE's counters.
 #include <cstring>
 #include <string>
 
@@ -62,6 +65,26 @@ int main(int argc, char** argv) {
       step(x, 1e-3);
       sink = sink + x[0];
     }
+#ifdef ACUAV_BENCH_CVODE
+  } else if (path.rfind("cvode5", 0) == 0 || path.rfind("cvode10", 0) == 0) {
+    const bool ten = path.rfind("cvode10", 0) == 0;
+    const std::size_t colon = path.find(':');
+    const std::string setting = colon == std::string::npos ? "bdf-dq" : path.substr(colon + 1);
+    const CvodeSetting* c = findCvodeSetting(setting);
+    if (!c || path.substr(0, colon) != (ten ? "cvode10" : "cvode5")) {
+      std::fprintf(stderr, "unknown path '%s' (settings:", path.c_str());
+      for (const auto& k : cvodeSettings()) std::fprintf(stderr, " %s", k.name);
+      std::fprintf(stderr, ")\n");
+      return 1;
+    }
+    OpenLoopCvode run(ten ? 10.0 : 5.0, *c);
+    acuav::IntegrationResult r;
+    for (long i = 0; i < n; ++i) {
+      r = run.run();
+      sink = sink + r.x_final[0];
+    }
+    std::printf("%s: %s\n", path.c_str(), acuav::formatStats(r.stats).c_str());
+#endif
 #ifdef ACUAV_BENCH_MUJOCO
   } else if (path == "mujoco") {
     const acuav::Model cm = consistentModel();
