@@ -18,9 +18,11 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <system_error>
 
 #include "acuav/acuav.hpp"
 #include "acuav/control/simulate.hpp"
+#include "acuav/io/atomic_file.hpp"
 #include "acuav/io/control_scenario_json.hpp"
 
 namespace {
@@ -81,10 +83,18 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--tilt-servo: expected acceleration or torque, got '" + tilt + "'");
     if (mass_scale > 0) s.controller_mass_scale = mass_scale;
 
-    std::filesystem::create_directories(out_dir);
-    const acuav::ClosedLoopLog log = acuav::runControlScenario(f.plant.model, s, f.plant.loads);
+    // The output directory is checked before the run: an unwritable --out is bad input (exit 2),
+    // found before minutes of simulation, not after.
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec || !std::filesystem::is_directory(out_dir))
+      throw std::invalid_argument("--out: cannot use '" + out_dir + "' as the output directory: " +
+                                  (ec ? ec.message() : std::string("not a directory")));
     const std::string csv = (std::filesystem::path(out_dir) / "trajectory.csv").string();
     const std::string json = (std::filesystem::path(out_dir) / "metrics.json").string();
+    { const acuav::io::AtomicFile probe(csv); }  // throws std::invalid_argument if unwritable
+    // Both files go through io::AtomicFile: a failed run or write leaves the previous ones.
+    const acuav::ClosedLoopLog log = acuav::runControlScenario(f.plant.model, s, f.plant.loads);
     acuav::writeClosedLoopCsv(log, csv);
     const acuav::ClosedLoopMetrics m = acuav::computeMetrics(log);
     const auto targets = acuav::checkTargets(m, s.targets);

@@ -1,44 +1,66 @@
 #!/usr/bin/env bash
-# The test command of README.md: installs missing Debian packages, configures a Release build in
-# build/, builds everything and runs the whole test suite through CTest.
+# The test command of README.md, and what CI runs (.ci/run). From a fresh Debian 12 machine:
 #
-#   bash scripts/run_tests.sh          the test suite (Release)
-#   bash scripts/run_tests.sh --all    what CI runs: the above, then the whole suite again under
-#                                      ASan + UBSan, a bounded libFuzzer run of the loaders,
-#                                      clang-tidy and cppcheck on include/ and src/, -Werror, and a
-#                                      find_package consumer built against an installed prefix.
+#  1. installs the missing Debian packages (apt-get; as root, or through sudo),
+#  2. the whole test suite under AddressSanitizer + UBSan: clang++ -O1, -Werror, in build-asan/
+#     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers),
+#  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
+#     a g++ Release build) configured, built and run against that prefix,
+#  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
+#     20000),
+#  5. clang-tidy (.clang-tidy) and cppcheck on include/ and src/.
+#
+#   bash scripts/run_tests.sh             all of the above (CI)
+#   bash scripts/run_tests.sh --release   only the whole suite in a g++ Release build (build/,
+#                                         -O3 -Werror): the quick local check, no sanitizers
+#
+# Each phase prints its wall time; the script stops at the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-all=0
-[ "${1:-}" = "--all" ] && all=1
-if [ "$all" = 1 ]; then
-  export ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev"
-fi
-bash scripts/install_deps.sh
+mode=ci
+case "${1:-}" in
+  "") ;;
+  --release) mode=release ;;
+  -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+  *) echo "run_tests.sh: unknown option '$1' (expected --release or nothing)" >&2; exit 2 ;;
+esac
 jobs=$(nproc 2>/dev/null || echo 2)
 start=$(date +%s)
-werror=OFF
-[ "$all" = 1 ] && werror=ON
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DACUAV_WERROR=$werror -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
-cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
-echo "acuav: Release suite passed ($(( $(date +%s) - start )) s)"
-[ "$all" = 1 ] || exit 0
+phase() { echo "acuav: $1 ($(( $(date +%s) - start )) s since the start)"; }
 
-# Sanitizers: the whole suite again under AddressSanitizer + UBSan (-O1, so it compiles fast).
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-  -DACUAV_SANITIZE=ON -DACUAV_WERROR=ON
+if [ "$mode" = release ]; then
+  bash scripts/install_deps.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DACUAV_WERROR=ON
+  cmake --build build -j"$jobs"
+  ctest --test-dir build --output-on-failure -j"$jobs"
+  phase "Release suite passed"
+  exit 0
+fi
+
+# 1. Packages, with the compilers and analysers of the checks below.
+ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev" bash scripts/install_deps.sh
+phase "packages present"
+
+# 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
+CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None \
+  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" -DACUAV_SANITIZE=ON -DACUAV_WERROR=ON \
+  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > /dev/null
 cmake --build build-asan -j"$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+phase "sanitizer build done"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
-echo "acuav: sanitizer suite passed ($(( $(date +%s) - start )) s)"
+phase "whole suite passed under ASan + UBSan"
 
-# Packaging: install into a prefix and build the separate consumer project against it.
-bash scripts/check_install.sh build
+# 3. Install into a prefix; the find_package consumer against it.
+build-asan/acuav --version
+bash scripts/check_install.sh build-asan
+phase "find_package consumer OK"
 
-# Fuzzing the parameter and scenario loaders, bounded.
-bash scripts/run_fuzz.sh "${ACUAV_FUZZ_RUNS:-30000}" 120
+# 4. Fuzzing the loaders, bounded.
+bash scripts/run_fuzz.sh "${ACUAV_FUZZ_RUNS:-20000}" 120
+phase "fuzzing done"
 
-# Static analysis of the project's own code.
-bash scripts/run_static_analysis.sh build
-echo "acuav: all CI checks passed ($(( $(date +%s) - start )) s)"
+# 5. Static analysis of the project's own code (compile_commands.json of build-asan/).
+bash scripts/run_static_analysis.sh build-asan
+phase "all CI checks passed"

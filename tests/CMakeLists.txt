@@ -20,6 +20,16 @@ foreach(src IN LISTS ACUAV_TEST_SOURCES)
   endif()
   target_compile_definitions(${name} PRIVATE
     ACUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ACUAV_CLI_PATH="$<$<TARGET_EXISTS:acuav_cli>:$<TARGET_FILE:acuav_cli>>")
+    ACUAV_CLI_PATH="$<$<TARGET_EXISTS:acuav_cli>:$<TARGET_FILE:acuav_cli>>"
+    ACUAV_CLOSED_LOOP_PATH="$<$<TARGET_EXISTS:example_closed_loop>:$<TARGET_FILE:example_closed_loop>>")
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()
+
+# The soak test of issue #7 (examples/soak.cpp): 600 s of the closed-loop hover, about 25 s of
+# wall time in Release; it fails on a NaN, a z error above its bounds or VmRSS growth above 10 %.
+# `ctest -L soak` runs it alone, `ctest -LE soak` everything else. Not under the sanitizers
+# (several times slower, and they change the memory picture it measures).
+if(TARGET example_soak AND NOT ACUAV_SANITIZE)
+  add_test(NAME soak_closed_loop_hover COMMAND example_soak)
+  set_tests_properties(soak_closed_loop_hover PROPERTIES LABELS soak TIMEOUT 600)
+endif()

@@ -154,14 +154,15 @@ TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", 
   }
 }
 
-TEST_CASE("acuav simulate: a failed run (max steps 1) exits 1, names CV_TOO_MUCH_WORK and leaves no file", "[sim][cli]") {
+TEST_CASE("acuav simulate: a failed run (max steps 1) exits 2 with one line, names CV_TOO_MUCH_WORK and leaves no file", "[sim][cli]") {
   if (!haveCli()) return;
   const fs::path out = workDir() / "fail.csv";
   fs::remove(out);
   const Run r = simulate("--scenario open-loop --max-steps 1 --out '" + out.string() + "'");
   INFO(r.err);
-  CHECK(r.status == 1);
-  CHECK_THAT(r.err, Contains("CV_TOO_MUCH_WORK"));
+  CHECK(r.status == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("CV_TOO_MUCH_WORK") && Contains("statistics up to t ="));
   CHECK_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(workDir()))
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);

@@ -195,12 +195,12 @@ void reportRun(const std::string& name, const std::string& label, double t0, con
               << formatNumber(res.event->t) << " s\n";
 }
 
-/// A failure of the run itself (divergence, gimbal lock, CVODE): exit 1, nothing written.
+/// A failure of the run itself (divergence, gimbal lock, CVODE): exit 2 with one line that
+/// carries the statistics up to the failure; nothing written, a previous output intact.
 [[noreturn]] void failRun(const std::string& name, const std::string& label, const IntegratorStats& stats,
                           const std::exception& e) {
-  std::cerr << "acuav simulate: " << label << " failed; statistics up to t = " << fmt(stats.t_reached)
-            << " s: " << formatStats(stats) << "\n";
-  throw std::runtime_error("simulate '" + name + "': " + e.what() + " (no output written)");
+  throw UsageError("simulate '" + name + "': " + e.what() + " (no output written; " + label +
+                   ", statistics up to t = " + fmt(stats.t_reached) + " s: " + formatStats(stats) + ")");
 }
 
 template <typename Integrator>
@@ -415,9 +415,10 @@ const CommandRegistrar kRegistrar{Command{
           "prints the integrator statistics and the wall time (stderr). An event of the scenario\n"
           "(ground, tilt limit) ends the run early; its time is the last row.\n"
           "Exit status: 0 success; 2 bad input (unknown scenario, bad scenario field, negative or\n"
-          "NaN --t-end, --dt-out <= 0, unwritable --out, --stewart at a singular pose); 1 the run\n"
-          "failed (divergence, gimbal lock, CVODE error): nothing is written then, a previous\n"
-          "output stays intact; 3 with --check, a closed-loop target was missed.\n"
+          "NaN --t-end, --dt-out <= 0, unwritable --out, --stewart at a singular pose) or a failed\n"
+          "run (divergence, gimbal lock, CVODE error; the one line names t and the statistics):\n"
+          "nothing is written then, a previous output stays intact; 3 with --check, a\n"
+          "closed-loop target was missed.\n"
           "Example: acuav simulate --scenario mission --out mission.csv   (also writes ./metrics.json)");
       return [a]() { return runSimulate(*a); };
     }}};

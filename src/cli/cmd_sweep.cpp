@@ -227,7 +227,7 @@ std::string csvSafe(std::string text) {
     else if (c == '"') c = '\'';
     else if (c == '\n' || c == '\r' || c == '\t') c = ' ';
   }
-  if (text.size() > 160) text = text.substr(0, 157) + "...";
+  if (text.size() > 160) text.replace(157, std::string::npos, "...");
   return text;
 }
 

@@ -21,15 +21,17 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iterator>
-#include <fstream>
+#include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "acuav/control/computed_torque.hpp"
 #include "acuav/integration/common.hpp"
+#include "acuav/io/atomic_file.hpp"
 
 namespace acuav {
 
@@ -102,28 +104,44 @@ inline std::vector<std::string> closedLoopCsvColumns() {
   return c;
 }
 
-/// Writes the log as CSV. \throws std::runtime_error if the file cannot be written.
+/// Writes the log as CSV (the columns of closedLoopCsvColumns(), 17 significant digits) through
+/// io::AtomicFile: to "<path>.tmp.<pid>", renamed over `path` at the end, so a failed write
+/// leaves a previous file intact.
+/// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
+///         directory, no permission); std::runtime_error naming the column and t for a value that
+///         is not finite, or when a write fails (nothing is renamed then).
 inline void writeClosedLoopCsv(const ClosedLoopLog& log, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("closed-loop CSV: cannot open '" + path + "' for writing");
+  io::AtomicFile file(path);
+  std::ostream& os = file.stream();
   const std::vector<std::string> cols = closedLoopCsvColumns();
-  for (std::size_t i = 0; i < cols.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", cols[i].c_str());
-  std::fputc('\n', f);
+  for (std::size_t i = 0; i < cols.size(); ++i) os << (i ? "," : "") << cols[i];
+  os << '\n';
+  std::vector<double> v(cols.size());
+  std::string line;
+  char buf[40];
   for (const ClosedLoopRow& r : log.rows) {
     const ControlOutput& u = r.u;
-    std::vector<double> v{r.t};
-    for (int i = 0; i < kNq; ++i) v.push_back(r.q[i]);
-    for (int i = 0; i < kNq; ++i) v.push_back(r.qd[i]);
-    for (int i = 0; i < kNQ; ++i) v.push_back(u.Q[i]);
-    const std::size_t n0 = v.size();
-    v.resize(n0 + controlColumnNames().size());
-    controlColumnValues(u, v.data() + n0);
-    for (std::size_t i = 0; i < v.size(); ++i) std::fprintf(f, "%s%.17g", i ? "," : "", v[i]);
-    std::fputc('\n', f);
+    std::size_t n = 0;
+    v[n++] = r.t;
+    for (int i = 0; i < kNq; ++i) v[n++] = r.q[i];
+    for (int i = 0; i < kNq; ++i) v[n++] = r.qd[i];
+    for (int i = 0; i < kNQ; ++i) v[n++] = u.Q[i];
+    controlColumnValues(u, v.data() + n);
+    line.clear();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!std::isfinite(v[i])) {
+        std::snprintf(buf, sizeof buf, "%.17g", r.t);
+        throw std::runtime_error("closed-loop CSV '" + path + "': non-finite value in column '" +
+                                 cols[i] + "' at t = " + buf + " s; nothing written");
+      }
+      std::snprintf(buf, sizeof buf, "%.17g", v[i]);
+      if (i) line += ',';
+      line += buf;
+    }
+    line += '\n';
+    os << line;
   }
-  const bool ok = std::ferror(f) == 0;
-  if (std::fclose(f) != 0 || !ok)
-    throw std::runtime_error("closed-loop CSV: write to '" + path + "' failed");
+  file.commit();
 }
 
 }  // namespace acuav

@@ -288,7 +288,7 @@ class ComputedTorqueController {
  public:
   /// \param[in] model the controller's internal model (validated by the caller)
   ComputedTorqueController(const Model& model, FlightReference reference,
-                           ComputedTorqueOptions options = {})
+                           const ComputedTorqueOptions& options = {})
       : model_(model), model_ad_(std::make_shared<ModelTpl<ExtendedAD>>(model.cast<ExtendedAD>())),
         ref_(std::move(reference)), opt_(options) {}
 

@@ -28,6 +28,7 @@
 
 #include "acuav/control/closed_loop.hpp"
 #include "acuav/control/scenario.hpp"
+#include "acuav/io/atomic_file.hpp"
 
 namespace acuav {
 
@@ -97,9 +98,10 @@ inline ClosedLoopMetrics computeMetrics(const ClosedLoopLog& log) {
   for (int k = 0; k < 4; ++k) {
     const double s = k == 3 ? deg : 1.0;
     const std::string p = std::string(names[k]) + "_", u = k == 3 ? "_deg" : "";
-    m.set(p + "rms" + u, std::sqrt(se[k] / static_cast<double>(n)) * s);
-    m.set(p + "max" + u, mx[k] * s);
-    m.set(p + "final" + u, std::abs(ef[k]) * s);
+    auto key = [&](const char* what) { return std::string(p).append(what).append(u); };
+    m.set(key("rms"), std::sqrt(se[k] / static_cast<double>(n)) * s);
+    m.set(key("max"), mx[k] * s);
+    m.set(key("final"), std::abs(ef[k]) * s);
   }
   m.set("point_final", std::hypot(ef[0], ef[1]));
   // Overshoot of each moving axis, relative to the net move of its reference.
@@ -198,15 +200,16 @@ inline std::string metricsJson(const std::string& scenario, const ClosedLoopMetr
   return os.str();
 }
 
-/// Writes metricsJson() to `path`. \throws std::runtime_error on a failed write.
+/// Writes metricsJson() to `path` through io::AtomicFile (a temporary file renamed at the end),
+/// so a failed write leaves a previous metrics.json intact.
+/// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
+///         directory, no permission); std::runtime_error when a write fails.
 inline void writeMetricsJson(const std::string& path, const std::string& scenario,
                              const ClosedLoopMetrics& m, const std::vector<TargetResult>& targets,
                              const IntegratorStats& stats) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw std::runtime_error("metrics.json: cannot open '" + path + "' for writing");
-  const std::string s = metricsJson(scenario, m, targets, stats);
-  const bool ok = std::fputs(s.c_str(), f) >= 0;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error("metrics.json: write to '" + path + "' failed");
+  io::AtomicFile file(path);
+  file.stream() << metricsJson(scenario, m, targets, stats);
+  file.commit();
 }
 
 /// A one-screen summary (about 20 lines).

@@ -290,16 +290,33 @@ struct ResetOnExit {
   ~ResetOnExit() { var = value; }
 };
 
-/// The RHS of the first-order system: xd = [qd; qdd]. Throws what forwardDynamics throws.
+/// t with 17 significant digits, for messages.
+inline std::string formatTime(double t) {
+  std::ostringstream os;
+  os.precision(17);
+  os << t;
+  return os.str();
+}
+
+/// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (the
+/// same qdd as forwardDynamics(), bit for bit, without the reactions, which the integrators do
+/// not use: about 12 % fewer instructions per call, docs/performance.md). Throws what
+/// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
+/// positive definite).
 template <typename Actuation>
 void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
                  const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {
   const VecQ<double> q = x.head<kNq>();
   const VecQ<double> qd = x.tail<kNq>();
   const VecTau<double> Q = actuation(t, q, qd);
-  const DynamicsResult r = forwardDynamics(model, q, qd, Q, loads, ws);
   xd.head<kNq>() = qd;
-  xd.tail<kNq>() = r.qdd;
+  try {
+    xd.tail<kNq>() = reducedDynamics(model, q, qd, Q, loads, ws.reduced);
+  } catch (const SingularConfigurationError& e) {  // name the time (the cold path only)
+    throw SingularConfigurationError(std::string(e.what()) + " at t = " + formatTime(t) + " s");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + " at t = " + formatTime(t) + " s");
+  }
 }
 }  // namespace detail
 

@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "acuav/control/metrics.hpp"
@@ -46,6 +47,17 @@ struct ClosedLoopScenarioFile {
 };
 
 namespace detail {
+
+/// The metric names a "targets" key may name (control/metrics.hpp, computeMetrics()).
+inline const std::vector<std::string>& targetMetricNames() {
+  static const std::vector<std::string> names = {
+      "x_rms", "x_max", "x_final", "y_rms", "y_max", "y_final", "z_rms", "z_max", "z_final",
+      "yaw_rms_deg", "yaw_max_deg", "yaw_final_deg", "point_final", "x_overshoot_pct",
+      "y_overshoot_pct", "z_overshoot_pct", "roll_max_deg", "pitch_max_deg", "phi2_max_deg",
+      "phi3_max_deg", "T1c3_max", "Tc22_max", "T233_max", "T243_max", "omega3_min",
+      "omega3_max", "omega4_min", "omega4_max", "condition_max", "steps", "rhs_evals"};
+  return names;
+}
 
 inline void readPd(const ScenarioReader& r, const nlohmann::json& v, const std::string& f, PdGains& g) {
   r.object(v, f);
@@ -158,6 +170,7 @@ inline void controllerFromJson(const nlohmann::json& j, const std::string& sourc
   if (j.contains("targets")) {
     const std::string f = F + ".targets";
     const auto& t = r.object(j["targets"], f);
+    r.requireKnownKeys(t, f, detail::targetMetricNames());
     for (auto it = t.begin(); it != t.end(); ++it)
       c.targets.push_back({it.key(), r.number(it.value(), f + "." + it.key())});
   }
@@ -196,21 +209,13 @@ inline ClosedLoopScenarioFile closedLoopScenarioFromJson(nlohmann::json j, const
   return out;
 }
 
-/// Reads a closed-loop scenario file (comments allowed).
+/// Reads a closed-loop scenario file (comments allowed). The text is checked like that of
+/// loadScenario() (parseScenarioText(): empty, binary, malformed, overflow, duplicate keys).
+/// \throws ScenarioError naming the file and the field.
 inline ClosedLoopScenarioFile loadClosedLoopScenario(const std::string& path,
                                                      const ScenarioOverrides& overrides = {}) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError("scenario '" + path + "': cannot open the file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text, nullptr, true, true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ScenarioError("scenario '" + path + "': malformed JSON at byte " + std::to_string(e.byte) +
-                        " (" + e.what() + ")");
-  }
-  const std::string base = std::filesystem::path(path).parent_path().string();
-  return closedLoopScenarioFromJson(std::move(j), path, base.empty() ? "." : base, overrides);
+  nlohmann::json j = parseScenarioText(detail::readScenarioFile(path), path);
+  return closedLoopScenarioFromJson(std::move(j), path, detail::scenarioBaseDir(path), overrides);
 }
 
 }  // namespace acuav::io

@@ -33,9 +33,12 @@
 #include <iterator>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "acuav/io/atomic_file.hpp"
 #include "acuav/model.hpp"
 
 namespace acuav::io {
@@ -83,7 +86,7 @@ inline std::string closestKey(const std::string& key) {
 /// A short, printable description of a JSON value: `string "abc"`, `boolean true`, `null`, ...
 inline std::string describe(const nlohmann::json& v) {
   std::string dump = v.dump(-1, ' ', true, nlohmann::json::error_handler_t::replace);
-  if (dump.size() > 40) dump = dump.substr(0, 37) + "...";
+  if (dump.size() > 40) dump.replace(37, std::string::npos, "...");
   switch (v.type()) {
     case nlohmann::json::value_t::null: return "null";
     case nlohmann::json::value_t::boolean: return "boolean " + dump;
@@ -102,6 +105,22 @@ inline std::string formatNumber(double v) {
   return os.str();
 }
 
+/// An error of parseJsonStrict(): its kind, the field where it happened (dotted keys and [i]
+/// indices from the top level, e.g. "time.t_end" or "torques.T1c3.points[2][0]"; empty when
+/// unknown) and a message without the file name. The loaders rephrase it in their own error type.
+class JsonTextError : public std::invalid_argument {
+ public:
+  enum class Kind { kEmpty, kBinary, kMalformed, kOverflow, kDuplicateKey };
+  JsonTextError(Kind kind, std::string field, const std::string& msg)
+      : std::invalid_argument(msg), kind_(kind), field_(std::move(field)) {}
+  Kind kind() const { return kind_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  Kind kind_;
+  std::string field_;
+};
+
 /// Throws when `text` holds control bytes that no JSON text contains (NUL, ...): a binary file.
 inline void rejectBinary(const std::string& text) {
   for (std::size_t i = 0; i < text.size(); ++i) {
@@ -110,7 +129,7 @@ inline void rejectBinary(const std::string& text) {
       std::ostringstream os;
       os << "expected a JSON text, got binary data (control byte 0x" << std::hex
          << static_cast<int>(c) << std::dec << " at byte " << i << ")";
-      throw InvalidParameterError(os.str());
+      throw JsonTextError(JsonTextError::Kind::kBinary, "", os.str());
     }
   }
 }
@@ -131,26 +150,62 @@ inline bool nearNonFiniteLiteral(const std::string& text, std::size_t pos) {
   return false;
 }
 
-/// Parses `text` into a JSON value; throws on empty, binary, malformed text and duplicate keys.
-inline nlohmann::json parseText(const std::string& text) {
+/// nlohmann's message without its "[json.exception.parse_error.101] " tag.
+inline std::string untaggedWhat(const std::exception& e) {
+  std::string what = e.what();
+  if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
+    what = what.substr(p + 2);
+  return what;
+}
+
+/// Parses JSON text (comments allowed) strictly: rejects an empty or blank text, binary data,
+/// malformed or truncated JSON (with the byte position), numbers that overflow a double, and a
+/// key given twice in one object (which nlohmann would silently resolve to the last).
+/// \throws JsonTextError naming the kind and, where it applies, the field.
+inline nlohmann::json parseJsonStrict(const std::string& text) {
   if (std::all_of(text.begin(), text.end(),
                   [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }))
-    throw InvalidParameterError("expected a JSON object of parameters, got an empty text");
+    throw JsonTextError(JsonTextError::Kind::kEmpty, "", "the text is empty");
   rejectBinary(text);
 
-  // nlohmann keeps the last of two equal keys without a word; a parser callback sees every key.
-  std::vector<std::set<std::string>> open_objects;
-  std::string duplicate, last_key;
+  // The parser callback sees every key: a stack of the open containers gives the field path.
+  struct Frame {
+    bool array = false;
+    std::size_t index = 0;     // arrays: elements so far
+    std::string key;           // objects: the current key
+    std::set<std::string> keys;
+  };
+  std::vector<Frame> open;
+  std::string duplicate;
+  auto pathOf = [&open](std::size_t frames) {
+    std::string p;
+    for (std::size_t i = 0; i < frames; ++i) {
+      if (open[i].array) p += "[" + std::to_string(open[i].index) + "]";
+      else p += (p.empty() ? "" : ".") + open[i].key;
+    }
+    return p;
+  };
+  auto elementDone = [&open] {
+    if (!open.empty() && open.back().array) ++open.back().index;
+  };
   auto callback = [&](int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
-    if (event == E::object_start) {
-      open_objects.emplace_back();
-    } else if (event == E::object_end) {
-      if (!open_objects.empty()) open_objects.pop_back();
-    } else if (event == E::key && !open_objects.empty() && parsed.is_string()) {
-      const auto& k = parsed.get_ref<const std::string&>();
-      last_key = k;
-      if (!open_objects.back().insert(k).second && duplicate.empty()) duplicate = k;
+    switch (event) {
+      case E::object_start: open.push_back(Frame{}); break;
+      case E::array_start: open.push_back(Frame{true, 0, {}, {}}); break;
+      case E::object_end:
+      case E::array_end:
+        if (!open.empty()) open.pop_back();
+        elementDone();
+        break;
+      case E::key:
+        if (!open.empty() && parsed.is_string()) {
+          Frame& f = open.back();
+          f.key = parsed.get_ref<const std::string&>();
+          if (!f.keys.insert(f.key).second && duplicate.empty()) duplicate = pathOf(open.size());
+        }
+        break;
+      case E::value: elementDone(); break;
     }
     return true;
   };
@@ -159,30 +214,44 @@ inline nlohmann::json parseText(const std::string& text) {
   try {
     j = nlohmann::json::parse(text, callback, /*allow_exceptions=*/true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep its line/column and reason.
-    if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
-      what = what.substr(p + 2);
     std::ostringstream os;
-    os << "malformed JSON at byte " << e.byte << ": " << what;
+    os << "malformed JSON at byte " << e.byte << ": " << untaggedWhat(e);
     // JSON has no NaN or Infinity literals; say so when that is what tripped the parser.
     if (nearNonFiniteLiteral(text, e.byte))
-      os << " (JSON has no NaN or Infinity; every parameter must be a finite number)";
-    throw InvalidParameterError(os.str());
+      os << " (JSON has no NaN or Infinity; every number must be finite)";
+    throw JsonTextError(JsonTextError::Kind::kMalformed, pathOf(open.size()), os.str());
   } catch (const nlohmann::json::out_of_range& e) {
     // nlohmann refuses numbers that overflow a double (406, "number overflow parsing '1e999'").
-    std::string what = e.what();
-    if (const auto p = what.find("] "); what.rfind("[json.exception", 0) == 0 && p != std::string::npos)
-      what = what.substr(p + 2);
-    throw InvalidParameterError(
-        (last_key.empty() ? std::string("a value") : "parameter '" + last_key + "'") +
-        ": expected a finite number, got one that overflows a double (" + what + ")");
+    throw JsonTextError(JsonTextError::Kind::kOverflow, pathOf(open.size()),
+                        "expected a finite number, got one that overflows a double (" +
+                            untaggedWhat(e) + ")");
   }
   if (!duplicate.empty())
-    throw InvalidParameterError("parameter '" + duplicate +
-                                "': duplicate key; expected each key at most once, got it twice "
-                                "or more (JSON parsers would silently keep the last)");
+    throw JsonTextError(JsonTextError::Kind::kDuplicateKey, duplicate,
+                        "duplicate key; expected each key at most once, got it twice or more "
+                        "(JSON parsers would silently keep the last)");
   return j;
+}
+
+/// Parses the text of a parameter file: parseJsonStrict() with the errors as
+/// InvalidParameterError in the wording of the parameter loader.
+inline nlohmann::json parseText(const std::string& text) {
+  try {
+    return parseJsonStrict(text);
+  } catch (const JsonTextError& e) {
+    using K = JsonTextError::Kind;
+    switch (e.kind()) {
+      case K::kEmpty:
+        throw InvalidParameterError("expected a JSON object of parameters, got an empty text");
+      case K::kOverflow:
+        throw InvalidParameterError(
+            (e.field().empty() ? std::string("a value") : "parameter '" + e.field() + "'") + ": " + e.what());
+      case K::kDuplicateKey: throw InvalidParameterError("parameter '" + e.field() + "': " + e.what());
+      case K::kBinary:
+      case K::kMalformed: break;
+    }
+    throw InvalidParameterError(e.what());
+  }
 }
 
 }  // namespace detail
@@ -281,17 +350,17 @@ inline nlohmann::json toJson(const Model& m) {
   return j;
 }
 
-/// Writes `toJson(m)` to `path`, indented.
-/// \throws InvalidParameterError when the file cannot be written.
+/// Writes `toJson(m)` to `path`, indented, through AtomicFile (a temporary file renamed at the
+/// end), so a failed write leaves a previous file intact.
+/// \throws InvalidParameterError naming the path when the file cannot be written.
 inline void saveModel(const Model& m, const std::string& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    const int err = errno;
-    throw InvalidParameterError("cannot write parameter file '" + path +
-                                "': " + (err ? std::strerror(err) : "unwritable"));
+  try {
+    AtomicFile out(path);
+    out.stream() << toJson(m).dump(2) << "\n";
+    out.commit();
+  } catch (const std::exception& e) {  // AtomicFile: invalid_argument (path), runtime_error (write)
+    throw InvalidParameterError(std::string("cannot write parameter file: ") + e.what());
   }
-  out << toJson(m).dump(2) << "\n";
-  if (!out) throw InvalidParameterError("cannot write parameter file '" + path + "'");
 }
 
 }  // namespace acuav::io

@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -159,7 +161,7 @@ namespace detail {
 
 inline std::string scenarioDescribe(const nlohmann::json& v) {
   std::string s = v.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
+  if (s.size() > 60) s.replace(57, std::string::npos, "...");
   switch (v.type()) {
     case nlohmann::json::value_t::string: return "the string " + s;
     case nlohmann::json::value_t::boolean: return "the boolean " + s;
@@ -240,7 +242,7 @@ class ScenarioReader {
   }
   std::string choice(const nlohmann::json& v, const std::string& field,
                      const std::vector<std::string>& options) const {
-    const std::string s = string(v, field);
+    std::string s = string(v, field);
     if (std::find(options.begin(), options.end(), s) == options.end()) {
       std::string msg = "expected one of";
       for (const auto& o : options) msg += " \"" + o + "\"";
@@ -282,20 +284,19 @@ inline VecQ<double> readStateVector(const ScenarioReader& r, const nlohmann::jso
     for (std::size_t i = 0; i < v.size(); ++i) base[static_cast<int>(i)] = r.number(v[i], ScenarioReader::index(field, i));
     return base;
   }
-  if (v.is_object()) {
-    for (auto it = v.begin(); it != v.end(); ++it) {
-      const int i = coordIndex(it.key(), rates);
-      if (i < 0) {
-        std::string msg = "unknown coordinate; expected one of:";
-        for (const char* n : kCoordNames) msg += std::string(" ") + n + (rates ? "[_dot]" : "");
-        r.fail(ScenarioReader::join(field, it.key()), msg);
-      }
-      base[i] = r.number(it.value(), ScenarioReader::join(field, it.key()));
+  if (!v.is_object())
+    r.fail(field, "expected an array of 10 numbers or an object of coordinate names, got " +
+                      scenarioDescribe(v));
+  for (auto it = v.begin(); it != v.end(); ++it) {
+    const int i = coordIndex(it.key(), rates);
+    if (i < 0) {
+      std::string msg = "unknown coordinate; expected one of:";
+      for (const char* n : kCoordNames) msg += std::string(" ") + n + (rates ? "[_dot]" : "");
+      r.fail(ScenarioReader::join(field, it.key()), msg);
     }
-    return base;
+    base[i] = r.number(it.value(), ScenarioReader::join(field, it.key()));
   }
-  r.fail(field, "expected an array of 10 numbers or an object of coordinate names, got " +
-                    scenarioDescribe(v));
+  return base;
 }
 
 }  // namespace detail
@@ -398,6 +399,13 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     if (from == "hover") hoverState(trim("initial.from"), s.q0, s.qd0);
     if (ini.contains("q")) s.q0 = detail::readStateVector(r, ini["q"], "initial.q", s.q0, false);
     if (ini.contains("qd")) s.qd0 = detail::readStateVector(r, ini["qd"], "initial.qd", s.qd0, true);
+    // A base pitch of +-90 deg cannot start a run (the RFB-321 angles are singular there): bad
+    // input of the file, not a failure of the integration.
+    try {
+      acuav::detail::requireNoGimbalLock(s.q0);
+    } catch (const SingularConfigurationError& e) {
+      r.fail("initial.q", e.what());
+    }
   }
 
   // torques: { T1c3, Tc22, T233, T243 }: number | "hover" | { offset, interpolation, points }
@@ -500,26 +508,53 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   return s;
 }
 
-/// Reads a scenario file (comments allowed).
-/// \throws ScenarioError naming the file and the field (missing file, malformed JSON, ...).
-inline Scenario loadScenario(const std::string& path, const ScenarioOverrides& overrides = {}) {
+/// Parses the text of a scenario file (comments allowed) strictly, with detail::parseJsonStrict():
+/// an empty, blank or binary text, malformed or truncated JSON, a number that overflows a double
+/// and a duplicate key (at any depth) are errors. `source` names the file in the messages.
+/// \throws ScenarioError naming the file, and the field for an overflow or a duplicate key.
+inline nlohmann::json parseScenarioText(const std::string& text, const std::string& source) {
+  const detail::ScenarioReader r(source);
+  try {
+    return detail::parseJsonStrict(text);
+  } catch (const detail::JsonTextError& e) {
+    using K = detail::JsonTextError::Kind;
+    if (e.kind() == K::kEmpty) r.failFile("the file is empty; expected a JSON object");
+    if ((e.kind() == K::kDuplicateKey || e.kind() == K::kOverflow) && !e.field().empty())
+      r.fail(e.field(), e.what());
+    r.failFile(e.what());
+  }
+}
+
+namespace detail {
+/// The text of a scenario file. \throws ScenarioError for a directory or an unreadable file.
+inline std::string readScenarioFile(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw ScenarioError("scenario '" + path + "': expected a file, got a directory");
+  errno = 0;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError("scenario '" + path + "': cannot open the file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw ScenarioError("scenario '" + path + "': the file is empty; expected a JSON object");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/true);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ScenarioError("scenario '" + path + "': malformed JSON at byte " + std::to_string(e.byte) +
-                        " (" + e.what() + ")");
+  if (!in) {
+    const int err = errno;
+    throw ScenarioError("scenario '" + path + "': cannot open the file" +
+                        (err ? std::string(": ") + std::strerror(err) : std::string()));
   }
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw ScenarioError("scenario '" + path + "': cannot read the file");
+  return text;
+}
+
+/// The directory relative "params" paths of the file at `path` are resolved against.
+inline std::string scenarioBaseDir(const std::string& path) {
   const std::string base = std::filesystem::path(path).parent_path().string();
-  return scenarioFromJson(j, path, base.empty() ? "." : base, overrides);
+  return base.empty() ? "." : base;
+}
+}  // namespace detail
+
+/// Reads a scenario file (comments allowed; see parseScenarioText() for the text checks).
+/// \throws ScenarioError naming the file and the field (missing file, malformed JSON, ...).
+inline Scenario loadScenario(const std::string& path, const ScenarioOverrides& overrides = {}) {
+  const nlohmann::json j = parseScenarioText(detail::readScenarioFile(path), path);
+  return scenarioFromJson(j, path, detail::scenarioBaseDir(path), overrides);
 }
 
 }  // namespace acuav::io

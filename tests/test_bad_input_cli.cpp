@@ -1,0 +1,289 @@
+// The bad-input battery of issue #7 at the command line: `acuav` (trim, stewart, dynamics,
+// simulate) and `examples/closed_loop`, run as child processes under `timeout 60`, without a
+// shell. One table; for every case:
+//   - no crash or abort (the child is not killed by a signal) and no hang (no timeout);
+//   - the documented exit status: 2 for bad input, with exactly one line on stderr that starts
+//     with the program's name and names the offending flag, file, key or field; 1 for a run that
+//     failed (CVODE gave up, the motion diverged), whose last stderr line is "<prog>: error: ..."
+//     (docs/cli.md, `acuav simulate --help`, examples/closed_loop.cpp);
+//   - nothing on stdout that contains nan or inf (nothing at all for exit 2);
+//   - no output file written, a previous output file left intact, no temporary file left.
+// Skipped when the programs are not built. The C++ API half: test_bad_input_{api,control,sim}.cpp.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bad_input_helpers.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using acuav::test::scratchDir;
+using acuav::test::writeFile;
+
+const std::string& kCli = acuav::test::kAcuavProgram;
+const std::string& kClosedLoop = acuav::test::kClosedLoopProgram;
+constexpr int kBadInput = 2;
+constexpr int kRunFailed = 2;         ///< `acuav`: a failed run is one line and exit 2 as well
+constexpr int kExampleRunFailed = 1;  ///< examples/closed_loop: "error: ..." and exit 1
+
+struct CliCase {
+  std::string name;
+  std::vector<std::string> argv;  ///< argv[0] is the program
+  int exit_code;                  ///< kBadInput or kRunFailed
+  std::string needle;             ///< must occur on stderr
+  std::string stdin_text = "";
+  std::string absent = "";        ///< an output path that must not exist afterwards
+  std::string intact = "";        ///< an output file that must keep kPrevious
+};
+
+const std::string kPrevious = "previous output\n";
+
+std::string file(const std::string& name, const std::string& content) {
+  return writeFile(scratchDir() / name, content);
+}
+
+/// "" if the case passed, else what went wrong.
+std::string check(const CliCase& c) {
+  const fs::path prog = c.argv.front();
+  const std::string who = prog.filename().string() + ": ";
+  const acuav::test::ProcessResult r = acuav::test::runProcess(c.argv, c.stdin_text, 60);
+  const std::string got = " (stderr: " + r.err + ", stdout: " + r.out.substr(0, 200) + ")";
+  if (r.signaled) return "killed by signal " + std::to_string(r.signal) + got;
+  if (r.timed_out) return "timed out (60 s)" + got;
+  if (r.exit_code != c.exit_code)
+    return "exit status " + std::to_string(r.exit_code) + ", expected " + std::to_string(c.exit_code) + got;
+  if (acuav::test::mentionsNonFinite(r.out)) return "stdout mentions nan/inf" + got;
+  const std::size_t lines = acuav::test::countLines(r.err);
+  if (c.exit_code == kBadInput) {  // also kRunFailed: the same value
+    if (!r.out.empty()) return "stdout is not empty" + got;
+    if (lines != 1 || r.err.rfind(who, 0) != 0) return "expected one line '" + who + "...' on stderr" + got;
+  } else {
+    const std::size_t last = r.err.rfind('\n', r.err.size() - 2);
+    const std::string tail = last == std::string::npos ? r.err : r.err.substr(last + 1);
+    if (lines < 1 || lines > 2 || tail.rfind(who + "error: ", 0) != 0)
+      return "expected at most two lines on stderr, the last '" + who + "error: ...'" + got;
+  }
+  if (r.err.find(c.needle) == std::string::npos) return "stderr lacks '" + c.needle + "'" + got;
+  if (!c.absent.empty() && fs::exists(c.absent)) return "the output '" + c.absent + "' was written" + got;
+  if (!c.intact.empty() && acuav::test::readText(c.intact) != kPrevious)
+    return "the previous output '" + c.intact + "' was changed" + got;
+  const auto left = acuav::test::temporaryFilesIn(scratchDir());
+  if (!left.empty()) return "a temporary file was left: " + left.front() + got;
+  return "";
+}
+
+std::vector<CliCase> acuavCases() {
+  const std::string dir = scratchDir().string();
+  const std::string out = dir + "/out.csv";
+  std::vector<CliCase> c;
+  auto simulate = [&](std::vector<std::string> args) {
+    std::vector<std::string> a = {kCli, "simulate", "--quiet"};
+    a.insert(a.end(), args.begin(), args.end());
+    return a;
+  };
+  const std::vector<std::string> hover = {"--scenario", "hover", "--t-end", "0.02", "--dt-out", "0.01"};
+  auto hoverWith = [&](std::vector<std::string> extra, const std::string& out_path) {
+    std::vector<std::string> a = hover;
+    a.insert(a.end(), extra.begin(), extra.end());
+    a.push_back("--out");
+    a.push_back(out_path);
+    return simulate(a);
+  };
+
+  // Parameter files, through three subcommands: trim, stewart, simulate.
+  const std::vector<std::tuple<std::string, std::string, std::string>> params = {
+      {"malformed", "{\"m1\": 0.5,, }", "malformed JSON at byte"},
+      {"truncated", "{\"m1\": 0.5", "malformed JSON at byte"},
+      {"empty", "", "empty"},
+      {"binary", std::string("\x00\x01\x02\xff", 4), "binary"},
+      {"wrong type", R"({"m1": "0.5"})", "parameter 'm1': expected a number"},
+      {"unknown key", R"({"omega_swich": 1000})", "did you mean 'omega_switch'"},
+      {"duplicate key", R"({"m2": 0.25, "m2": 0.26})", "parameter 'm2': duplicate key"},
+      {"zero mass", R"({"m3": 0})", "parameter 'm3'"},
+      {"negative length", R"({"d0": -0.075})", "parameter 'd0'"},
+      {"zero inertia", R"({"J12": 0})", "parameter 'J12'"},
+      {"non-axisymmetric rotor", R"({"J31": 1e-6})", "axisymmetric"},
+      {"overflow", R"({"h1": 1e999})", "parameter 'h1'"},
+      {"NaN literal", R"({"l0": NaN})", "NaN or Infinity"},
+  };
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    const auto& [name, text, needle] = params[i];
+    const std::string p = file("params_" + std::to_string(i) + ".json", text);
+    c.push_back({"trim --params: " + name, {kCli, "trim", "--params", p}, kBadInput, needle});
+    c.push_back({"stewart --params: " + name, {kCli, "stewart", "--tilt", "0.1,0.2", "--params", p}, kBadInput, needle});
+    c.push_back({"simulate --params: " + name, hoverWith({"--params", p}, out), kBadInput, needle, "", out});
+  }
+  c.push_back({"trim --params: missing file", {kCli, "trim", "--params", dir + "/none.json"}, kBadInput, "No such file"});
+
+  // Open-loop scenario files.
+  const std::string t = R"("time": {"t_end": 0.02, "dt_out": 0.01})";
+  const std::vector<std::tuple<std::string, std::string, std::string>> scenarios = {
+      {"malformed", "{" + t + ",, }", "malformed JSON at byte"},
+      {"truncated", "{" + t + ", \"initial\": {", "malformed JSON at byte"},
+      {"empty", "", "empty"},
+      {"binary", std::string("{\"a\x00\x01", 5), "binary"},
+      {"wrong type", "{" + t + R"(, "loads": {"lift": 1}})", "field 'loads.lift'"},
+      {"unknown key", "{" + t + R"(, "integrater": {}})", "did you mean 'integrator'"},
+      {"duplicate top-level key", "{" + t + ", " + t + "}", "field 'time': duplicate key"},
+      {"duplicate nested key", R"({"time": {"t_end": 1, "dt_out": 0.1, "dt_out": 0.2}})", "field 'time.dt_out': duplicate key"},
+      {"zero mass", "{" + t + R"(, "params": {"m1": 0}})", "parameter 'm1'"},
+      {"non-axisymmetric rotor", "{" + t + R"(, "params": {"J42": 2e-6}})", "axisymmetric"},
+      {"overflow in the state", "{" + t + R"(, "initial": {"qd": [0, 0, 1e999, 0, 0, 0, 0, 0, 0, 0]}})", "field 'initial.qd[2]'"},
+      {"NaN literal in a torque", "{" + t + R"(, "torques": {"T1c3": NaN}})", "NaN or Infinity"},
+      {"state vector too short", "{" + t + R"(, "initial": {"q": [0, 0, 0, 0, 0, 0, 0, 0, 0]}})", "field 'initial.q'"},
+      {"gimbal lock +90 deg", "{" + t + R"(, "initial": {"q": {"phi2p": 1.5707963267948966}}})", "gimbal lock"},
+      {"gimbal lock -90 deg", "{" + t + R"(, "initial": {"q": {"phi2p": -1.5707963267948966}}})", "gimbal lock"},
+      {"negative t_end", R"({"time": {"t_end": -1, "dt_out": 0.01}})", "field 'time.t_end'"},
+      {"zero dt_out", R"({"time": {"t_end": 1, "dt_out": 0}})", "field 'time.dt_out'"},
+      {"zero max_steps", "{" + t + R"(, "integrator": {"max_steps": 0}})", "field 'integrator.max_steps'"},
+  };
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    const auto& [name, text, needle] = scenarios[i];
+    const std::string p = file("scenario_" + std::to_string(i) + ".json", text);
+    c.push_back({"simulate --scenario: " + name, simulate({"--scenario", p, "--out", out}), kBadInput, needle, "", out});
+  }
+  c.push_back({"simulate --scenario: a directory", simulate({"--scenario", dir + "/", "--out", out}), kBadInput, "--scenario", "", out});
+
+  // Closed-loop scenario files ("controller") through simulate.
+  const std::string cl = "{" + t + R"(, "initial": {"from": "hover"}, "controller": {)";
+  const std::vector<std::tuple<std::string, std::string, std::string>> closed = {
+      {"duplicate key in the gains", cl + R"("gains": {"tilt": {"kp": 1, "kp": 2}}}})", "field 'controller.gains.tilt.kp': duplicate key"},
+      {"unknown target metric", cl + R"("targets": {"x_rsm": 1}}})", "did you mean 'x_rms'"},
+      {"wrong type", cl + R"("model_mass_scale": "1.1"}})", "field 'controller.model_mass_scale'"},
+      {"overflow", cl + R"("gains": {"yaw": {"kd": 1e999}}}})", "field 'controller.gains.yaw.kd'"},
+      {"torques and a controller", "{" + t + R"(, "torques": {}, "controller": {}})", "field 'torques'"},
+  };
+  for (std::size_t i = 0; i < closed.size(); ++i) {
+    const auto& [name, text, needle] = closed[i];
+    const std::string p = file("sim_closed_" + std::to_string(i) + ".json", text);
+    c.push_back({"simulate closed loop: " + name, simulate({"--scenario", p, "--out", out}), kBadInput, needle, "", out});
+  }
+  const std::string cl_ok = file("sim_closed_ok.json", cl + "}}");
+  const std::string prev_out = file("previous_closed.csv", kPrevious);
+  c.push_back({"simulate closed loop: --metrics under /proc",
+               simulate({"--scenario", cl_ok, "--metrics", "/proc/acuav_m.json", "--out", out}), kBadInput, "--metrics", "", out});
+  c.push_back({"simulate closed loop: --mass-scale 0", simulate({"--scenario", cl_ok, "--mass-scale", "0", "--out", out}),
+               kBadInput, "--mass-scale", "", out});
+  c.push_back({"simulate closed loop: CVODE gives up, previous output intact",
+               simulate({"--scenario", cl_ok, "--max-steps", "1", "--out", prev_out}), kRunFailed, "CV_TOO_MUCH_WORK", "", "", prev_out});
+
+  // simulate flags: times, tolerances, integrator settings.
+  const std::vector<std::tuple<std::string, std::string, std::string>> flags = {
+      {"--t-end", "-1", "--t-end"}, {"--t-end", "nan", "--t-end"}, {"--t-end", "inf", "--t-end"},
+      {"--t-end", "1e999", "--t-end"}, {"--dt-out", "0", "--dt-out"}, {"--dt-out", "-0.01", "--dt-out"},
+      {"--dt-out", "nan", "--dt-out"}, {"--rtol", "0", "--rtol"}, {"--rtol", "nan", "--rtol"},
+      {"--atol", "-1e-10", "--atol"}, {"--max-steps", "0", "--max-steps"}, {"--max-steps", "2.5", "--max-steps"},
+      {"--rk4-step", "0", "--rk4-step"}, {"--integrator", "euler", "--integrator"}, {"--jacobian", "exactly", "--jacobian"},
+  };
+  for (const auto& [flag, value, needle] : flags)
+    c.push_back({"simulate " + flag + " " + value, hoverWith({flag, value}, out), kBadInput, needle, "", out});
+
+  // Output paths that cannot be written (as root a read-only mode would not stop the write).
+  for (const std::string& bad : {dir + "/no_such_dir/out.csv", dir, std::string(""),
+                                 std::string("/proc/acuav_out.csv"), std::string("/proc/self/status")})
+    c.push_back({"simulate --out '" + bad + "'", hoverWith({}, bad), kBadInput, "--out"});
+
+  // Forced failures of the run: exit 1, nothing written, a previous output intact.
+  const std::string prev = file("previous.csv", kPrevious);
+  c.push_back({"simulate: CVODE gives up (--max-steps 1)",
+               simulate({"--scenario", "open-loop", "--max-steps", "1", "--out", out}), kRunFailed, "CV_TOO_MUCH_WORK", "", out});
+  c.push_back({"simulate: CVODE gives up, previous output intact",
+               simulate({"--scenario", "open-loop", "--max-steps", "1", "--out", prev}), kRunFailed, "no output written", "", "", prev});
+  c.push_back({"simulate: impossible tolerance", hoverWith({"--rtol", "1e-300", "--atol", "1e-300"}, out), kRunFailed, "CV_", "", out});
+  c.push_back({"simulate: RK4 diverges (step 0.5 s)",
+               simulate({"--scenario", "open-loop", "--integrator", "rk4", "--rk4-step", "0.5", "--t-end", "20", "--out", out}),
+               kRunFailed, "simulate 'open-loop'", "", out});
+
+  // dynamics and stewart: vectors of the wrong length, NaN and Inf, singular and infeasible poses.
+  const std::string z10 = "0,0,0,0,0,0,0,0,0,0", z4 = "0,0,0,0";
+  auto dynamics = [&](const std::string& q, const std::string& qd, const std::string& tq) {
+    return std::vector<std::string>{kCli, "dynamics", "--q", q, "--qd", qd, "--torques", tq};
+  };
+  c.push_back({"dynamics: gimbal lock near -90 deg", dynamics("0,0,0,0,-1.5707963,0,0,0,0,0", z10, z4), kBadInput, "gimbal lock"});
+  c.push_back({"dynamics: Inf in qd", dynamics(z10, "0,0,0,0,0,0,0,0,-inf,0", z4), kBadInput, "--qd: element 8"});
+  c.push_back({"dynamics: 5 torques", dynamics(z10, z10, "0,0,0,0,0"), kBadInput, "--torques: expected 4"});
+  c.push_back({"dynamics --batch: NaN torque", {kCli, "dynamics", "--batch"}, kBadInput, "stdin line 1",
+               "0 0 0 0 0 0 0 0 0 0  0 0 0 0 0 0 0 0 -627 627  0 0 NaN 0.6\n"});
+  auto stewart = [&](std::vector<std::string> args) {
+    std::vector<std::string> a = {kCli, "stewart"};
+    a.insert(a.end(), args.begin(), args.end());
+    return a;
+  };
+  c.push_back({"stewart: --tilt of length 1", stewart({"--tilt", "0.1"}), kBadInput, "--tilt: expected 2"});
+  c.push_back({"stewart: --tilt NaN", stewart({"--tilt", "nan,0"}), kBadInput, "--tilt: element 0"});
+  c.push_back({"stewart: --moment Inf", stewart({"--tilt", "0.1,0.5", "--moment", "0,inf,0"}), kBadInput, "--moment: element 1"});
+  c.push_back({"stewart: --lengths of length 2", stewart({"--lengths", "0.15,0.15"}), kBadInput, "--lengths: expected 3"});
+  c.push_back({"stewart: singular pose with --moment", stewart({"--tilt", "0,0", "--moment", "0,0,0.01"}), kBadInput, "singular"});
+  c.push_back({"stewart: infeasible lengths", stewart({"--lengths", "1,1,1"}), kBadInput, "infeasible"});
+  c.push_back({"stewart: negative length", stewart({"--lengths", "0.15,-0.15,0.15"}), kBadInput, "s2"});
+  c.push_back({"stewart: singular forward kinematics (neutral, phi3'' = 0)",
+               stewart({"--lengths", "0.125,0.125,0.125"}), kBadInput, "Stewart"});
+  return c;
+}
+
+std::vector<CliCase> closedLoopCases() {
+  const std::string dir = scratchDir().string();
+  const std::string out = dir + "/cl_out";
+  std::vector<CliCase> c;
+  const std::string t = R"("time": {"t_end": 0.05, "dt_out": 0.01}, "initial": {"from": "hover"})";
+  auto cl = [&](const std::string& ctrl, const std::string& extra = "") {
+    return "{" + t + extra + R"(, "controller": {)" + ctrl + "}}";
+  };
+  const std::vector<std::tuple<std::string, std::string, std::string>> files = {
+      {"malformed", cl("\"type\": ,"), "malformed JSON at byte"},
+      {"truncated", cl("").substr(0, 30), "malformed JSON at byte"},
+      {"empty", "", "empty"},
+      {"binary", std::string("\x1f\x8b\x08\x00", 4), "binary"},
+      {"duplicate key in the gains", cl(R"("gains": {"yaw": {"kd": 1, "kd": 2}})"), "field 'controller.gains.yaw.kd': duplicate key"},
+      {"duplicate controller", "{" + t + R"(, "controller": {}, "controller": {}})", "field 'controller': duplicate key"},
+      {"wrong type", cl(R"("acceleration_feedforward": 1)"), "field 'controller.acceleration_feedforward'"},
+      {"unknown key", cl(R"("gain": {})"), "did you mean 'gains'"},
+      {"unknown target metric", cl(R"("targets": {"zrms": 1})"), "field 'controller.targets.zrms'"},
+      {"zero mass", cl("", R"(, "params": {"m4": 0})"), "parameter 'm4'"},
+      {"overflow", cl(R"("gains": {"altitude": {"ki": -1e999}})"), "field 'controller.gains.altitude.ki'"},
+      {"no controller", "{" + t + "}", "field 'controller'"},
+      {"gimbal lock", R"({"time": {"t_end": 0.05, "dt_out": 0.01}, "initial": {"q": {"phi2p": 1.5707963267948966}}, "controller": {}})",
+       "gimbal lock"},
+  };
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const auto& [name, text, needle] = files[i];
+    const std::string p = file("cl_" + std::to_string(i) + ".json", text);
+    c.push_back({"closed_loop: " + name, {kClosedLoop, p, "--out", out}, kBadInput, needle, "", out});
+  }
+  const std::string good = file("cl_good.json", cl(R"("reference": {"z": [{"t0": 0, "t1": 0.05, "to": 0.01}]})"));
+  c.push_back({"closed_loop: missing file", {kClosedLoop, dir + "/none.json", "--out", out}, kBadInput, "cannot open", "", out});
+  c.push_back({"closed_loop: --integrator bogus", {kClosedLoop, good, "--integrator", "bogus", "--out", out}, kBadInput,
+               "--integrator", "", out});
+  c.push_back({"closed_loop: --mass-scale 0", {kClosedLoop, good, "--mass-scale", "0", "--out", out}, kBadInput, "--mass-scale", "", out});
+  c.push_back({"closed_loop: --rk4-step nan", {kClosedLoop, good, "--rk4-step", "nan", "--out", out}, kBadInput, "--rk4-step", "", out});
+  c.push_back({"closed_loop: --out under /proc", {kClosedLoop, good, "--out", "/proc/acuav_cl"}, kBadInput, "/proc/acuav_cl"});
+  const std::string a_file = file("cl_not_a_dir", kPrevious);
+  c.push_back({"closed_loop: --out is a file", {kClosedLoop, good, "--out", a_file}, kBadInput, "cl_not_a_dir", "", "", a_file});
+  // A failed run: exit 1, the previous trajectory.csv intact.
+  const std::string fail = file("cl_fail.json", "{" + t + R"(, "integrator": {"max_steps": 1}, "controller": {}})");
+  const fs::path prev_dir = scratchDir() / "cl_prev";
+  fs::create_directories(prev_dir);
+  const std::string prev = writeFile(prev_dir / "trajectory.csv", kPrevious);
+  c.push_back({"closed_loop: CVODE gives up, previous output intact", {kClosedLoop, fail, "--out", prev_dir.string()},
+               kExampleRunFailed, "CV_TOO_MUCH_WORK", "", "", prev});
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("Bad-input battery, CLI acuav: exit 2 and one line, no crash, hang, NaN or output",
+          "[cli][errors][battery]") {
+  if (!acuav::test::haveProgram(kCli, "the acuav CLI")) return;
+  const std::vector<CliCase> cases = acuavCases();
+  CHECK(acuav::test::checkTable(cases, "bad-input battery (CLI acuav)", check) == cases.size());
+}
+
+TEST_CASE("Bad-input battery, CLI closed_loop: exit 2 and one line, previous output intact",
+          "[cli][errors][battery][control]") {
+  if (!acuav::test::haveProgram(kClosedLoop, "examples/closed_loop")) return;
+  const std::vector<CliCase> cases = closedLoopCases();
+  CHECK(acuav::test::checkTable(cases, "bad-input battery (CLI closed_loop)", check) == cases.size());
+}
