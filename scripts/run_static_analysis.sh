@@ -1,13 +1,27 @@
 #!/usr/bin/env bash
-# clang-tidy (checks in .clang-tidy) and cppcheck on include/ and src/. Needs a configured build
-# directory with compile_commands.json (CMAKE_EXPORT_COMPILE_COMMANDS=ON), default build/.
+# clang-tidy (checks in .clang-tidy) and cppcheck on include/ and src/.
+#
+#   bash scripts/run_static_analysis.sh          CI: every .clang-tidy check except the clang
+#                                                static analyzer (clang-analyzer-*), which alone
+#                                                costs about as much as all the others together
+#   bash scripts/run_static_analysis.sh --full   every check of .clang-tidy, the analyzer included
+#
+# clang-tidy runs on every src/cli/*.cpp; together they include every public header, and the
+# header filter of .clang-tidy reports what lies in include/acuav and src/cli. The compile
+# commands come from a Release configuration in build-tidy/ (configured only, nothing is built),
+# so the code is analysed as it ships (-O3 -DNDEBUG).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build}
+checks=()
+case "${1:-}" in
+  "") checks=(--checks=-clang-analyzer-*) ;;
+  --full) ;;
+  *) echo "run_static_analysis.sh: unknown option '$1' (expected --full or nothing)" >&2; exit 2 ;;
+esac
 jobs=$(nproc 2>/dev/null || echo 2)
-# clang-tidy on every CLI source (they include every public header of the library).
-ls src/cli/*.cpp | xargs -P "$jobs" -n 1 clang-tidy -p "$build" --quiet --extra-arg=-std=c++17
-# cppcheck on the headers and sources.
+cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+  -DACUAV_BUILD_TESTS=OFF -DACUAV_BUILD_EXAMPLES=OFF > /dev/null
+ls src/cli/*.cpp | xargs -P "$jobs" -n 1 clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 "${checks[@]}"
 cppcheck --std=c++17 --enable=warning,performance,portability --inline-suppr --quiet \
   --error-exitcode=1 --suppress=missingIncludeSystem -I include include src
-echo "acuav: static analysis clean"
+echo "acuav: static analysis clean${checks[*]:+ (${checks[*]})}"

@@ -8,7 +8,8 @@
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
 #     20000),
-#  5. clang-tidy (.clang-tidy) and cppcheck on include/ and src/.
+#  5. clang-tidy (.clang-tidy, without its clang-analyzer-* checks to stay within CI's 20 minutes;
+#     `scripts/run_static_analysis.sh --full` runs them too) and cppcheck on include/ and src/.
 #
 #   bash scripts/run_tests.sh             all of the above (CI)
 #   bash scripts/run_tests.sh --release   only the whole suite in a g++ Release build (build/,
@@ -44,7 +45,7 @@ phase "packages present"
 # 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
 CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None \
   "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" -DACUAV_SANITIZE=ON -DACUAV_WERROR=ON \
-  -DCMAKE_EXPORT_COMPILE_COMMANDS=ON > /dev/null
+  > /dev/null
 cmake --build build-asan -j"$jobs"
 phase "sanitizer build done"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
@@ -61,6 +62,7 @@ phase "find_package consumer OK"
 bash scripts/run_fuzz.sh "${ACUAV_FUZZ_RUNS:-20000}" 120
 phase "fuzzing done"
 
-# 5. Static analysis of the project's own code (compile_commands.json of build-asan/).
-bash scripts/run_static_analysis.sh build-asan
+# 5. Static analysis of the project's own code (clang-tidy without the clang static analyzer,
+#    which `bash scripts/run_static_analysis.sh --full` adds; cppcheck).
+bash scripts/run_static_analysis.sh
 phase "all CI checks passed"

@@ -191,7 +191,7 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"simulate: CVODE gives up (--max-steps 1)",
                simulate({"--scenario", "open-loop", "--max-steps", "1", "--out", out}), kRunFailed, "CV_TOO_MUCH_WORK", "", out});
   c.push_back({"simulate: CVODE gives up, previous output intact",
-               simulate({"--scenario", "open-loop", "--max-steps", "1", "--out", prev}), kRunFailed, "no output written", "", "", prev});
+               simulate({"--scenario", "open-loop", "--max-steps", "1", "--out", prev}), kRunFailed, "output not written", "", "", prev});
   c.push_back({"simulate: impossible tolerance", hoverWith({"--rtol", "1e-300", "--atol", "1e-300"}, out), kRunFailed, "CV_", "", out});
   c.push_back({"simulate: RK4 diverges (step 0.5 s)",
                simulate({"--scenario", "open-loop", "--integrator", "rk4", "--rk4-step", "0.5", "--t-end", "20", "--out", out}),

@@ -2,6 +2,7 @@
 // file, and exit status 2 with one line for every bad input. Skipped when the CLI is not built.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -166,4 +167,31 @@ TEST_CASE("acuav simulate: a failed run (max steps 1) exits 2 with one line, nam
   CHECK_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(workDir()))
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
+TEST_CASE("acuav simulate: a run that fails part-way keeps the previous output and says where its "
+          "partial rows are (<out>.partial, finite rows up to the failure)", "[sim][cli]") {
+  if (!haveCli()) return;
+  const fs::path out = workDir() / "diverge.csv";
+  const fs::path partial = workDir() / "diverge.csv.partial";
+  { std::ofstream(out) << "previous\n"; }
+  fs::remove(partial);
+  // RK4 with a 0.5 s step diverges once the open-loop vehicle tumbles (about t = 9 s).
+  const Run r = simulate("--quiet --scenario open-loop --integrator rk4 --rk4-step 0.5 --t-end 20 --out '" +
+                         out.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 2);
+  CHECK(lines(r.err) == 1);
+  CHECK_THAT(r.err, Contains("at t = ") && Contains(partial.string()));
+  std::ifstream prev(out);
+  std::string line;
+  std::getline(prev, line);
+  CHECK(line == "previous");
+  REQUIRE(fs::exists(partial));
+  const acuav::io::CsvTable t = acuav::io::readCsv(partial.string());
+  REQUIRE(t.rows.size() > 100);
+  CHECK(t.rows.front()[0] == 0.0);
+  CHECK(t.rows.back()[0] < 20.0);
+  for (const auto& row : t.rows)
+    for (double v : row) REQUIRE(std::isfinite(v));
 }

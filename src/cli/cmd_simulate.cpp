@@ -196,11 +196,16 @@ void reportRun(const std::string& name, const std::string& label, double t0, con
 }
 
 /// A failure of the run itself (divergence, gimbal lock, CVODE): exit 2 with one line that
-/// carries the statistics up to the failure; nothing written, a previous output intact.
+/// carries the statistics up to the failure. The output is not written (a previous one stays
+/// intact); the rows up to the failure, if any, are kept in `partial` and the line says where.
 [[noreturn]] void failRun(const std::string& name, const std::string& label, const IntegratorStats& stats,
-                          const std::exception& e) {
-  throw UsageError("simulate '" + name + "': " + e.what() + " (no output written; " + label +
-                   ", statistics up to t = " + fmt(stats.t_reached) + " s: " + formatStats(stats) + ")");
+                          const std::exception& e, io::AtomicFile* partial = nullptr) {
+  std::string kept;
+  if (partial) kept = partial->keepPartial();
+  throw UsageError("simulate '" + name + "': " + e.what() + " (output not written" +
+                   (kept.empty() ? std::string() : "; the rows up to the failure are in '" + kept + "'") +
+                   "; " + label + ", statistics up to t = " + fmt(stats.t_reached) + " s: " +
+                   formatStats(stats) + ")");
 }
 
 template <typename Integrator>
@@ -262,7 +267,7 @@ int runOpenLoop(const SimulateArgs& a, const std::string& path) {
     } catch (const UsageError&) {
       throw;
     } catch (const std::exception& e) {
-      failRun(s.name, label, sim.stats(), e);
+      failRun(s.name, label, sim.stats(), e, out.get());
     }
   });
   out->commit();

@@ -1,4 +1,4 @@
-// libFuzzer target for the parameter and scenario loaders (include/acuav/io).
+// libFuzzer target for the parameter, scenario and closed-loop scenario loaders (include/acuav/io).
 // Build and run: scripts/run_fuzz.sh [runs]. Every input must end in a documented exception
 // (std::invalid_argument and subclasses) or a valid object: never a crash, a hang, UB, a leak
 // or another exception type.
@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "acuav/io/control_scenario_json.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/io/scenario_json.hpp"
 
@@ -19,8 +20,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const std::invalid_argument&) {
   }
   try {
-    const nlohmann::json j = acuav::io::detail::parseText(text);
-    (void)acuav::io::scenarioFromJson(j, "fuzz.json", "/nonexistent");
+    // The scenario loaders' own parser (comments, duplicate keys, overflow), then both the
+    // open-loop and the closed-loop builders on the same document.
+    const nlohmann::json j = acuav::io::parseScenarioText(text, "fuzz.json");
+    try {
+      (void)acuav::io::scenarioFromJson(j, "fuzz.json", "/nonexistent");
+    } catch (const std::invalid_argument&) {
+    }
+    (void)acuav::io::closedLoopScenarioFromJson(j, "fuzz.json", "/nonexistent");
   } catch (const std::invalid_argument&) {
   }
   return 0;

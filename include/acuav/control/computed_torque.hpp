@@ -234,8 +234,10 @@ struct ComputedTorqueOptions {
   /// computed-torque idea applied to the horizontal loop; the thesis leaves them to the PID).
   bool compensate_drag = true;
   /// Tilt size below which the azimuth is not steered: phi3* blends from `azimuth_rest` (tilt 0)
-  /// to the commanded azimuth with weight tilt^2 / (tilt^2 + threshold^2) [rad].
-  double azimuth_tilt_threshold = 0.5 * 3.14159265358979323846 / 180.0;
+  /// to the commanded azimuth with weight tilt^2 / (tilt^2 + threshold^2) [rad]. Holding a
+  /// position leaves an x-y limit cycle whose size scales with it (hover from a 5 mm offset,
+  /// 300 s: 27 mm at 0.5 deg, 2.8 mm at 0.05 deg, 0.28 mm at 0.005 deg; docs/control.md).
+  double azimuth_tilt_threshold = 0.005 * 3.14159265358979323846 / 180.0;
   double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad]
   LoadOptions loads{};      ///< loads of the controller's internal model
 };

@@ -98,6 +98,25 @@ class AtomicFile {
   const std::string& temporaryPath() const { return tmp_; }
   bool committed() const { return committed_; }
 
+  /// For a run that failed part-way: keeps what was written so far as "<path>.partial" (renamed
+  /// from the temporary file; the destination is not touched) and returns that name, or "" when
+  /// nothing can be kept (a non-regular destination, a failed rename). Never throws.
+  std::string keepPartial() noexcept {
+    if (committed_ || direct_) return "";
+    try {
+      os_.flush();
+      buf_.close();
+      const std::string partial = target_ + ".partial";
+      std::error_code ec;
+      std::filesystem::rename(tmp_, partial, ec);
+      if (ec) return "";
+      committed_ = true;  // nothing left for the destructor to remove
+      return partial;
+    } catch (...) {
+      return "";
+    }
+  }
+
   /// Flushes, checks that every write succeeded, closes and renames the temporary file over the
   /// destination (keeping the permission bits of a file it replaces). Calling it twice is a no-op.
   /// \throws std::runtime_error naming the path if a write, the close or the rename failed; the

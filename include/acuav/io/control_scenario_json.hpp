@@ -19,7 +19,7 @@
 ///     },
 ///     "tilt_servo": "acceleration",       // or "torque" (the thesis' literal, stiff PD)
 ///     "acceleration_feedforward": true, "compensate_base_tilt": true, "compensate_drag": true,
-///     "azimuth_tilt_threshold_deg": 0.5, "azimuth_rest_deg": 0,
+///     "azimuth_tilt_threshold_deg": 0.005, "azimuth_rest_deg": 0,
 ///     "model_mass_scale": 1.0,            // the controller's model: masses times this
 ///     "targets": {"z_rms": 0.001, "yaw_rms_deg": 0.05}   // metric <= value (metrics.hpp)
 ///   }
