@@ -106,7 +106,7 @@ class AtomicFile {
     try {
       os_.flush();
       buf_.close();
-      const std::string partial = target_ + ".partial";
+      std::string partial = target_ + ".partial";
       std::error_code ec;
       std::filesystem::rename(tmp_, partial, ec);
       if (ec) return "";
