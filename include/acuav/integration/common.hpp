@@ -290,6 +290,16 @@ struct ResetOnExit {
   ~ResetOnExit() { var = value; }
 };
 
+/// The breakpoints of an integrator: sorted, without duplicates.
+/// \throws std::invalid_argument if a time is not finite.
+inline std::vector<double> sortedBreakpoints(std::vector<double> t) {
+  for (double b : t)
+    if (!std::isfinite(b)) throw std::invalid_argument("breakpoints: expected finite times");
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
+}
+
 /// t with 17 significant digits, for messages.
 inline std::string formatTime(double t) {
   std::ostringstream os;

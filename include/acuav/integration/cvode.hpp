@@ -188,11 +188,7 @@ class CvodeIntegrator {
   /// restarts (CVodeReInit), instead of stepping across with failed error tests; a step that
   /// ends on a breakpoint evaluates Q at the last double before it (its left limit).
   void setBreakpoints(std::vector<double> t) {
-    for (double b : t)
-      if (!std::isfinite(b)) throw std::invalid_argument("breakpoints: expected finite times");
-    std::sort(t.begin(), t.end());
-    t.erase(std::unique(t.begin(), t.end()), t.end());
-    breakpoints_ = std::move(t);
+    breakpoints_ = detail::sortedBreakpoints(std::move(t));
   }
 
   /// Integrates from (t0, x0) and calls `observer(t, x)` at every time of `t_out` (sorted,

@@ -41,11 +41,7 @@ class Rk4Integrator {
   /// Times where Q(t) is discontinuous: integrate() lands a step exactly on each, and a step
   /// that ends there evaluates Q at the last double before it (its left limit).
   void setBreakpoints(std::vector<double> t) {
-    for (double b : t)
-      if (!std::isfinite(b)) throw std::invalid_argument("breakpoints: expected finite times");
-    std::sort(t.begin(), t.end());
-    t.erase(std::unique(t.begin(), t.end()), t.end());
-    breakpoints_ = std::move(t);
+    breakpoints_ = detail::sortedBreakpoints(std::move(t));
   }
 
   /// One RK4 step of size h from (t, x), in place: exactly four RHS evaluations, no heap
