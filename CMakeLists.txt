@@ -11,6 +11,7 @@ option(ACUAV_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(ACUAV_BUILD_BENCHMARKS "Build the Google Benchmark suite (acuav_bench)" OFF)
 option(ACUAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ACUAV_WERROR "Treat warnings as errors for the project's own code" OFF)
+option(ACUAV_TEST_PCH "Compile the tests with one shared precompiled header (tests/test_pch.hpp)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

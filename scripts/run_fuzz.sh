@@ -11,7 +11,7 @@ out=build/fuzz
 mkdir -p "$out/corpus"
 cp tests/fuzz/corpus/* "$out/corpus/"
 cp examples/scenarios/*.json "$out/corpus/" 2>/dev/null || true
-clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+clang++ -std=c++17 -O1 -gline-tables-only -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
   -I include -isystem /usr/include/eigen3 tests/fuzz/fuzz_loaders.cpp -o "$out/fuzz_loaders"
 cd "$out"
 ./fuzz_loaders -runs="$runs" -max_total_time="$max_time" -max_len=4096 -timeout=10 \

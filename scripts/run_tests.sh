@@ -3,7 +3,8 @@
 #
 #  1. installs the missing Debian packages (apt-get; as root, or through sudo),
 #  2. the whole test suite under AddressSanitizer + UBSan: clang++ -O1, -Werror, in build-asan/
-#     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers),
+#     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers; the
+#     test files share one precompiled header, -DACUAV_TEST_PCH=ON), plus the example programs,
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
@@ -44,7 +45,7 @@ phase "packages present"
 
 # 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
 CC=clang CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None \
-  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" -DACUAV_SANITIZE=ON -DACUAV_WERROR=ON \
+  "-DCMAKE_CXX_FLAGS=-O1 -gline-tables-only" -DACUAV_SANITIZE=ON -DACUAV_WERROR=ON -DACUAV_TEST_PCH=ON \
   > /dev/null
 cmake --build build-asan -j"$jobs"
 phase "sanitizer build done"

@@ -7,21 +7,43 @@ include(Catch)
 add_library(acuav_catch_main OBJECT catch_main.cpp)
 target_link_libraries(acuav_catch_main PUBLIC Catch2::Catch2 acuav_warnings)
 
-file(GLOB ACUAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src IN LISTS ACUAV_TEST_SOURCES)
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE acuav_catch_main acuav acuav_warnings)
+# The libraries and definitions of every test file (and of the precompiled header below,
+# which must be built with exactly the same flags).
+function(acuav_test_setup target)
+  target_link_libraries(${target} PRIVATE Catch2::Catch2 acuav acuav_warnings)
   if(TARGET acuav_io)
-    target_link_libraries(${name} PRIVATE acuav_io)
+    target_link_libraries(${target} PRIVATE acuav_io)
   endif()
   if(TARGET acuav_cvode)
-    target_link_libraries(${name} PRIVATE acuav_cvode)
+    target_link_libraries(${target} PRIVATE acuav_cvode)
   endif()
-  target_compile_definitions(${name} PRIVATE
+  target_compile_definitions(${target} PRIVATE
     ACUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ACUAV_CLI_PATH="$<$<TARGET_EXISTS:acuav_cli>:$<TARGET_FILE:acuav_cli>>"
     ACUAV_CLOSED_LOOP_PATH="$<$<TARGET_EXISTS:example_closed_loop>:$<TARGET_FILE:example_closed_loop>>")
+endfunction()
+
+# -DACUAV_TEST_PCH=ON (the CI's sanitizer build): Catch2, Eigen, nlohmann-json and the acuav
+# headers are parsed once into one precompiled header that every test file reuses; that saves
+# about a fifth of each file's compile time on 2 cores. Off by default, so that the normal build
+# still proves that every test file includes what it uses. test_allocation.cpp configures Eigen
+# with macros before its includes, so it never uses the shared header.
+if(ACUAV_TEST_PCH)
+  add_library(acuav_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.cpp)
+  acuav_test_setup(acuav_test_pch)
+  target_precompile_headers(acuav_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.hpp)
+endif()
+
+file(GLOB ACUAV_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM ACUAV_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_pch.cpp)
+foreach(src IN LISTS ACUAV_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE acuav_catch_main)
+  acuav_test_setup(${name})
+  if(ACUAV_TEST_PCH AND NOT name STREQUAL "test_allocation")
+    target_precompile_headers(${name} REUSE_FROM acuav_test_pch)
+  endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()
 
@@ -32,4 +54,24 @@ endforeach()
 if(TARGET example_soak AND NOT ACUAV_SANITIZE)
   add_test(NAME soak_closed_loop_hover COMMAND example_soak)
   set_tests_properties(soak_closed_loop_hover PROPERTIES LABELS soak TIMEOUT 600)
+endif()
+
+# The example programs as a user runs them (examples/*.cpp): each must finish with exit 0 and
+# write its file. A smoke test of the programs; their numbers are checked by the test files.
+set(_acuav_example_out ${CMAKE_CURRENT_BINARY_DIR}/example_output)
+file(MAKE_DIRECTORY ${_acuav_example_out})
+if(TARGET example_hover)
+  add_test(NAME example_hover COMMAND example_hover ${_acuav_example_out}/hover.csv)
+endif()
+if(TARGET example_open_loop)
+  add_test(NAME example_open_loop COMMAND example_open_loop
+           ${PROJECT_SOURCE_DIR}/examples/scenarios/open_loop.json ${_acuav_example_out}/open_loop.csv)
+endif()
+if(TARGET example_stewart_demo)
+  add_test(NAME example_stewart_demo COMMAND example_stewart_demo)
+endif()
+if(TARGET example_closed_loop)
+  # --check: exit 3 when the scenario's own tracking targets (altitude, yaw) are missed.
+  add_test(NAME example_closed_loop COMMAND example_closed_loop
+           ${PROJECT_SOURCE_DIR}/examples/scenarios/altitude_yaw.json --out ${_acuav_example_out} --check)
 endif()

@@ -5,9 +5,6 @@
 // cond(H) table of docs/stewart.md.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -24,6 +21,7 @@
 
 #include "acuav/acuav.hpp"
 #include "acuav/mechanism/stewart.hpp"
+#include "cli_run.hpp"
 
 namespace {
 namespace st = acuav::stewart;
@@ -437,51 +435,24 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
 }
 
 namespace {
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `acuav stewart ARGS` through the shell; stdout and stderr go through temporary files.
-CliRun runStewartCli(const std::string& args) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("acuav_test_stewart_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string out = (dir / "out").string(), err = (dir / "err").string();
-  const std::string cmd = std::string("'") + ACUAV_CLI_PATH + "' stewart " + args + " >'" + out +
-                          "' 2>'" + err + "' </dev/null";
-  const int status = std::system(cmd.c_str());
-  const auto slurp = [](const std::string& p) {
-    std::ifstream in(p);
-    std::ostringstream os;
-    os << in.rdbuf();
-    return os.str();
-  };
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+// Runs `acuav stewart ARGS` in the per-process directory of tests/cli_run.hpp (removed at exit).
+acuav::test::CliRun runStewartCli(const std::string& args) {
+  return acuav::test::runCli("stewart " + args + " </dev/null", acuav::test::cliWorkDir("test_stewart"));
 }
 }  // namespace
 
 TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on bad input or a "
           "singular or infeasible pose (src/cli/cmd_stewart.cpp)",
           "[stewart][cli]") {
-  if (std::string(ACUAV_CLI_PATH).empty() || !std::filesystem::exists(ACUAV_CLI_PATH)) {
-    WARN("acuav CLI not built; skipping");
-    return;
-  }
-  const std::string params =
-      (std::filesystem::temp_directory_path() / ("acuav_stewart_p_" + std::to_string(::getpid()) + ".json"))
-          .string();
+  if (!acuav::test::haveCli()) return;
+  const std::string params = (acuav::test::cliWorkDir("test_stewart") / "params.json").string();
   std::ofstream(params) << "{\"phi3pp\": 1.0471975511965976}";
   const st::Geometry g = geometry(kRecommendedPhi3pp);
   const auto close = [](double a, double b) { return std::abs(a - b) <= 1e-15 * std::max(1.0, std::abs(b)); };
 
   SECTION("--tilt with --moment") {
-    const CliRun r = runStewartCli("--tilt=-0.3,0.2 --moment 0.01,-0.02,0.003 --params '" + params + "'");
-    REQUIRE(r.code == 0);
+    const acuav::test::CliRun r = runStewartCli("--tilt=-0.3,0.2 --moment 0.01,-0.02,0.003 --params '" + params + "'");
+    REQUIRE(r.status == 0);
     const nlohmann::json j = nlohmann::json::parse(r.out);
     const st::Legs L = st::computeLegs(g, -0.3, 0.2);
     const Vector3d f = st::legForces(g, L, Vector3d(0.01, -0.02, 0.003));
@@ -493,8 +464,8 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
     CHECK(close(j["cond"].get<double>(), st::conditionNumber(L.H)));
   }
   SECTION("--tilt without --moment prints no f, even at the singular neutral pose (phi3'' = 0)") {
-    const CliRun r = runStewartCli("--tilt 0,0");
-    REQUIRE(r.code == 0);
+    const acuav::test::CliRun r = runStewartCli("--tilt 0,0");
+    REQUIRE(r.status == 0);
     const nlohmann::json j = nlohmann::json::parse(r.out);
     CHECK(j.count("f") == 0);
     CHECK(j["s"][0].get<double>() == Approx(0.125).epsilon(1e-15));
@@ -505,8 +476,8 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
     std::ostringstream args;
     args.precision(17);
     args << "--lengths " << s(0) << "," << s(1) << "," << s(2) << " --params '" << params << "'";
-    const CliRun r = runStewartCli(args.str());
-    REQUIRE(r.code == 0);
+    const acuav::test::CliRun r = runStewartCli(args.str());
+    REQUIRE(r.status == 0);
     const nlohmann::json j = nlohmann::json::parse(r.out);
     CHECK(std::abs(j["phi2"].get<double>() - 0.25) < 1e-12);
     CHECK(std::abs(j["phi3"].get<double>() + 0.35) < 1e-12);
@@ -525,9 +496,9 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
           std::string("--lengths 0.15,0.16,0.17 --params '" + params + "'"),  // no tilt gives them
           std::string("--lengths 0.125,0.125,0.125"),           // phi3'' = 0, neutral: singular
           std::string("--lengths 0.15,-0.1,0.15")}) {
-      const CliRun r = runStewartCli(args);
+      const acuav::test::CliRun r = runStewartCli(args);
       INFO("acuav stewart " << args << "\n" << r.err);
-      CHECK(r.code == 2);
+      CHECK(r.status == 2);
       CHECK(r.out.empty());
       CHECK(std::count(r.err.begin(), r.err.end(), '\n') >= 1);
     }

@@ -1,0 +1,27 @@
+/// \file test_pch.hpp
+/// \brief The precompiled header of the test files when -DACUAV_TEST_PCH=ON (tests/CMakeLists.txt):
+///        the heavy headers that most test files include. Nothing here may depend on a macro
+///        that a test file defines before its includes.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "acuav/acuav.hpp"
+#include "acuav/dynamics/reduced_dynamics.hpp"
+#include "acuav/integration/rk4.hpp"
+#include "acuav/io/trajectory_csv.hpp"
+#if __has_include(<cvode/cvode.h>)
+#include "acuav/control/simulate.hpp"
+#include "acuav/integration/cvode.hpp"
+#endif
+#if __has_include(<nlohmann/json.hpp>)
+#include <nlohmann/json.hpp>
+
+#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/params_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#endif
