@@ -127,23 +127,31 @@ using StateX = Eigen::Matrix<double, 20, 1>;
 
 #ifdef ACUAV_BENCH_CVODE
 /// CVODE settings compared on the open-loop scenario. Every one keeps the requested tolerances
-/// (rtol 1e-8, the scenario's atol 1e-12); they differ only in how CVODE meets them.
+/// (rtol 1e-8, the scenario's atol 1e-12); they differ only in how CVODE meets them. Each
+/// setting comes twice: with acuav's kernels (CvodeOptions::optimized_kernels, the default)
+/// and as "NAME-stock" with SUNDIALS' own (the same run bit for bit, at the library's cost).
 struct CvodeSetting {
-  const char* name;  ///< "bdf-dq", ... (benchmark argument names, driver paths)
+  const char* name;  ///< "bdf-dq", "bdf-dq-stock", ... (benchmark argument names, driver paths)
   acuav::CvodeMethod method;
   acuav::CvodeJacobian jacobian;
   acuav::CvodeNonlinearSolver nonlinear_solver;
+  bool optimized_kernels;  ///< false: SUNDIALS' own vector, matrix and dense LU kernels
 };
 inline const std::vector<CvodeSetting>& cvodeSettings() {
   using M = acuav::CvodeMethod;
   using J = acuav::CvodeJacobian;
   using N = acuav::CvodeNonlinearSolver;
   static const std::vector<CvodeSetting> v = {
-      {"bdf-dq", M::kBdf, J::kDifferenceQuotient, N::kNewton},  // the library's defaults
-      {"bdf-exact", M::kBdf, J::kExact, N::kNewton},
-      {"adams-dq", M::kAdams, J::kDifferenceQuotient, N::kNewton},
-      {"adams-exact", M::kAdams, J::kExact, N::kNewton},
-      {"adams-fixedpoint", M::kAdams, J::kDifferenceQuotient, N::kFixedPoint},
+      {"bdf-dq", M::kBdf, J::kDifferenceQuotient, N::kNewton, true},  // the library's defaults
+      {"bdf-dq-stock", M::kBdf, J::kDifferenceQuotient, N::kNewton, false},
+      {"bdf-exact", M::kBdf, J::kExact, N::kNewton, true},
+      {"bdf-exact-stock", M::kBdf, J::kExact, N::kNewton, false},
+      {"adams-dq", M::kAdams, J::kDifferenceQuotient, N::kNewton, true},
+      {"adams-dq-stock", M::kAdams, J::kDifferenceQuotient, N::kNewton, false},
+      {"adams-exact", M::kAdams, J::kExact, N::kNewton, true},
+      {"adams-exact-stock", M::kAdams, J::kExact, N::kNewton, false},
+      {"adams-fixedpoint", M::kAdams, J::kDifferenceQuotient, N::kFixedPoint, true},
+      {"adams-fixedpoint-stock", M::kAdams, J::kDifferenceQuotient, N::kFixedPoint, false},
   };
   return v;
 }
@@ -176,6 +184,7 @@ struct OpenLoopCvode {
     o.max_steps = s.integrator.max_steps;
     o.jacobian = c.jacobian;
     o.nonlinear_solver = c.nonlinear_solver;
+    o.optimized_kernels = c.optimized_kernels;
     sim = std::make_unique<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>>(s.model, s.torques,
                                                                               s.loads, o);
     sim->setBreakpoints(s.torques.breakpoints());

@@ -137,7 +137,8 @@ BENCHMARK(BM_MujocoForward);
 // The open-loop scenario through CVODE at rtol 1e-8 (bench_common.hpp: OpenLoopCvode): one
 // complete integrate() per iteration, the integrator set up once outside the loop. The counters
 // are CVODE's own: steps, RHS evaluations (integrator + difference-quotient Jacobians) and
-// Jacobian evaluations.
+// Jacobian evaluations. Every setting is registered next to its "-stock" twin (SUNDIALS' own
+// kernels), so that BM_CvodeOpenLoop5s/bdf-dq and .../bdf-dq-stock are timed in one run.
 void BM_CvodeOpenLoop(benchmark::State& st, double t_end, const CvodeSetting* c) {
   OpenLoopCvode run(t_end, *c);
   acuav::IntegrationResult r;

@@ -4,7 +4,7 @@
 // PATH: forward | dense | structured | reduced | kinematics | loads | autodiff | rk4 | mujoco
 //       | cvode5[:SETTING] | cvode10[:SETTING]: N complete runs of the open-loop scenario (5 s or
 //       10 s, rtol 1e-8) through CVODE, SETTING one of bench_common.hpp's cvodeSettings()
-//       (default bdf-dq); prints CVODE's counters.
+//       (default bdf-dq; bdf-dq-stock etc. with SUNDIALS' own kernels); prints CVODE's counters.
 #include <cstring>
 #include <string>
 

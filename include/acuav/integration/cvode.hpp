@@ -1,6 +1,7 @@
 /// \file cvode.hpp
 /// \brief The CVODE integrator (SUNDIALS 6.4) for x = [q; qd] (20). The ONLY header of acuav
-///        that includes SUNDIALS; link `acuav::cvode`.
+///        that includes SUNDIALS (with integration/sundials_kernels.hpp, which it includes);
+///        link `acuav::cvode`.
 ///
 /// \code
 ///   acuav::CvodeOptions opt;                 // BDF, rtol 1e-8, atol 1e-10
@@ -14,6 +15,12 @@
 /// members, declared so that they are destroyed in the order CVodeFree, SUNNonlinSolFree,
 /// SUNLinSolFree, SUNMatDestroy, N_VDestroy, SUNContext_Free. The integrator is neither
 /// copyable nor movable (CVODE keeps a pointer to it as user data).
+///
+/// Kernels: with CvodeOptions::optimized_kernels (the default) the state vector, the matrix
+/// and the linear solver use acuav's fixed-size kernels (integration/sundials_kernels.hpp),
+/// which repeat SUNDIALS 6.4's formulas in the same order and give the same results bit for
+/// bit in a build without FMA contraction; they only remove the cost of Debian's unoptimised
+/// libsundials.
 ///
 /// Errors:
 ///  - An exception thrown by the actuation, the dynamics (e.g. SingularConfigurationError), the
@@ -44,6 +51,7 @@
 
 #include "acuav/integration/common.hpp"
 #include "acuav/integration/jacobian.hpp"
+#include "acuav/integration/sundials_kernels.hpp"
 
 namespace acuav {
 
@@ -75,6 +83,10 @@ struct CvodeOptions {
   int max_order = 0;        ///< 0: the method's maximum (5 BDF, 12 Adams)
   CvodeJacobian jacobian = CvodeJacobian::kDifferenceQuotient;
   CvodeNonlinearSolver nonlinear_solver = CvodeNonlinearSolver::kNewton;
+  /// acuav's own fixed-size kernels for SUNDIALS' vector operations, dense matrix and dense LU
+  /// (same formulas and operation order as SUNDIALS 6.4; false = SUNDIALS' own). With
+  /// kFixedPoint only the vector operations apply.
+  bool optimized_kernels = true;
 };
 
 /// A CVODE return flag < 0.
@@ -149,6 +161,8 @@ class CvodeIntegrator {
     ctx_.reset(ctx);
     y_.reset(N_VNew_Serial(kNx, ctx));
     if (!y_) throw CvodeError("CVODE: N_VNew_Serial failed", 0.0, -1, "N_VNew_Serial");
+    // Before CVodeInit and the solvers: their N_VClone()s copy the ops table, kernels included.
+    if (opts.optimized_kernels) detail::sundials_kernels::installVectorKernels<kNx>(y_.get());
     N_VConst(0.0, y_.get());
     mem_.reset(CVodeCreate(opts.method == CvodeMethod::kBdf ? CV_BDF : CV_ADAMS, ctx));
     if (!mem_) throw CvodeError("CVODE: CVodeCreate failed", 0.0, -1, "CVodeCreate");
@@ -163,8 +177,15 @@ class CvodeIntegrator {
     if (opts.nonlinear_solver == CvodeNonlinearSolver::kNewton) {
       A_.reset(SUNDenseMatrix(kNx, kNx, ctx));
       if (!A_) throw CvodeError("CVODE: SUNDenseMatrix failed", 0.0, -1, "SUNDenseMatrix");
-      ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
-      if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
+      if (opts.optimized_kernels) {
+        // Before CVodeSetLinearSolver: CVODE's saved Jacobian is a SUNMatClone() of A_.
+        detail::sundials_kernels::installMatrixKernels<kNx>(A_.get());
+        ls_.reset(detail::sundials_kernels::newDenseLu<kNx>(ctx));
+        if (!ls_) throw CvodeError("CVODE: creating the dense LU failed", 0.0, -1, "newDenseLu");
+      } else {
+        ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
+        if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
+      }
       check(CVodeSetLinearSolver(mem_.get(), ls_.get(), A_.get()), "CVodeSetLinearSolver");
       if (opts.jacobian == CvodeJacobian::kExact) {
         jacobian_ = std::make_unique<StateJacobian<Actuation>>(model_, loads_);
@@ -471,7 +492,10 @@ class CvodeIntegrator {
   double segment_end_ = kNoBreakpoint;  ///< breakpoint ending the current segment (left limits of Q)
   std::chrono::steady_clock::time_point wall0_;  ///< start of the current integrate()
   IntegratorStats totals_, stats_;
-  // SUNDIALS objects, destroyed in reverse order: mem_, nls_, ls_, A_, y_, ctx_.
+  // SUNDIALS objects, destroyed in reverse order: mem_, nls_, ls_, A_, y_, ctx_. CVODE's
+  // clones of y_ and A_ (destroyed by CVodeFree) and ls_ keep pointers to the kernel functions
+  // only (static code, no state), so the order does not depend on optimized_kernels; ls_'s
+  // free operation (DenseLu<kNx>::free or SUNDIALS') releases its own content.
   std::unique_ptr<std::remove_pointer_t<SUNContext>, detail::SunContextDeleter> ctx_;
   std::unique_ptr<std::remove_pointer_t<N_Vector>, detail::NVectorDeleter> y_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, detail::SunMatrixDeleter> A_;
