@@ -6,22 +6,37 @@
 #                                                costs about as much as all the others together
 #   bash scripts/run_static_analysis.sh --full   every check of .clang-tidy, the analyzer included
 #
-# clang-tidy runs on every src/cli/*.cpp; together they include every public header, and the
-# header filter of .clang-tidy reports what lies in include/acuav and src/cli. The compile
-# commands come from a Release configuration in build-tidy/ (configured only, nothing is built),
-# so the code is analysed as it ships (-O3 -DNDEBUG).
+# clang-tidy reads all of src/cli/*.cpp as ONE translation unit: CMake's unity source of the
+# acuav_cli target (a Release configuration in build-tidy/ with -DCMAKE_UNITY_BUILD=ON,
+# configured only, nothing is built, so the code is analysed as it ships: -O3 -DNDEBUG).
+# Together the CLI sources include every public header, and the header filter of .clang-tidy
+# reports what lies in include/acuav and src/cli. The time goes into running the checks over the
+# AST of Eigen and the acuav headers, which every CLI source includes, so one unity TU does the
+# work of six; the checks are split into groups that run in parallel on that one TU.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-checks=()
 case "${1:-}" in
-  "") checks=(--checks=-clang-analyzer-*) ;;
-  --full) ;;
+  "") full=0 ;;
+  --full) full=1 ;;
   *) echo "run_static_analysis.sh: unknown option '$1' (expected --full or nothing)" >&2; exit 2 ;;
 esac
-jobs=$(nproc 2>/dev/null || echo 2)
 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+  -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0 \
   -DACUAV_BUILD_TESTS=OFF -DACUAV_BUILD_EXAMPLES=OFF > /dev/null
-ls src/cli/*.cpp | xargs -P "$jobs" -n 1 clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 "${checks[@]}"
+unity=(build-tidy/src/CMakeFiles/acuav_cli.dir/Unity/unity_*_cxx.cxx)
+[ -f "${unity[0]}" ] || { echo "run_static_analysis.sh: no unity source in build-tidy/" >&2; exit 1; }
+# Each group adds its exclusions to the checks of .clang-tidy; together they cover all of them,
+# except bugprone-suspicious-include, which would report the unity source's own #include lines.
+groups=("-bugprone-*,-clang-analyzer-*" "-performance-*,-modernize-*,-readability-*,-misc-*,-clang-analyzer-*,-bugprone-suspicious-include")
+[ "$full" = 1 ] && groups+=("-bugprone-*,-performance-*,-modernize-*,-readability-*,-misc-*")
+pids=()
+for g in "${groups[@]}"; do
+  clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 "--checks=$g" "${unity[@]}" &
+  pids+=($!)
+done
+status=0
+for p in "${pids[@]}"; do wait "$p" || status=1; done
+[ "$status" = 0 ] || { echo "acuav: clang-tidy reported findings (above)" >&2; exit 1; }
 cppcheck --std=c++17 --enable=warning,performance,portability --inline-suppr --quiet \
   --error-exitcode=1 --suppress=missingIncludeSystem -I include include src
-echo "acuav: static analysis clean${checks[*]:+ (${checks[*]})}"
+echo "acuav: static analysis clean ($([ "$full" = 1 ] && echo "all checks" || echo "without clang-analyzer-*"))"

@@ -43,6 +43,7 @@ foreach(src IN LISTS ACUAV_TEST_SOURCES)
   acuav_test_setup(${name})
   if(ACUAV_TEST_PCH AND NOT name STREQUAL "test_allocation")
     target_precompile_headers(${name} REUSE_FROM acuav_test_pch)
+    target_link_libraries(${name} PRIVATE acuav_test_pch)  # the explicit instantiations
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()

@@ -13,6 +13,8 @@
 #include "acuav/acuav.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 
+#include "random_states.hpp"
+
 namespace {
 constexpr double kAgreeTol = 1e-10;       // issue acceptance: <= 1e-10 relative
 constexpr double kProjectionTol = 1e-12;  // P [N -D] = [M 0] etc., relative to the block's scale
@@ -21,33 +23,9 @@ constexpr int kRandomStates = 200;
 using Vq = acuav::VecQ<double>;
 using Vt = acuav::VecTau<double>;
 
-struct RandomState {
-  Vq q, qd;
-  Vt Q;
-};
-
-/// Generic states: any yaw and spin angle, roll/pitch away from gimbal lock, platform tilt up
-/// to 1 rad, rotor speeds up to 1200 rad/s (both drag fits), base rates up to 5 rad/s.
-RandomState randomState(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  RandomState s;
-  for (int i = 0; i < acuav::kNq; ++i) {
-    s.q[i] = 3.0 * u(rng);
-    s.qd[i] = 5.0 * u(rng);
-  }
-  s.q[acuav::kRoll] = 1.4 * u(rng);
-  s.q[acuav::kPitch] = 1.4 * u(rng);
-  s.q[acuav::kPhi2] = u(rng);
-  s.q[acuav::kPhi3] = u(rng);
-  s.qd[acuav::kTheta3] = 1200.0 * u(rng);
-  s.qd[acuav::kTheta4] = 1200.0 * u(rng);
-  for (int i = 0; i < acuav::kNQ; ++i) s.Q[i] = u(rng);
-  return s;
-}
-
-double relErr(const Eigen::VectorXd& a, const Eigen::VectorXd& ref) {
-  return (a - ref).norm() / std::max(ref.norm(), 1e-300);
-}
+using acuav::test::RandomState;
+using acuav::test::randomState;
+using acuav::test::relErr;
 
 /// The projection P (10 x 30) of the 30 equations onto the partial velocities: for each body's
 /// six rows, [V_k; Omega_k]^T of its mass centre and angular velocity in its resolution frame.

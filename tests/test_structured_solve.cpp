@@ -8,6 +8,8 @@
 #include "acuav/acuav.hpp"
 #include "acuav/dynamics/structured_solve.hpp"
 
+#include "random_states.hpp"
+
 namespace {
 constexpr double kAgreeTol = 1e-10;     // issue acceptance: <= 1e-10 relative (qdd and R)
 constexpr double kResidualTol = 1e-10;  // issue acceptance: K x - (A Q + f) <= 1e-10
@@ -16,31 +18,9 @@ constexpr int kRandomStates = 200;
 using Vq = acuav::VecQ<double>;
 using Vt = acuav::VecTau<double>;
 
-struct RandomState {
-  Vq q, qd;
-  Vt Q;
-};
-
-RandomState randomState(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  RandomState s;
-  for (int i = 0; i < acuav::kNq; ++i) {
-    s.q[i] = 3.0 * u(rng);
-    s.qd[i] = 5.0 * u(rng);
-  }
-  s.q[acuav::kRoll] = 1.4 * u(rng);
-  s.q[acuav::kPitch] = 1.4 * u(rng);
-  s.q[acuav::kPhi2] = u(rng);
-  s.q[acuav::kPhi3] = u(rng);
-  s.qd[acuav::kTheta3] = 1200.0 * u(rng);
-  s.qd[acuav::kTheta4] = 1200.0 * u(rng);
-  for (int i = 0; i < acuav::kNQ; ++i) s.Q[i] = u(rng);
-  return s;
-}
-
-double relErr(const Eigen::VectorXd& a, const Eigen::VectorXd& ref) {
-  return (a - ref).norm() / std::max(ref.norm(), 1e-300);
-}
+using acuav::test::RandomState;
+using acuav::test::randomState;
+using acuav::test::relErr;
 }  // namespace
 
 TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on random states, "

@@ -96,7 +96,7 @@ int runBatch(const DynamicsArgs& a) {
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 
-const CommandRegistrar kRegistrar{Command{
+const CommandRegistrar kDynamicsRegistrar{Command{
     "dynamics",
     "Direct dynamics, Eq. (3.86): generalized accelerations qdd (10) and reactions R (20) for "
     "a state (q, qd) and torques",

@@ -366,7 +366,7 @@ int runSimulate(const SimulateArgs& a) {
 #endif
 }
 
-const CommandRegistrar kRegistrar{Command{
+const CommandRegistrar kSimulateRegistrar{Command{
     "simulate",
     "Integrate a scenario (hover, open-loop, free, or a FILE.json) and write the trajectory as CSV",
     [](CLI::App& sub) -> std::function<int()> {

@@ -87,7 +87,7 @@ int runStewart(const StewartArgs& a, const CLI::App& sub) {
   return tilt ? runTilt(a, sub, g) : runLengths(a, sub, g);
 }
 
-const CommandRegistrar kRegistrar{Command{
+const CommandRegistrar kStewartRegistrar{Command{
     "stewart",
     "Stewart mechanism, Chapter 5: leg lengths, unit vectors and forces for a tilt, or the tilt "
     "for leg lengths",

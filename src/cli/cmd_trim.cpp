@@ -38,7 +38,7 @@ int runTrim(const TrimArgs& a) {
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
 
-const CommandRegistrar kRegistrar{Command{
+const CommandRegistrar kTrimRegistrar{Command{
     "trim",
     "Hover trim, Eqs. (6.1)-(6.2): rotor speeds omega3 = -omega4 and torques T233 = -T243 that "
     "hold the vehicle at rest",

@@ -43,6 +43,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <cstddef>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -312,7 +313,7 @@ struct MatrixOps {
   static int scaleAddI(sunrealtype c, SUNMatrix A) noexcept {
     sunrealtype* a = SM_DATA_D(A);
     for (int j = 0; j < N; ++j) {
-      sunrealtype* col = a + j * N;
+      sunrealtype* col = a + static_cast<std::ptrdiff_t>(j) * N;
       for (int i = 0; i < N; ++i) col[i] *= c;
       col[j] += 1.0;
     }
@@ -383,7 +384,7 @@ struct DenseLu {
     sunrealtype* a = SM_DATA_D(A);
     sunindextype* p = c->pivots;
     for (int k = 0; k < N; ++k) {
-      sunrealtype* col_k = a + k * N;
+      sunrealtype* col_k = a + static_cast<std::ptrdiff_t>(k) * N;
       int l = k;
       for (int i = k + 1; i < N; ++i)
         if (std::fabs(col_k[i]) > std::fabs(col_k[l])) l = i;
@@ -402,7 +403,7 @@ struct DenseLu {
       const sunrealtype mult = 1.0 / col_k[k];
       for (int i = k + 1; i < N; ++i) col_k[i] *= mult;
       for (int j = k + 1; j < N; ++j) {
-        sunrealtype* col_j = a + j * N;
+        sunrealtype* col_j = a + static_cast<std::ptrdiff_t>(j) * N;
         const sunrealtype a_kj = col_j[k];
         if (a_kj != 0.0)
           for (int i = k + 1; i < N; ++i) col_j[i] -= a_kj * col_k[i];
@@ -429,12 +430,12 @@ struct DenseLu {
       }
     }
     for (int k = 0; k < N - 1; ++k) {  // L y = b
-      const sunrealtype* col_k = a + k * N;
+      const sunrealtype* col_k = a + static_cast<std::ptrdiff_t>(k) * N;
       const sunrealtype yk = y[k];
       for (int i = k + 1; i < N; ++i) y[i] -= col_k[i] * yk;
     }
     for (int k = N - 1; k > 0; --k) {  // U x = y
-      const sunrealtype* col_k = a + k * N;
+      const sunrealtype* col_k = a + static_cast<std::ptrdiff_t>(k) * N;
       y[k] /= col_k[k];
       const sunrealtype yk = y[k];
       for (int i = 0; i < k; ++i) y[i] -= col_k[i] * yk;
@@ -469,9 +470,10 @@ struct DenseLu {
 template <int N>
 SUNLinearSolver newDenseLu(SUNContext ctx) noexcept {
   using L = DenseLu<N>;
+  using Content = typename L::Content;
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   if (!S) return nullptr;
-  auto* c = new (std::nothrow) typename L::Content{};
+  Content* c = new (std::nothrow) Content();
   if (!c) {
     SUNLinSolFreeEmpty(S);
     return nullptr;
