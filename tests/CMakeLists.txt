@@ -24,8 +24,10 @@ function(acuav_test_setup target)
 endfunction()
 
 # -DACUAV_TEST_PCH=ON (the CI's sanitizer build): Catch2, Eigen, nlohmann-json and the acuav
-# headers are parsed once into one precompiled header that every test file reuses; that saves
-# about a fifth of each file's compile time on 2 cores. Off by default, so that the normal build
+# headers are parsed once into one precompiled header that every test file reuses, and the
+# dynamics every file uses are compiled once (explicit instantiations in test_pch.cpp); on
+# test_control_scenarios.cpp that took 88 s -> 71 s, and the whole sanitizer build 895 s ->
+# 624 s together with Ninja and the unity CLI (scripts/run_tests.sh). Off by default, so that the normal build
 # still proves that every test file includes what it uses. test_allocation.cpp configures Eigen
 # with macros before its includes, so it never uses the shared header.
 if(ACUAV_TEST_PCH)
@@ -57,8 +59,8 @@ if(TARGET example_soak AND NOT ACUAV_SANITIZE)
   set_tests_properties(soak_closed_loop_hover PROPERTIES LABELS soak TIMEOUT 600)
 endif()
 
-# The example programs as a user runs them (examples/*.cpp): each must finish with exit 0 and
-# write its file. A smoke test of the programs; their numbers are checked by the test files.
+# The example programs as a user runs them (examples/*.cpp): each must finish with exit 0. A
+# smoke test of the programs; the numbers they print are checked by the test files.
 set(_acuav_example_out ${CMAKE_CURRENT_BINARY_DIR}/example_output)
 file(MAKE_DIRECTORY ${_acuav_example_out})
 if(TARGET example_hover)
