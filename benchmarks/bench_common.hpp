@@ -214,8 +214,8 @@ inline void checkAgreementOrAbort(bool verbose) {
     const auto red = acuav::reducedDynamics(thesis, s.q, s.qd, s.Q, opt);
     const double e1 = relErr(st.qdd, ref.qdd), e2 = relErr(st.R, ref.R), e3 = relErr(red, ref.qdd);
     if (verbose)
-      std::printf("check acuav structured vs dense LU: qdd %.2e, R %.2e; reduced qdd %.2e\n", e1,
-                  e2, e3);
+      std::fprintf(stderr, "check acuav structured vs dense LU: qdd %.2e, R %.2e; reduced qdd %.2e\n",
+                   e1, e2, e3);
     if (!(e1 <= kTolDense && e2 <= kTolDense && e3 <= kTolDense)) {
       std::fprintf(stderr, "ABORT: structured/reduced solve disagrees with the dense LU\n");
       std::exit(2);
@@ -240,7 +240,7 @@ inline void checkAgreementOrAbort(bool verbose) {
     const VecQ<double> qdd_mj = peer.qddFromQacc(kin);
     const VecQ<double> qdd = acuav::forwardDynamics(cm, s.q, s.qd, Q, c.opt).qdd;
     const double e = relErr(qdd_mj, qdd);
-    if (verbose) std::printf("check MuJoCo vs acuav (%s): qdd rel. diff %.2e\n", c.name, e);
+    if (verbose) std::fprintf(stderr, "check MuJoCo vs acuav (%s): qdd rel. diff %.2e\n", c.name, e);
     if (!(e <= kTolMujoco)) {
       std::fprintf(stderr, "ABORT: MuJoCo and acuav disagree (%s): %.3e > %.0e\n", c.name, e,
                    kTolMujoco);

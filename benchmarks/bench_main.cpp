@@ -1,7 +1,8 @@
 // acuav_bench: Google Benchmark suite of the dynamics paths, with MuJoCo's mj_forward on the
 // same model as the peer (docs/performance.md). Before any timing, main() checks that the
 // timed paths agree (structured / reduced vs dense LU to 1e-10, MuJoCo vs acuav to 1e-6) and
-// aborts otherwise.
+// aborts otherwise. The checks print on stderr, so that --benchmark_format=json on stdout is
+// valid JSON.
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"

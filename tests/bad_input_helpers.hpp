@@ -71,9 +71,10 @@ inline const std::string kAcuavProgram = ACUAV_CLI_PATH;
 inline const std::string kClosedLoopProgram = ACUAV_CLOSED_LOOP_PATH;
 
 /// Whether `path` names a built program; a WARN says which test is skipped when not.
+/// Fails the test case (never skips it) when the program is not built.
 inline bool haveProgram(const std::string& path, const char* what) {
   if (!path.empty() && fs::exists(path)) return true;
-  WARN(what << " not built (path '" << path << "'): skipped");
+  FAIL(what << " not built (path '" << path << "'): build it (ACUAV_BUILD_CLI, ACUAV_BUILD_EXAMPLES)");
   return false;
 }
 

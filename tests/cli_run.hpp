@@ -20,12 +20,12 @@ struct CliRun {
   std::string out, err;  ///< stdout and stderr
 };
 
+/// Fails the test case (never skips it) when the CLI is not built: a CLI test that returns
+/// quietly would pass in CI without testing anything.
 inline bool haveCli() {
   const std::string cli = ACUAV_CLI_PATH;
-  if (cli.empty() || !std::filesystem::exists(cli)) {
-    WARN("acuav CLI not built (ACUAV_CLI_PATH = '" << cli << "'): skipped");
-    return false;
-  }
+  if (cli.empty() || !std::filesystem::exists(cli))
+    FAIL("acuav CLI not built (ACUAV_CLI_PATH = '" << cli << "'): build the target acuav_cli");
   return true;
 }
 

@@ -7,7 +7,7 @@
 /// with the fields of `acuav::LoadOptions` (lift, drag_moment, downwash, damping,
 /// translational_drag), so that the header stays independent of the code under test.
 ///
-/// Bodies and frames (MODEL_NOTES, "Conventions" and "Points"):
+/// Bodies and frames (docs/model.md, "Conventions and reference figures"):
 ///   B1 base,       C01 = Rz(phi3') Ry(phi2') Rx(phi1'),   mass centre C1 = B + c1 u3^(1)
 ///   Bc cross-link, C0c = C01 Rz(phi3)                      (massless, used for virtual power only)
 ///   B2 platform,   C02 = C01 Rz(phi3) Ry(phi2),            C2 = Q + c2 u3^(2), Q = B + l0 u3^(1)

@@ -3,7 +3,7 @@
 ///
 /// A second-order Taylor scalar (value, d/dt, d2/dt2) carries a trajectory
 /// q(t) = q + qd t + qdd t^2 / 2 through the *positions* and *rotation matrices* of the bodies
-/// written from MODEL_NOTES (Eqs. 2.9-2.13, 2.61-2.72) with Eigen::AngleAxis. Velocities and
+/// written from docs/model.md, "Conventions" (Eqs. 2.9-2.13, 2.61-2.72) with Eigen::AngleAxis. Velocities and
 /// accelerations then come out exactly (no finite-difference error, even at rotor speeds of
 /// 600 rad/s): v = r', a = r'', omega~ = C' C^t, alpha~ = C'' C^t + C' C'^t (world frame).
 #pragma once

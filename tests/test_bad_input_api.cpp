@@ -189,6 +189,14 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, kNaN)); }, kSingular,
                {"singular configuration"}});
   c.push_back({"hoverTrim: no lift", [] { hoverTrim(Model(), LoadOptions::none()); }, kArgument, {"lift"}});
+  // pF2 < 0: the lift pF2 w^2 + pF1 w peaks at pF1^2 / (4 |pF2|) = 0.25 N per rotor, far below
+  // m g / 2 = 4.05 N, so z_dd = 0 has no root and Newton's method cannot converge.
+  c.push_back({"hoverTrim: the lift cannot carry the weight", [] {
+                 Model m;
+                 m.pF2 = -1e-6;
+                 m.pF1 = 1e-3;
+                 hoverTrim(m);
+               }, kRuntime, {"hoverTrim", "did not converge"}});
 }
 
 void addStewartCases(std::vector<BatteryCase>& c) {

@@ -8,7 +8,7 @@
 //     (docs/cli.md, `acuav simulate --help`, examples/closed_loop.cpp);
 //   - nothing on stdout that contains nan or inf (nothing at all for exit 2);
 //   - no output file written, a previous output file left intact, no temporary file left.
-// Skipped when the programs are not built. The C++ API half: test_bad_input_{api,control,sim}.cpp.
+// Fails when the programs are not built. The C++ API half: test_bad_input_{api,control,sim}.cpp.
 #include <catch2/catch.hpp>
 
 #include <filesystem>

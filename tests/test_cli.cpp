@@ -3,7 +3,7 @@
 // References: the C++ API (acuav::forwardDynamics, acuav::hoverTrim) for the same input; the
 // 17-significant-digit output must read back to the same doubles (to 1e-15 relative). The exit
 // codes and the one-line error messages are the contract of docs/cli.md. The hover figures are
-// Eqs. (6.1)-(6.2) of the thesis and MODEL_NOTES "Reference figures".
+// Eqs. (6.1)-(6.2) of the thesis and docs/model.md, "Reference figures".
 #include <catch2/catch.hpp>
 
 #include <sys/wait.h>
@@ -90,11 +90,9 @@ Run runCli(const std::string& args, const std::string& stdin_text = "") {
   return r;
 }
 
+// Fails (never skips) when the CLI is not built, so that CI cannot pass without these tests.
 bool cliAvailable() {
-  if (kCli.empty()) {
-    WARN("ACUAV_CLI_PATH is empty (the CLI is not built): skipping the CLI tests");
-    return false;
-  }
+  if (kCli.empty()) FAIL("ACUAV_CLI_PATH is empty (the CLI is not built): build the target acuav_cli");
   return true;
 }
 

@@ -74,7 +74,12 @@ TEST_CASE("The printed computed torque (4.13) is ill-posed: B-hat is singular at
   CHECK(h.column_difference <= 1e-12);
   CHECK(h.Bhat.row(1).norm() <= 1e-12);  // y row
   CHECK(h.Bhat.row(2).norm() <= 1e-12);  // z row: thrust depends on rotor speed, not torque
-  CHECK(h.Bhat(3, acuav::kT1c3) == Approx(-322.58).epsilon(1e-4));
+  // Yaw row: T1c3 acts on B1 about u3^(1) with the reaction -T1c3, and at hover nothing else
+  // couples to phi1'_dd: d(phi1'_dd)/dT1c3 = -1/J13 (= -322.58 1/(kg m^2), Table 6.1).
+  CHECK(h.Bhat(3, acuav::kT1c3) == Approx(-1.0 / m.J13).epsilon(1e-9));
+  // Regression value, not a closed form: d(x_dd)/dTc22 at hover = 7.656 (printed by this check
+  // at commit a24aa05 of acuav, Table 6.1 model). The entry itself is verified against central
+  // differences of the direct dynamics by the first test case (k = 0 is the hover state).
   CHECK(h.Bhat(0, acuav::kTc22) == Approx(7.656).epsilon(1e-3));
   CHECK(!std::isfinite(h.condition));
   std::mt19937 rng(5);
@@ -127,7 +132,8 @@ TEST_CASE("Extended system rows phi3'_dd, phi2_dd, phi3_dd equal differences in 
   }
 }
 
-TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition number 11.39",
+TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition number 11.39 "
+          "(regression value)",
           "[control]") {
   const acuav::Model m;
   Vq q, qd;
@@ -138,12 +144,19 @@ TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition
   CHECK(std::abs(e.M(0, acuav::kT1c3)) <= 1e-9);
   CHECK(std::abs(e.M(0, acuav::kTc22)) <= 1e-9);
   CHECK(e.M(0, acuav::kT243) == Approx(-e.M(0, acuav::kT233)).epsilon(1e-12));
-  CHECK(e.M(0, acuav::kT243) == Approx(458.34).epsilon(1e-4));
+  // d(z''')/dT243 = (dF/domega) (domega4/dT243) / m_tot with F = pF2 w^2 + pF1 w (Eq. 3.48)
+  // and domega4/dT243 = 1/J43: (2 pF2 w + pF1) / (m_tot J43) = 458.34 at the trim speed w, the
+  // root of 2 (pF2 w^2 + pF1 w) = m_tot g (two rotors carry the weight).
+  const double w = (-m.pF1 + std::sqrt(m.pF1 * m.pF1 + 2 * m.pF2 * m.totalMass() * m.g)) / (2 * m.pF2);
+  CHECK(e.M(0, acuav::kT243) == Approx((2 * m.pF2 * w + m.pF1) / (m.totalMass() * m.J43)).epsilon(1e-9));
   // At the trim the altitude jerk vanishes: L + M Q_trim = 0.
   const acuav::HoverTrim t = acuav::hoverTrim(m);
   CHECK(std::abs(e.L[0] + e.M.row(0).dot(Tau(0, 0, t.T233, t.T243))) <= 1e-9);
   Eigen::JacobiSVD<Eigen::Matrix4d> svd(e.M);
   const double cond = svd.singularValues()[0] / svd.singularValues()[3];
+  // Regression value: cond = 11.39 for Table 6.1, printed by this check at commit a24aa05 of
+  // acuav (the extended scheme is acuav's, docs/control.md; the thesis prints no such number).
+  // Its entries are verified above against differences of the direct dynamics.
   CHECK(cond == Approx(11.39).epsilon(1e-3));
 }
 

@@ -129,5 +129,7 @@ TEST_CASE("The thesis' literal tilt PD on the torque (Tc22 = 200 e - 50 e') is s
   REQUIRE(xc.t == Approx(1.0));
   CHECK(std::abs(xa.q[acuav::kX] - xc.q[acuav::kX]) <= 1e-6);
   h.control.options.tilt_mode = acuav::TiltServoMode::kTorque;
-  CHECK_THROWS(run(h));
+  // The state overflows within the second: a non-finite error (RK4's NonFiniteStateError or
+  // the dynamics' non-finite result), never NaN rows.
+  CHECK_THROWS_WITH(run(h), Catch::Contains("non-finite"));
 }

@@ -1,11 +1,11 @@
 // JSON parameter files (include/acuav/io/params_json.hpp).
 //
 // References:
-//  - Table 6.1 of the thesis (/work/shared/thesis/000_c741fc0e9f677b99.txt, "Table 6.1 Numerical
-//    Parameters of the UAV"), typed in here by hand, not copied from model.hpp;
+//  - Table 6.1 of the thesis ("Table 6.1 Numerical Parameters of the UAV"), typed in here by
+//    hand, not copied from model.hpp;
 //  - the lift fit Eq. (3.48) and the drag fits Eq. (3.53) (coefficients of Eqs. 3.51-3.52);
-//  - Eq. (4.23) Kd = 0.7 and Eq. (4.24) C_D = 1.17 (MODEL_NOTES: cDrag takes the fin C_D value);
-//  - MODEL_NOTES "Drag moment": the fits cross at about 538 and 1046 rad/s; the hand-over is the
+//  - Eq. (4.23) Kd = 0.7 and Eq. (4.24) C_D = 1.17 (docs/model.md, "Readings of the loads": cDrag takes the fin C_D value);
+//  - docs/model.md "Readings of the loads" (errata 15): the fits cross at about 538 and 1046 rad/s; the hand-over is the
 //    upper crossing; erratum 5: the Table 6.1 rotor inertia violates the triangle inequality.
 #include <catch2/catch.hpp>
 
@@ -122,10 +122,10 @@ TEST_CASE("defaults equal Table 6.1 and Eqs. (3.48), (3.53), (4.23), (4.24) of t
   // Eqs. (4.23), (4.24).
   CHECK(m.Kd == 0.7);
   CHECK(m.cDrag == 1.17);
-  // Chapter 5 / MODEL_NOTES: legs 120 degrees apart, phi3'' = 0.
+  // Chapter 5 / docs/model.md "Reference figures": legs 120 degrees apart, phi3'' = 0.
   CHECK(m.gamma == Approx(2 * M_PI / 3).epsilon(1e-15));
   CHECK(m.phi3pp == 0.0);
-  // MODEL_NOTES "Reference figures": total mass 0.8252 kg.
+  // docs/model.md "Reference figures": total mass 0.8252 kg.
   CHECK(m.totalMass() == Approx(0.8252).epsilon(1e-12));
 
   // Every field equals the default-constructed model (nothing is lost on the way).
@@ -137,7 +137,7 @@ TEST_CASE("defaults equal Table 6.1 and Eqs. (3.48), (3.53), (4.23), (4.24) of t
 TEST_CASE("omega_switch default is the upper root of Eq. (3.51) = Eq. (3.52) (closed form)",
           "[io]") {
   const Model m = modelFromJson("{}");
-  // MODEL_NOTES: the fits cross at about 538 and 1046 rad/s.
+  // docs/model.md, "Readings of the loads": the fits cross at about 538 and 1046 rad/s.
   CHECK(m.omega_switch == Approx(1046.58).margin(0.01));
   // Closed form of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0, typed from Eq. (3.53).
   const double a = 1.508e-5 - 1.44e-6, b = -0.02154 - 6.779e-5, c = 7.674;

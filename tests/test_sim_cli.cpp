@@ -1,5 +1,5 @@
 // `acuav simulate` end to end: the CSV it writes (header, rows, precision), the temporary
-// file, and exit status 2 with one line for every bad input. Skipped when the CLI is not built.
+// file, and exit status 2 with one line for every bad input. Fails when the CLI is not built.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "acuav/io/trajectory_csv.hpp"
+#include "acuav/model.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -27,12 +28,11 @@ struct Run {
   std::string err;
 };
 
+// Fails (never skips) when the CLI is not built, so that CI cannot pass without these tests.
 bool haveCli() {
   const std::string cli = ACUAV_CLI_PATH;
-  if (cli.empty() || !fs::exists(cli)) {
-    WARN("acuav CLI not built (ACUAV_CLI_PATH = '" << cli << "'): skipped");
-    return false;
-  }
+  if (cli.empty() || !fs::exists(cli))
+    FAIL("acuav CLI not built (ACUAV_CLI_PATH = '" << cli << "'): build the target acuav_cli");
   return true;
 }
 
@@ -93,7 +93,16 @@ TEST_CASE("acuav simulate --scenario hover writes the CSV of docs/scenarios.md a
   std::string header, row0;
   std::getline(f, header);
   std::getline(f, row0);
-  CHECK_THAT(row0, Contains("627.7892708527"));
+  // theta4_dot at the trim: the root of 2 (pF2 w^2 + pF1 w) = m g (Eq. 3.48, two rotors carry
+  // the weight; Table 6.1), 627.7892708527... rad/s, written with 17 significant digits.
+  const acuav::Model m;
+  const double w = (-m.pF1 + std::sqrt(m.pF1 * m.pF1 + 2 * m.pF2 * m.totalMass() * m.g)) / (2 * m.pF2);
+  std::size_t pos = 0;
+  for (int i = 0; i < 20; ++i) pos = row0.find(',', pos) + 1;  // column 20: theta4_dot
+  const std::string field = row0.substr(pos, row0.find(',', pos) - pos);
+  INFO("theta4_dot field '" << field << "', closed form " << w);
+  CHECK(field.size() >= 17);  // 17 significant digits and the point
+  CHECK(std::abs(std::stod(field) - w) <= 1e-9 * w);
 
   // --reactions appends the twenty R.
   const Run rr = simulate("--scenario hover --t-end 0.1 --dt-out 0.1 --reactions --rtol 1e-9 --atol 1e-11 --out '" + out.string() + "'");

@@ -146,7 +146,10 @@ TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t an
   CvodeIntegrator<Huge> blow(m, Huge{}, LoadOptions::none());
   bool all_finite = true;
   auto check_rows = [&](double, const VecX& xi) { all_finite = all_finite && xi.allFinite(); };
-  CHECK_THROWS(blow.integrate(0.0, VecX::Zero(), outputTimes(0, 1, 0.01), check_rows));
+  // The RHS refuses the overflowing accelerations (reducedDynamics: "non-finite result"), or
+  // the integrator a non-finite state (NonFiniteStateError): either way a non-finite error.
+  CHECK_THROWS_WITH(blow.integrate(0.0, VecX::Zero(), outputTimes(0, 1, 0.01), check_rows),
+                    Contains("non-finite"));
   CHECK(all_finite);
 }
 

@@ -8,10 +8,13 @@
 #endif
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <new>
+
+#include <Eigen/Geometry>
 
 #include "acuav/integration/cvode.hpp"
 #include "acuav/integration/rk4.hpp"
@@ -186,6 +189,68 @@ TEST_CASE("Ground event: free fall from h hits z = 0 at sqrt(2 h / g) in CVODE a
   REQUIRE(rb.event);
   CHECK(rb.event->t == Approx(t_hit).epsilon(1e-9));
   CHECK(std::abs(b.x.back()[kZ]) < 1e-9);
+}
+
+TEST_CASE("Base-tilt and platform-tilt events fire where the tilt, computed independently from "
+          "Eigen::AngleAxis rotations, reaches the limit (the first crossing)",
+          "[sim][events]") {
+  const Model model;
+  CvodeOptions opt;
+  opt.rtol = 1e-10;
+  opt.atol = 1e-12;
+  // Angle between u3^(1) and the vertical: C01 = Rz(phi3') Ry(phi2') Rx(phi1') (Eq. 2.9).
+  const auto base_tilt = [](const VecX& x) {
+    const Eigen::Matrix3d C01 = (Eigen::AngleAxisd(x[kYaw], Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(x[kPitch], Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(x[kRoll], Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+    return std::acos(std::clamp((C01 * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+  };
+  // CVODE from x0 with the events, all loads off, zero torques, the rows in tr; checks that the
+  // event `index` named `name` stopped the run inside (0, 5) s.
+  const auto run = [&](const VecX& x0, const Events& ev, Trajectory& tr, int index, const char* name) {
+    CvodeIntegrator<ConstantTorque> sim(model, ConstantTorque{}, LoadOptions::none(), opt);
+    sim.setEvents(ev);
+    const IntegrationResult r = sim.integrate(0.0, x0, outputTimes(0, 5, 0.01), tr);
+    REQUIRE(r.event);
+    CHECK(r.event->index == index);
+    CHECK_THAT(r.event->name, Catch::Contains(name));
+    CHECK(r.event->t > 0.0);
+    CHECK(r.event->t < 5.0);
+    CHECK(tr.t.back() == r.event->t);
+    return r;
+  };
+  SECTION("base tilt: rolling and pitching from level, all loads off") {
+    VecX x0 = VecX::Zero();
+    x0[kNq + kRoll] = 0.8;
+    x0[kNq + kPitch] = -0.5;
+    Events ev;
+    addBaseTiltEvent(ev, 0.3);
+    Trajectory tr;
+    const IntegrationResult r = run(x0, ev, tr, 0, "base tilt limit");
+    CHECK(base_tilt(r.x_final) == Approx(0.3).epsilon(1e-8));
+    for (std::size_t i = 0; i + 1 < tr.size(); ++i) CHECK(base_tilt(tr.x[i]) < 0.3);
+  }
+  SECTION("platform tilt: phi2 swinging negative, |phi2| reaches the limit") {
+    VecX x0 = VecX::Zero();
+    x0[kNq + kPhi2] = -1.0;
+    Events ev;
+    addGroundEvent(ev, -100.0);  // a second root function that must not fire
+    addPlatformTiltEvent(ev, 0.2);
+    Trajectory tr;
+    const IntegrationResult r = run(x0, ev, tr, 1, "platform tilt limit");
+    CHECK(r.x_final[kPhi2] == Approx(-0.2).epsilon(1e-8));
+    for (std::size_t i = 0; i + 1 < tr.size(); ++i) CHECK(std::abs(tr.x[i][kPhi2]) < 0.2);
+    // RK4 finds the same root (its own bracketing, docs/scenarios.md).
+    Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+    rk4.setEvents(ev);
+    Trajectory b;
+    const IntegrationResult rb = rk4.integrate(0.0, x0, outputTimes(0, 5, 0.01), b);
+    REQUIRE(rb.event);
+    CHECK(rb.event->index == 1);
+    CHECK(rb.event->t == Approx(r.event->t).epsilon(1e-6));
+    CHECK(std::abs(rb.x_final[kPhi2] + 0.2) < 1e-9);
+  }
 }
 
 TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end; bad arguments are rejected", "[sim]") {

@@ -2,7 +2,7 @@
 // an independent loop closure (Eigen::AngleAxis), finite differences, automatic differentiation,
 // the virtual-power identity, and the full Newton-Euler solution of the core (reactions R); and
 // the `acuav stewart` subcommand against the C++ API. `./test_stewart "[.table]"` prints the
-// cond(H) table of docs/stewart.md.
+// cond(H) table of docs/stewart.md (and checks its closed-form and FK columns).
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
@@ -291,8 +291,16 @@ TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (do
     // The neutral lengths: the Jacobian is rank-deficient at the solution.
     CHECK_THROWS_AS(st::forwardKinematics(g, st::computeLegs(g, 0.0, 0.0).s),
                     acuav::SingularConfigurationError);
-    // A pure yaw and its mirror image give the same lengths: the tilt is not determined.
+    // A pure yaw and its mirror image give the same lengths: the tilt is not determined, and
+    // the result says so (the first start, the neutral pose, settles; both sides of the fold
+    // fit exactly: +0.1 comes first).
     CHECK((st::computeLegs(g, 0.0, 0.1).s - st::computeLegs(g, 0.0, -0.1).s).norm() < 1e-15);
+    const st::ForwardResult yaw = st::forwardKinematics(g, st::computeLegs(g, 0.0, -0.1).s);
+    CHECK(yaw.ambiguous);
+    CHECK(std::abs(yaw.phi2) < 1e-12);
+    CHECK(std::abs(std::abs(yaw.phi3) - 0.1) < 1e-12);
+    CHECK(std::abs(yaw.alternative_phi3 + yaw.phi3) < 1e-12);  // the mirror image -phi3
+    CHECK(std::abs(yaw.alternative_phi2) < 1e-12);
     // Elsewhere a damped step leaves the singular start and Gauss-Newton finds the tilt.
     const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, 0.2, 0.1).s);
     CHECK(std::abs(r.phi2 - 0.2) < 1e-12);
@@ -323,12 +331,177 @@ TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (document
   CHECK_THROWS_WITH(st::forwardKinematics(g, s), Catch::Contains("not reachable by a tilt"));
   CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)), std::invalid_argument);
   CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, std::nan(""), 0.15)), std::invalid_argument);
-  st::ForwardOptions few;
-  few.max_iterations = 1;
-  CHECK_THROWS_AS(st::forwardKinematics(g, st::computeLegs(g, 0.4, 0.4).s, few),
-                  st::ForwardKinematicsError);
+  CHECK_THROWS_WITH(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)),
+                    Catch::Contains("s2") && Catch::Contains("positive"));
+  CHECK_THROWS_WITH(st::forwardKinematics(g, Vector3d(range(1) + 0.01, 0.15, 0.15)),
+                    Catch::Contains("s1") && Catch::Contains("infeasible"));
   CHECK_THROWS_AS(st::computeLegs(g, std::nan(""), 0.0), std::invalid_argument);
   CHECK_THROWS_AS(st::legForces(g, 0.1, 0.1, Vector3d(0, INFINITY, 0)), std::invalid_argument);
+}
+
+TEST_CASE("Forward kinematics for every phi3'': 2000 random poses |phi2| <= 0.6, phi3 in "
+          "(-pi, pi] per phi3'' come back to 1e-10 rad (identity FK(IK(phi)) = phi, issue #12)",
+          "[stewart]") {
+  constexpr double kRandomRoundTripTol = 1e-10;
+  int seed = 1200;
+  for (double pp : {0.0, 0.1, 0.3, kPi / 3, -0.7}) {
+    const st::Geometry g = geometry(pp);
+    std::mt19937 rng(++seed);
+    int failures = 0, ambiguous = 0, max_it = 0;
+    double worst = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+      const double phi2 = uniform(rng, -0.6, 0.6), phi3 = uniform(rng, -kPi, kPi);
+      const Vector3d s = st::computeLegs(g, phi2, phi3).s;
+      try {
+        const st::ForwardResult r = st::forwardKinematics(g, s);
+        const double err = std::max(std::abs(r.phi2 - phi2), std::abs(std::remainder(r.phi3 - phi3, 2 * kPi)));
+        worst = std::max(worst, err);
+        max_it = std::max(max_it, r.iterations);
+        if (!(err <= kRandomRoundTripTol)) ++failures;
+        CHECK(r.phi3 > -kPi);
+        CHECK(r.phi3 <= kPi);
+        if (r.ambiguous) {  // only a genuine second fit may be reported: check it independently
+          ++ambiguous;
+          const Vector3d s_alt = st::computeLegs(g, r.alternative_phi2, r.alternative_phi3).s;
+          CHECK((s_alt - s).cwiseAbs().maxCoeff() <= st::ForwardOptions{}.feasibility_tolerance);
+          CHECK(std::abs(std::remainder(r.alternative_phi3 - r.phi3, 2 * kPi)) > 1e-6);
+        }
+      } catch (const std::exception& e) {
+        ++failures;
+        INFO("phi3'' = " << pp << ", phi2 = " << phi2 << ", phi3 = " << phi3 << ": " << e.what());
+        CHECK(false);
+      }
+    }
+    std::printf("[stewart] FK round trip, phi3'' = %g: %d failures / 2000, max error %.3g rad, "
+                "max iterations %d, %d ambiguous (mirror image within the tolerance)\n",
+                pp, failures, worst, max_it, ambiguous);
+    CHECK(failures == 0);
+    CHECK(worst <= kRandomRoundTripTol);
+  }
+}
+
+TEST_CASE("Forward kinematics: the fold phi3 = -phi3'' of the length map (closed form of the "
+          "mean of s_k^2) and the fields of ForwardOptions",
+          "[stewart]") {
+  using Reason = st::ForwardKinematicsError::Reason;
+  const auto reason = [](const st::Geometry& g, const Vector3d& s, const st::ForwardOptions& o) {
+    try {
+      st::forwardKinematics(g, s, o);
+    } catch (const st::ForwardKinematicsError& e) {
+      return e.reason();
+    }
+    FAIL("no ForwardKinematicsError");
+    return Reason::kInfeasible;
+  };
+  SECTION("mean_k s_k^2 = l0^2 + b0^2 + d0^2 - b0 d0 (1 + cos phi2) cos(phi3 + phi3''): the "
+          "mirror pose (phi2, -2 phi3'' - phi3) has the same mean") {
+    std::mt19937 rng(1201);
+    for (double pp : {0.3, kPi / 3, -0.7}) {
+      const st::Geometry g = geometry(pp);
+      for (int trial = 0; trial < 20; ++trial) {
+        const double phi2 = uniform(rng, -0.6, 0.6), phi3 = uniform(rng, -kPi, kPi);
+        const Vector3d s = st::computeLegs(g, phi2, phi3).s;
+        const double mean = s.squaredNorm() / 3;
+        CHECK(mean == Approx(g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0 -
+                             g.b0 * g.d0 * (1 + std::cos(phi2)) * std::cos(phi3 + pp))
+                          .epsilon(1e-14));
+        CHECK(st::computeLegs(g, phi2, -2 * pp - phi3).s.squaredNorm() / 3 ==
+              Approx(mean).epsilon(1e-14));
+      }
+    }
+  }
+  SECTION("both_sides = false (the neutral start only, the behaviour before issue #12) misses "
+          "the pose on the other side of the fold; the default finds it") {
+    const st::Geometry g = geometry(0.3);
+    const Vector3d s = st::computeLegs(g, 0.2, -0.45).s;  // the example of issue #12
+    st::ForwardOptions one_side;
+    one_side.both_sides = false;
+    CHECK(reason(g, s, one_side) == Reason::kInfeasible);
+    const st::ForwardResult r = st::forwardKinematics(g, s);
+    CHECK(std::abs(r.phi2 - 0.2) < 1e-12);
+    CHECK(std::abs(r.phi3 + 0.45) < 1e-12);
+    CHECK_FALSE(r.ambiguous);
+  }
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  SECTION("max_iterations: one step is not enough -> kNoConvergence") {
+    st::ForwardOptions few;
+    few.max_iterations = 1;
+    CHECK(reason(g, st::computeLegs(g, 0.4, 0.4).s, few) == Reason::kNoConvergence);
+    CHECK_THROWS_WITH(st::forwardKinematics(g, st::computeLegs(g, 0.4, 0.4).s, few),
+                      Catch::Contains("did not converge in 1 iterations"));
+  }
+  SECTION("feasibility_tolerance: lengths 1e-7 m off a pose are accepted only with a looser bound") {
+    Vector3d s = st::computeLegs(g, 0.2, -0.1).s;
+    s(1) += 1e-7;
+    CHECK(reason(g, s, st::ForwardOptions{}) == Reason::kInfeasible);
+    st::ForwardOptions loose;
+    loose.feasibility_tolerance = 1e-6;
+    const st::ForwardResult r = st::forwardKinematics(g, s, loose);
+    CHECK(r.residual > 1e-9);
+    CHECK(r.residual <= 1e-6);
+    CHECK(std::abs(r.phi2 - 0.2) < 1e-5);
+  }
+  SECTION("max_step: 1e-3 rad per step needs more than 0.4 / 1e-3 steps from the neutral pose") {
+    const Vector3d s = st::computeLegs(g, 0.4, 0.4).s;
+    st::ForwardOptions slow;
+    slow.both_sides = false;
+    slow.max_step = 1e-3;
+    CHECK(reason(g, s, slow) == Reason::kNoConvergence);  // 50 steps of 1e-3 rad
+    slow.max_iterations = 1000;
+    const st::ForwardResult r = st::forwardKinematics(g, s, slow);
+    CHECK(r.iterations >= 400);
+    CHECK(std::abs(r.phi2 - 0.4) < 1e-12);
+    CHECK(std::abs(r.phi3 - 0.4) < 1e-12);
+  }
+  SECTION("step_tolerance: a looser bound stops earlier, still inside the quadratic phase") {
+    const Vector3d s = st::computeLegs(g, 0.3, -0.2).s;
+    st::ForwardOptions loose;
+    loose.both_sides = false;
+    loose.step_tolerance = 1e-8;  // the quadratic phase starts at steps of 1e-8 rad
+    st::ForwardOptions tight = loose;
+    tight.step_tolerance = 0;     // until the rounding floor
+    const st::ForwardResult a = st::forwardKinematics(g, s, loose), b = st::forwardKinematics(g, s, tight);
+    CHECK(a.iterations < b.iterations);
+    CHECK(std::abs(a.phi2 - 0.3) < 1e-12);  // the error after a step of h is O(h^2)
+    CHECK(std::abs(b.phi2 - 0.3) < 1e-14);
+  }
+  SECTION("min_singular_value: phi3'' = 0, neutral lengths: rank-deficient J (sigma_min ~ 1e-17 "
+          "d0) is refused by default and accepted with a bound below it") {
+    const st::Geometry g0 = geometry(0.0);
+    const Vector3d s = st::computeLegs(g0, 0.0, 0.0).s;
+    CHECK_THROWS_WITH(st::forwardKinematics(g0, s), Catch::Contains("rank-deficient"));
+    st::ForwardOptions lax;
+    lax.min_singular_value = 1e-30;
+    const st::ForwardResult r = st::forwardKinematics(g0, s, lax);
+    CHECK(std::abs(r.phi2) < 1e-12);
+    CHECK(std::abs(r.phi3) < 1e-12);
+  }
+  SECTION("initial_phi2/3: honoured first; it picks the side of an ambiguous pure yaw") {
+    const st::Geometry g0 = geometry(0.0);
+    const Vector3d s = st::computeLegs(g0, 0.0, 0.1).s;  // = the lengths of (0, -0.1)
+    st::ForwardOptions from;
+    from.initial_phi2 = 0.01;
+    from.initial_phi3 = -0.09;
+    const st::ForwardResult neg = st::forwardKinematics(g0, s, from);
+    CHECK(neg.ambiguous);
+    CHECK(std::abs(neg.phi3 + 0.1) < 1e-12);
+    CHECK(std::abs(neg.alternative_phi3 - 0.1) < 1e-12);
+    from.initial_phi3 = 0.09;
+    const st::ForwardResult pos = st::forwardKinematics(g0, s, from);
+    CHECK(std::abs(pos.phi3 - 0.1) < 1e-12);
+    CHECK(std::abs(pos.alternative_phi3 + 0.1) < 1e-12);
+    // From the solution itself: one rounding-level step.
+    st::ForwardOptions at;
+    at.initial_phi2 = 0.3;
+    at.initial_phi3 = -0.2;
+    CHECK(st::forwardKinematics(g, st::computeLegs(g, 0.3, -0.2).s, at).iterations == 1);
+  }
+  SECTION("ambiguity_tolerance: two fits closer than it are one pose") {
+    const st::Geometry g0 = geometry(0.0);
+    st::ForwardOptions wide;
+    wide.ambiguity_tolerance = 0.5;  // > |0.1 - (-0.1)|
+    CHECK_FALSE(st::forwardKinematics(g0, st::computeLegs(g0, 0.0, 0.1).s, wide).ambiguous);
+  }
 }
 
 TEST_CASE("M1c from the actuation torques, Eqs. (5.28)-(5.31) re-derived, equals C12 Mc2 "
@@ -483,6 +656,90 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
     CHECK(std::abs(j["phi3"].get<double>() + 0.35) < 1e-12);
     CHECK(j["iterations"].get<int>() >= 1);
     CHECK(j["iterations"].get<int>() <= 10);
+    CHECK(j["ambiguous"].get<bool>() == false);
+    CHECK(j.count("alternative") == 0);
+    CHECK(j["residual"].get<double>() <= 1e-9);
+  }
+  const auto lengthsArg = [](const Vector3d& s) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "--lengths " << s(0) << "," << s(1) << "," << s(2);
+    return os.str();
+  };
+  SECTION("--lengths on the other side of the fold (issue #12: phi3'' = 0.3, tilt 0.2,-0.45)") {
+    const std::string p03 = (acuav::test::cliWorkDir("test_stewart") / "p03.json").string();
+    std::ofstream(p03) << "{\"phi3pp\": 0.3}";
+    const acuav::test::CliRun r =
+        runStewartCli(lengthsArg(st::computeLegs(geometry(0.3), 0.2, -0.45).s) + " --params '" + p03 + "'");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    CHECK(std::abs(j["phi2"].get<double>() - 0.2) < 1e-12);
+    CHECK(std::abs(j["phi3"].get<double>() + 0.45) < 1e-12);
+  }
+  SECTION("--lengths of a pure yaw with phi3'' = 0: \"ambiguous\" with the mirror image; "
+          "--initial picks the side") {
+    const std::string s = lengthsArg(st::computeLegs(geometry(0.0), 0.0, 0.1).s);
+    for (const auto& [initial, phi3] : {std::pair<std::string, double>{"", 0.1},
+                                        {" --initial 0,-0.09", -0.1}, {" --initial=0.01,0.09", 0.1}}) {
+      const acuav::test::CliRun r = runStewartCli(s + initial);
+      INFO("acuav stewart " << s << initial << "\n" << r.err);
+      REQUIRE(r.status == 0);
+      const nlohmann::json j = nlohmann::json::parse(r.out);
+      CHECK(j["ambiguous"].get<bool>());
+      CHECK(std::abs(j["phi3"].get<double>() - phi3) < 1e-12);
+      CHECK(std::abs(j["alternative"][1].get<double>() + phi3) < 1e-12);
+      CHECK(std::abs(j["alternative"][0].get<double>()) < 1e-12);
+    }
+  }
+  SECTION("--initial at the solution: one iteration (the start is honoured)") {
+    const acuav::test::CliRun r = runStewartCli(lengthsArg(st::computeLegs(g, 0.3, -0.2).s) +
+                                                " --initial 0.3,-0.2 --params '" + params + "'");
+    REQUIRE(r.status == 0);
+    CHECK(nlohmann::json::parse(r.out)["iterations"].get<int>() == 1);
+  }
+  SECTION("--feasibility-tol: lengths 1e-7 m off a pose fail by default and pass with 1e-6") {
+    Vector3d s = st::computeLegs(g, 0.2, -0.1).s;
+    s(1) += 1e-7;
+    const acuav::test::CliRun strict = runStewartCli(lengthsArg(s) + " --params '" + params + "'");
+    CHECK(strict.status == 2);
+    CHECK_THAT(strict.err, Catch::Contains("not reachable by a tilt") && Catch::Contains("tolerance 1e-09"));
+    const acuav::test::CliRun loose =
+        runStewartCli(lengthsArg(s) + " --feasibility-tol 1e-6 --params '" + params + "'");
+    INFO(loose.err);
+    REQUIRE(loose.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(loose.out);
+    CHECK(j["residual"].get<double>() > 1e-9);
+    CHECK(j["residual"].get<double>() <= 1e-6);
+  }
+  SECTION("--max-cond: phi3'' = 0, tilt (0, 1e-3): cond(H) = l0 / (sqrt 2 b0 sin 1e-3) = 771") {
+    const std::string args = "--tilt 0,0.001 --moment 0,0,0.01";
+    CHECK(runStewartCli(args).status == 0);  // default bound 1e6
+    const acuav::test::CliRun r = runStewartCli(args + " --max-cond 100");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Catch::Contains("cond(H) = 771") && Catch::Contains("exceeds 100"));
+    CHECK(runStewartCli(args + " --max-cond 1000").status == 0);
+  }
+  SECTION("--initial, --max-cond, --feasibility-tol: bad values and wrong companions, exit 2") {
+    const std::string s = lengthsArg(st::computeLegs(g, 0.2, 0.1).s) + " --params '" + params + "'";
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {s + " --initial 0.1", "--initial"},
+             {s + " --initial 0.1,nan", "--initial"},
+             {s + " --initial 0.1,0.2,0.3", "--initial"},
+             {"--tilt 0.1,0.2 --initial 0,0", "--initial goes with --lengths"},
+             {"--tilt 0.1,0.2 --moment 0,0,0.01 --max-cond 0.5", "--max-cond: expected a number >= 1"},
+             {"--tilt 0.1,0.2 --moment 0,0,0.01 --max-cond nan", "--max-cond"},
+             {s + " --feasibility-tol 0", "--feasibility-tol: expected a positive finite length"},
+             {s + " --feasibility-tol -1e-9", "--feasibility-tol"},
+             {s + " --feasibility-tol inf", "--feasibility-tol"},
+             {s + " --feasibility-tol abc", "--feasibility-tol"}}) {
+      const acuav::test::CliRun r = runStewartCli(args);
+      INFO("acuav stewart " << args << "\n" << r.err);
+      CHECK(r.status == 2);
+      CHECK(r.out.empty());
+      CHECK_THAT(r.err, Catch::Contains(message));
+      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
   }
   SECTION("bad input, singular and infeasible poses: exit 2 with one line") {
     for (const std::string& args :
@@ -506,20 +763,75 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
   std::filesystem::remove(params);
 }
 
-// Not run by default (hidden tag): prints the cond(H) table of docs/stewart.md.
+namespace {
+// Forward kinematics on the 21 x 21 grid |phi2|, |phi3| <= 0.5 (step 0.05) of docs/stewart.md.
+// A pose counts as recovered when FK returns it, or reports it as the alternative of an
+// ambiguous result; a SingularConfigurationError counts apart (rank-deficient J at the pose).
+struct GridFk {
+  int failures = 0, singular = 0, ambiguous = 0;
+};
+GridFk gridForwardKinematics(const st::Geometry& g) {
+  GridFk out;
+  for (int i = -10; i <= 10; ++i)
+    for (int j = -10; j <= 10; ++j) {
+      const double p2 = 0.05 * i, p3 = 0.05 * j;
+      try {
+        const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, p2, p3).s);
+        const auto near = [&](double a2, double a3) {
+          return std::abs(a2 - p2) <= 1e-9 && std::abs(std::remainder(a3 - p3, 2 * kPi)) <= 1e-9;
+        };
+        out.ambiguous += r.ambiguous;
+        if (!near(r.phi2, r.phi3) && !(r.ambiguous && near(r.alternative_phi2, r.alternative_phi3)))
+          ++out.failures;
+      } catch (const acuav::SingularConfigurationError&) {
+        ++out.singular;
+      } catch (const std::exception&) {
+        ++out.failures;
+      }
+    }
+  return out;
+}
+const double kTablePhi3pp[] = {0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 0.9, 1.0, kPi / 3, 1.25, kPi / 2};
+}  // namespace
+
+TEST_CASE("Forward kinematics on the 21 x 21 grid for every phi3'' of the table in docs/stewart.md: "
+          "no failure; singular only at the pure yaw (0, -phi3'') where J loses rank",
+          "[stewart]") {
+  for (double pp : kTablePhi3pp) {
+    const GridFk r = gridForwardKinematics(geometry(pp));
+    // (0, -phi3'') is a grid point for phi3'' = 0, 0.1, 0.25, 0.5: all lengths equal there and
+    // ds/dphi3 ~ sin(phi3 + phi3'') = 0 (the pure-yaw closed form).
+    const bool on_grid = std::abs(std::remainder(pp / 0.05, 1.0)) < 1e-9 && pp <= 0.5;
+    INFO("phi3'' = " << pp << ": " << r.failures << " failures, " << r.singular << " singular, "
+                     << r.ambiguous << " ambiguous");
+    CHECK(r.failures == 0);
+    CHECK(r.singular == (on_grid ? 1 : 0));
+    // Ambiguous exactly on the pure-yaw line phi2 = 0: there s_k^2 = l0^2 + b0^2 + d0^2 -
+    // 2 b0 d0 cos(phi3 + phi3'') for every leg, so the mirror image (0, -2 phi3'' - phi3) has
+    // the same lengths (21 grid points, less the singular one).
+    CHECK(r.ambiguous == 21 - r.singular);
+  }
+}
+
+// Not run by default (hidden tag): prints the cond(H) table of docs/stewart.md and checks it.
 //   ./test_stewart "[.table]"
 TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/stewart.md)",
           "[.table]") {
   std::printf("| phi3'' [rad] | phi3'' [deg] | cond(H) at 0 | max cond, box 0.1 | "
               "max cond, box 0.25 | max cond, box 0.5 (at phi2, phi3) | "
-              "min sigma(J)/d0, box 0.5 | FK from 0 fails / 441 | leg range [mm], box 0.5 | "
-              "box with cond <= 100 |\n");
+              "min sigma(J)/d0, box 0.5 | FK fails / singular / ambiguous of 441 | "
+              "leg range [mm], box 0.5 | box with cond <= 100 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
-  for (double pp : {0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 0.9, 1.0, kPi / 3, 1.25, kPi / 2}) {
+  for (double pp : kTablePhi3pp) {
     const st::Geometry g = geometry(pp);
     const double c_neutral = st::conditionNumber(st::computeLegs(g, 0.0, 0.0).H);
+    // Closed form at the neutral pose (docs/stewart.md, "Singular set"): max(a, b) / min(a, b)
+    // with a = l0 / sqrt 2, b = b0 |sin phi3''|.
+    const double a = g.l0 / std::sqrt(2.0), b = g.b0 * std::abs(std::sin(pp));
+    if (pp != 0.0) CHECK(c_neutral == Approx(std::max(a, b) / std::min(a, b)).epsilon(1e-9));
     double w01 = 0, w025 = 0, w05 = 0, at2 = 0, at3 = 0, sig = INFINITY, smin = INFINITY, smax = 0;
-    int fk_fail = 0;
+    const GridFk fk = gridForwardKinematics(g);
+    CHECK(fk.failures == 0);
     const int n = 50;
     for (int i = -n; i <= n; ++i)
       for (int j = -n; j <= n; ++j) {
@@ -532,14 +844,6 @@ TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/ste
         sig = std::min(sig, st::detail::minSingularValue(st::legJacobian(g, L)) / g.d0);
         smin = std::min(smin, L.s.minCoeff());
         smax = std::max(smax, L.s.maxCoeff());
-        if (i % 5 == 0 && j % 5 == 0) {  // the 21 x 21 grid of the round-trip test
-          try {
-            const st::ForwardResult r = st::forwardKinematics(g, L.s);
-            if (std::abs(r.phi2 - p2) > 1e-9 || std::abs(r.phi3 - p3) > 1e-9) ++fk_fail;
-          } catch (const std::exception&) {
-            ++fk_fail;
-          }
-        }
       }
     // The largest box |phi2|, |phi3| <= r (step 0.01 rad, up to 1.5 rad) with cond(H) <= 100.
     double r_ok = 1.5;
@@ -548,9 +852,9 @@ TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/ste
         const double p2 = 0.01 * i, p3 = 0.01 * j, r = std::max(std::abs(p2), std::abs(p3));
         if (r < r_ok && st::conditionNumber(st::computeLegs(g, p2, p3).H) > 100) r_ok = r;
       }
-    std::printf("| %.4f | %.1f | %.4g | %.4g | %.4g | %.4g (%.2f, %.2f) | %.3g | %d | %.1f - %.1f | "
-                "%.2f |\n",
-                pp, pp * 180 / kPi, c_neutral, w01, w025, w05, at2, at3, sig, fk_fail, smin * 1e3,
-                smax * 1e3, r_ok);
+    std::printf("| %.4f | %.1f | %.4g | %.4g | %.4g | %.4g (%.2f, %.2f) | %.3g | %d / %d / %d | "
+                "%.1f - %.1f | %.2f |\n",
+                pp, pp * 180 / kPi, c_neutral, w01, w025, w05, at2, at3, sig, fk.failures,
+                fk.singular, fk.ambiguous, smin * 1e3, smax * 1e3, r_ok);
   }
 }

@@ -120,3 +120,26 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
     REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), std::invalid_argument);
   }
 }
+
+TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a non-finite result "
+          "is an error, never a NaN (forwardDynamicsDense, direct_dynamics.hpp)",
+          "[dynamics][errors]") {
+  const acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
+  SECTION("no mass and no inertia anywhere: the qdd columns of [N -D] vanish, rcond = 0") {
+    acuav::Model m;  // not validated: forwardDynamicsDense must still refuse it
+    m.m1 = m.m2 = m.m3 = m.m4 = 0;
+    m.J11 = m.J12 = m.J13 = m.J21 = m.J22 = m.J23 = 0;
+    m.J31 = m.J32 = m.J33 = m.J41 = m.J42 = m.J43 = 0;
+    CHECK_THROWS_AS(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
+                    acuav::SingularConfigurationError);
+    CHECK_THROWS_WITH(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
+                      Catch::Contains("ill-conditioned (rcond = 0"));
+  }
+  SECTION("finite torques of 1e308 N m: the rotor accelerations 1e308 / J33 overflow") {
+    const acuav::Model m;
+    const acuav::VecTau<double> Q(0, 0, 1e308, -1e308);
+    CHECK_THROWS_AS(acuav::forwardDynamicsDense(m, q, qd, Q), acuav::SingularConfigurationError);
+    CHECK_THROWS_WITH(acuav::forwardDynamicsDense(m, q, qd, Q), Catch::Contains("non-finite result"));
+  }
+}
+

@@ -6,7 +6,7 @@
 //  - the merged shards against the unsharded output: the same bytes;
 //  - the exit status 2 with one line on stderr, and the previous --out left as it was, for bad
 //    input (the contract of docs/cli.md).
-// Skipped when the CLI is not built.
+// Fails when the CLI is not built.
 #include <catch2/catch.hpp>
 
 #include <cmath>

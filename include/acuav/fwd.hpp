@@ -15,7 +15,7 @@ constexpr int kNeq = 30; ///< scalar Newton-Euler equations, Eq. (3.86)
 
 template <typename S> using VecQ = Eigen::Matrix<S, kNq, 1>;      ///< q, qd or qdd
 template <typename S> using VecTau = Eigen::Matrix<S, kNQ, 1>;    ///< Q = [T1c3, Tc22, T233, T243]
-template <typename S> using VecR = Eigen::Matrix<S, kNR, 1>;      ///< R, order of MODEL_NOTES
+template <typename S> using VecR = Eigen::Matrix<S, kNR, 1>;      ///< R, order of Eq. (3.85) (docs/model.md)
 template <typename S> using Mat3x10 = Eigen::Matrix<S, 3, kNq>;   ///< one body's influence coefficients
 
 template <typename S> struct ModelTpl;

@@ -75,7 +75,7 @@ struct ModelTpl {
   /// Table 6.1 (the same as a default-constructed model), for readability at call sites.
   static ModelTpl thesis() { return ModelTpl(); }
 
-  /// The upper root of pM2 w^2 + pM1 w = pM2h w^2 + pM1h w + pM0h (MODEL_NOTES, "Drag moment"):
+  /// The upper root of pM2 w^2 + pM1 w = pM2h w^2 + pM1h w + pM0h (docs/model.md, "Readings of the loads"; errata 15):
   /// about 1046 rad/s for Table 6.1. Throws if the fits never cross for w > 0.
   S dragFitCrossing() const {
     using std::sqrt;

@@ -63,8 +63,14 @@ int runLengths(const StewartArgs& a, const CLI::App& sub, const stewart::Geometr
   } catch (const stewart::ForwardKinematicsError& e) {
     throw UsageError(e.what());
   }
-  const std::string out = "{\"phi2\": " + jsonNumber(r.phi2) + ", \"phi3\": " + jsonNumber(r.phi3) +
-                          ", \"iterations\": " + std::to_string(r.iterations) + "}\n";
+  std::string out = "{\"phi2\": " + jsonNumber(r.phi2) + ", \"phi3\": " + jsonNumber(r.phi3) +
+                    ", \"iterations\": " + std::to_string(r.iterations) +
+                    ", \"residual\": " + jsonNumber(r.residual) +
+                    ", \"ambiguous\": " + (r.ambiguous ? "true" : "false");
+  if (r.ambiguous)
+    out += ", \"alternative\": [" + jsonNumber(r.alternative_phi2) + ", " +
+           jsonNumber(r.alternative_phi3) + "]";
+  out += "}\n";
   std::fputs(out.c_str(), stdout);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }
@@ -102,7 +108,8 @@ const CommandRegistrar kStewartRegistrar{Command{
       sub.add_option("--lengths", a->lengths, "leg lengths: forward kinematics [m]")
           ->type_name("S1,S2,S3");
       sub.add_option("--initial", a->initial,
-                     "with --lengths: start of the Newton iteration (default 0,0, the neutral pose)")
+                     "with --lengths: first start of the Gauss-Newton iteration (default 0,0, the neutral "
+                     "pose); the closed-form starts on both sides of the fold follow")
           ->type_name("PHI2,PHI3");
       sub.add_option("--max-cond", a->max_cond,
                      "with --moment: cond(H) above this is a singular pose (default 1e6)")
@@ -119,8 +126,12 @@ const CommandRegistrar kStewartRegistrar{Command{
           "             (5.40); f only with --moment: leg forces [N] on the platform along +mu_k\n"
           "             (f > 0 pushes the platform away from the base), f = H^-1 M1c / d0\n"
           "             (5.52); cond = cond(H), the 2-norm condition number.\n"
-          "  --lengths: {\"phi2\": p2, \"phi3\": p3, \"iterations\": n}, by Gauss-Newton from\n"
-          "             --initial (three lengths, two angles: the third leg is redundant).\n"
+          "  --lengths: {\"phi2\": p2, \"phi3\": p3, \"iterations\": n, \"residual\": r,\n"
+          "              \"ambiguous\": b[, \"alternative\": [p2', p3']]}, by Gauss-Newton from\n"
+          "             --initial and from both sides of the fold phi3 = -phi3'' (three lengths,\n"
+          "             two angles: the third leg is redundant); phi3 in (-pi, pi]; r = max\n"
+          "             |s(phi) - s| [m]. \"ambiguous\": true when a second tilt, \"alternative\",\n"
+          "             fits within --feasibility-tol too (near phi2 = 0: the mirror image).\n"
           "Geometry from --params: b0, d0, l0, gamma, phi3pp (default Table 6.1, phi3'' = 0).\n"
           "With phi3'' = 0 the neutral pose and the whole line phi3 = 0 are singular; see\n"
           "docs/stewart.md for the choice of phi3'' (pi/3 recommended).\n"

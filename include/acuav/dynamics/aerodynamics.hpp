@@ -17,7 +17,7 @@ struct LoadOptions {
   bool drag_moment = true;         ///< Eqs. (3.51)-(3.55)
   bool downwash = true;            ///< Eqs. (3.28)-(3.46), with erratum 3
   bool damping = true;             ///< Eq. (4.23)
-  bool translational_drag = true;  ///< Eq. (4.24), reading of MODEL_NOTES
+  bool translational_drag = true;  ///< Eq. (4.24), reading of docs/model.md
   /// Every aerodynamic load off: only gravity and actuation remain (mechanics checks).
   static constexpr LoadOptions none() { return {false, false, false, false, false}; }
   static constexpr LoadOptions all() { return {}; }
@@ -48,7 +48,7 @@ template <typename S> S liftMagnitude(const ModelTpl<S>& m, const S& w) {
 }
 
 /// Drag moment magnitude, Eqs. (3.51)-(3.52): the low-speed fit up to omega_switch, the
-/// high-speed fit above (MODEL_NOTES: continuous and positive at the upper crossing).
+/// high-speed fit above (docs/model.md, "Readings of the loads": continuous and positive at the upper crossing).
 template <typename S> S dragMagnitude(const ModelTpl<S>& m, const S& w) {
   using std::abs;
   const S a = abs(w);

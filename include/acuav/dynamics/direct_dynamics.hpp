@@ -4,7 +4,8 @@
 ///
 /// Two solves of the same 30 equations:
 ///  - forwardDynamics(): the structured solve of structured_solve.hpp (qdd from the Kane
-///    projection, then R body by body), about 9x faster; the default everywhere;
+///    projection, then R body by body), several times faster (docs/performance.md has the
+///    measured ratio); the default everywhere;
 ///  - forwardDynamicsDense(): the literal Eq. (3.86), a dense LU of [N -D] with a condition
 ///    estimate; the baseline and a cross-check (tests/test_structured_solve.cpp).
 #pragma once

@@ -8,7 +8,7 @@
 ///   12..17 B2 in F2    Eqs. (3.63), (3.77)
 ///   18..23 B3 in F2    Eqs. (3.64), (3.80)
 ///   24..29 B4 in F2    Eqs. (3.65), (3.81) with erratum 2 (gravity -u3^(0) m4 g)
-/// Columns: qdd (10), then R (20) in the order of state.hpp / MODEL_NOTES.
+/// Columns: qdd (10), then R (20) in the order of state.hpp / docs/model.md.
 #pragma once
 
 #include "acuav/dynamics/aerodynamics.hpp"
@@ -43,7 +43,6 @@ void assembleAugmentedMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k,
   A.setZero();
   f.setZero();
   const M3 I = M3::Identity();
-  const V3 e3(S(0), S(0), S(1));
   const std::array<S, 4> mass = {m.m1, m.m2, m.m3, m.m4};
   const std::array<M3, 4> J = {m.J1(), m.J2(), m.J3(), m.J4()};
   const std::array<int, 4> row = {kRowB1, kRowB2, kRowB3, kRowB4};
@@ -110,7 +109,6 @@ void assembleAugmentedMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k,
   K(kRowB4 + 3, q0 + kM241) = S(-1);
   K(kRowB4 + 4, q0 + kM242) = S(-1);
   A(kRowB4 + 5, kT243) = S(1);
-  (void)e3;
 }
 
 }  // namespace acuav

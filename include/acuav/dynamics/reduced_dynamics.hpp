@@ -1,7 +1,10 @@
 /// \file reduced_dynamics.hpp
 /// \brief Reduced direct dynamics: the 10x10 mass-matrix form M(q) qdd = h(q, qd) + S Q, obtained
 ///        by projecting the Newton-Euler equations of Section 3.4 onto the influence
-///        coefficients (Kane's equations), for users who need only qdd.
+///        coefficients (Kane's equations). This is the hot path: forwardDynamics() (through
+///        forwardDynamicsStructured(), structured_solve.hpp) takes qdd from it, and the
+///        integrators call it at every right-hand side; reducedDynamics() alone gives qdd
+///        without the reactions R.
 ///
 /// With the resolution frames of Section 3.4 (B1 in F1, B2..B4 in F2) and, for every massive body
 /// k, the known force f_k and moment n_k of the right-hand side of Eq. (3.85),
@@ -190,9 +193,9 @@ template <typename S> UpperAssemblyTpl<S> upperAssembly(const ModelTpl<S>& m) {
 
 namespace detail {
 /// In-place Cholesky factorisation A = L L^T of a fixed-size SPD matrix (lower triangle of A
-/// read, L written there). Returns false on a non-positive (or NaN) pivot. At N = 5 this
-/// costs about half of Eigen::LLT's factor + solve (callgrind: 430 vs 900 instructions; LLT
-/// uses dynamic-size inner blocks and also computes the L1 norm it keeps for rcond()).
+/// read, L written there). Returns false on a non-positive (or NaN) pivot. Cheaper than
+/// Eigen::LLT's factor + solve at N = 5 (LLT uses dynamic-size inner blocks and also computes
+/// the L1 norm it keeps for rcond()); the callgrind counts are in docs/performance.md.
 template <typename S, int N> bool choleskyInPlace(Eigen::Matrix<S, N, N>& A) {
   using std::sqrt;
   for (int j = 0; j < N; ++j) {
@@ -303,8 +306,9 @@ void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
 }
 
 /// Reduced direct dynamics: qdd from M qdd = h + S Q (Kane's form of Eq. 3.86). Allocation-free.
-/// Agrees with forwardDynamics() (the 30x30 augmented system) to rounding; it does not compute R
-/// (see forwardDynamicsStructured() in structured_solve.hpp).
+/// Agrees with forwardDynamicsDense() (the dense LU of the 30x30 augmented system) to rounding;
+/// it does not compute R (forwardDynamics() = forwardDynamicsStructured() in structured_solve.hpp
+/// adds R to this qdd).
 ///
 /// The solve uses the structure of M: the translations (M_tt = m I) and the rotors
 /// (diag(J33, J43)) are eliminated in closed form, the 5x5 attitude Schur complement

@@ -16,7 +16,8 @@
 ///     and all six of B1) hold by construction of qdd; tests/test_structured_solve.cpp checks
 ///     the full residual K x - (A Q + f) of the 30x30 system.
 /// Cost: one kinematics + loads pass, a 5x5 LLT and a few dozen 3-vector operations, against
-/// the 30x30 assembly and PartialPivLU of forwardDynamics() (see docs/performance.md).
+/// the 30x30 assembly and PartialPivLU of forwardDynamicsDense() (see docs/performance.md).
+/// forwardDynamics() (direct_dynamics.hpp) calls this solve.
 #pragma once
 
 #include "acuav/dynamics/reduced_dynamics.hpp"
@@ -76,8 +77,9 @@ VecR<S> recoverReactions(const ModelTpl<S>& m, const ReducedWorkspaceTpl<S>& ws,
   return R;
 }
 
-/// Direct dynamics, Eq. (3.86), by the structured solve: the same qdd and R as forwardDynamics()
-/// (dense LU of the 30x30 system) to rounding, at a fraction of the cost. Allocation-free.
+/// Direct dynamics, Eq. (3.86), by the structured solve: the same qdd and R as
+/// forwardDynamicsDense() (dense LU of the 30x30 system) to rounding, at a fraction of the cost.
+/// forwardDynamics() is this function. Allocation-free.
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
 /// \param[in,out] ws workspace (also holds M, h and the kinematics afterwards)

@@ -41,8 +41,10 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
     if (qdd_out) *qdd_out = res.qdd;
     return Eigen::Vector2d(res.qdd[kZ], res.qdd[kTheta4]);
   };
-  // Initial guess: the weight shared by two rotors, and the drag at that speed.
-  Eigen::Vector2d x(sqrt(model.totalMass() * model.g / (2 * model.pF2)), 0.0);
+  // Initial guess: the weight shared by two rotors, and the drag at that speed (any positive
+  // speed when pF2 <= 0, where no such speed exists).
+  const double w0 = sqrt(model.totalMass() * model.g / (2 * model.pF2));
+  Eigen::Vector2d x(std::isfinite(w0) && w0 > 0 ? w0 : 600.0, 0.0);
   x[1] = opt.drag_moment ? dragMagnitude(model, x[0]) : 0.0;
   HoverTrim out{};
   for (int it = 1; it <= 50; ++it) {
@@ -57,6 +59,7 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
     }
     const Eigen::Vector2d dx = Jac.fullPivLu().solve(-r);
     x += dx;
+    if (!x.allFinite() || !(std::abs(x[0]) < 1e6)) break;  // diverging: no hover speed
     if (std::abs(dx[0]) < 1e-12 * std::abs(x[0]) && std::abs(dx[1]) <= 1e-12 * std::max(1e-3, std::abs(x[1]))) {
       VecQ<double> qdd;
       residual(x, &qdd);
@@ -64,7 +67,9 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
       return out;
     }
   }
-  throw std::runtime_error("hoverTrim: Newton's method did not converge in 50 iterations");
+  throw std::runtime_error(
+      "hoverTrim: Newton's method did not converge in 50 iterations (does the lift pF2 w^2 + pF1 w "
+      "reach m g / 2?)");
 }
 
 }  // namespace acuav

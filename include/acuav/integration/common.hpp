@@ -310,7 +310,7 @@ inline std::string formatTime(double t) {
 
 /// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (the
 /// same qdd as forwardDynamics(), bit for bit, without the reactions, which the integrators do
-/// not use: about 12 % fewer instructions per call, docs/performance.md). Throws what
+/// not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
 /// positive definite).
 template <typename Actuation>

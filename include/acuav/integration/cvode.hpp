@@ -104,7 +104,7 @@ class CvodeError : public IntegrationError {
 
 namespace detail {
 /// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"). CVodeGetReturnFlagName() returns
-/// malloc'ed memory; it is freed here (TOOLCHAIN.md).
+/// malloc'ed memory (SUNDIALS documentation); it is freed here, or LeakSanitizer reports it.
 inline std::string cvodeFlagName(int flag) {
   char* p = CVodeGetReturnFlagName(flag);
   std::string s = p ? p : "CV_UNKNOWN";

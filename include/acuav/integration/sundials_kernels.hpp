@@ -5,7 +5,7 @@
 ///        integration/cvode.hpp (CvodeOptions::optimized_kernels).
 ///
 /// Why: Debian's libsundials 6.4.1+dfsg1-3 is compiled without optimisation, so its 20-element
-/// loops cost 5-20x what they cost at -O2 (docs/performance.md, "CVODE: the open-loop
+/// loops cost several times what they cost at -O2 (docs/performance.md, "CVODE: the open-loop
 /// scenario"). These kernels are the same loops with the length a compile-time constant,
 /// compiled with the rest of acuav.
 ///

@@ -4,9 +4,11 @@
 ///        only (no Eigen, no JSON).
 ///
 /// The content goes to a temporary file "<path>.tmp.<pid>" next to the destination (the same
-/// directory, so the same file system); commit() flushes it, checks the stream and renames it
-/// over <path>, which the operating system does atomically: a reader sees either the old file
-/// or the complete new one. Without commit() (an exception, an early return) the destructor
+/// directory, so the same file system); commit() flushes it, checks the stream, fsyncs it,
+/// renames it over <path>, which the operating system does atomically, and fsyncs the directory:
+/// a reader sees either the old file or the complete new one, and after a power loss the
+/// destination is either the old file or the complete new one too (POSIX; on Windows only the
+/// rename is done). Without commit() (an exception, an early return) the destructor
 /// removes the temporary file and the previous <path>, if any, is left as it was.
 ///
 /// \code
@@ -43,6 +45,7 @@
 #if defined(_WIN32)
 #include <process.h>
 #else
+#include <fcntl.h>
 #include <unistd.h>
 #endif
 
@@ -134,6 +137,10 @@ class AtomicFile {
                                (direct_ ? "" : "; the previous file, if any, is left as it was"));
     }
     if (!direct_) {
+      if (const int err = syncPath(tmp_, false))  // the data on disk before the rename
+        throw std::runtime_error("output file '" + path_ + "': fsync of '" + tmp_ +
+                                 "' failed: " + std::strerror(err) +
+                                 "; the previous file, if any, is left as it was");
       std::error_code ec;
       const fs::file_status old = fs::status(target_, ec);
       if (!ec && fs::is_regular_file(old)) fs::permissions(tmp_, old.permissions(), ec);
@@ -142,11 +149,35 @@ class AtomicFile {
         throw std::runtime_error("output file '" + path_ + "': cannot rename '" + tmp_ + "' to '" +
                                  target_ + "': " + ec.message() +
                                  "; the previous file, if any, is left as it was");
+      committed_ = true;
+      // The rename on disk: fsync the directory. Some file systems cannot sync a directory
+      // (EINVAL); only an I/O error is reported.
+      fs::path dir = fs::path(target_).parent_path();
+      if (dir.empty()) dir = ".";
+      if (syncPath(dir.string(), true) == EIO)
+        throw std::runtime_error("output file '" + path_ + "': written, but fsync of the directory '" +
+                                 dir.string() + "' failed: " + std::strerror(EIO));
     }
     committed_ = true;
   }
 
  private:
+  /// fsync(2) of a file or directory; 0 or the errno of the failure (always 0 on Windows).
+  static int syncPath(const std::string& p, bool directory) {
+#if defined(_WIN32)
+    (void)p;
+    (void)directory;
+    return 0;
+#else
+    const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC | (directory ? O_DIRECTORY : 0));
+    if (fd < 0) return errno;
+    int err = 0;
+    if (::fsync(fd) != 0) err = errno;
+    ::close(fd);
+    return err;
+#endif
+  }
+
   static long processId() {
 #if defined(_WIN32)
     return static_cast<long>(_getpid());

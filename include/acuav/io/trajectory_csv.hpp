@@ -92,7 +92,8 @@ class TrajectoryCsvWriter {
       throw std::runtime_error(os.str());
     }
     char b[40];
-    // Same text as printf("%.17g") (17 significant digits, round-trip exact), 3-4x faster.
+    // Same text as printf("%.17g") (17 significant digits, round-trip exact), and faster
+    // (docs/performance.md, "Figures formerly quoted in the headers").
     const std::to_chars_result r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 17);
     if (!line_.empty()) line_ += ',';
     line_.append(b, static_cast<std::size_t>(r.ptr - b));

@@ -341,32 +341,177 @@ class ForwardKinematicsError : public std::runtime_error {
 
 /// Options of forwardKinematics().
 struct ForwardOptions {
-  int max_iterations = 50;             ///< Gauss-Newton iterations before kNoConvergence
+  int max_iterations = 50;             ///< Gauss-Newton iterations per start before kNoConvergence
   double feasibility_tolerance = 1e-9; ///< max |s(phi) - s| accepted at the solution [m]
   double step_tolerance = 1e-14;       ///< converged when the step is below this [rad]
   double max_step = 0.25;              ///< largest step per iteration [rad] (keeps to one branch)
   double min_singular_value = 1e-9;    ///< sigma_min(J) / d0 below this is a singular pose
-  double initial_phi2 = 0.0;           ///< start of the iteration (the neutral pose)
+  double initial_phi2 = 0.0;           ///< the first start of the iteration (default: neutral)
   double initial_phi3 = 0.0;
+  /// Two solutions whose angles differ by more than this are two poses (an ambiguity) [rad].
+  double ambiguity_tolerance = 1e-6;
+  /// Also start on both sides of the fold phi3 = -phi3'' (and from the mirror images). false:
+  /// only initial_phi2/3, which misses about half of all poses when phi3'' != 0 (a diagnostic).
+  bool both_sides = true;
 };
 
 /// Result of forwardKinematics().
 template <typename S>
 struct ForwardResultTpl {
-  S phi2 = S(0), phi3 = S(0);  ///< the tilt [rad]
-  int iterations = 0;          ///< Gauss-Newton steps taken
+  S phi2 = S(0), phi3 = S(0);  ///< the tilt [rad]; phi3 in (-pi, pi]
+  int iterations = 0;          ///< Gauss-Newton steps of the run that found (phi2, phi3)
   double residual = 0;         ///< max_k |s_k(phi) - s_k| at the solution [m]
+  /// True when a second, different tilt fits the lengths within feasibility_tolerance too: the
+  /// lengths do not determine the pose (near phi2 = 0 every phi3 has its mirror image
+  /// -2 phi3'' - phi3). (phi2, phi3) is the closer fit (of two fits to rounding, the one from the
+  /// earlier start, initial_phi2/3 first); the other is alternative_phi2/3.
+  bool ambiguous = false;
+  double alternative_phi2 = std::numeric_limits<double>::quiet_NaN();  ///< only if ambiguous
+  double alternative_phi3 = std::numeric_limits<double>::quiet_NaN();  ///< only if ambiguous
 };
 using ForwardResult = ForwardResultTpl<double>;
+
+namespace detail {
+/// phi wrapped into (-pi, pi] (value and derivatives shift by a multiple of 2 pi).
+template <typename S> S wrapAngle(const S& phi) {
+  const double pi = 3.14159265358979323846;
+  const double v = value(phi);
+  const double w = std::remainder(v, 2 * pi);  // in [-pi, pi]
+  const double shifted = (w == -pi) ? pi : w;
+  return phi + S(shifted - v);
+}
+
+/// The two starts on either side of the fold phi3 = -phi3'' of the length map (docs/stewart.md,
+/// "Forward kinematics"). For gamma = 2 pi / 3 the discrete Fourier coefficients of s_k^2 over the
+/// legs are, with K = l0^2 + b0^2 + d0^2 and x = phi3 + phi3'',
+///   mean_k s_k^2                   = K - b0 d0 (1 + cos phi2) cos x,
+///   Re(e^{-i phi3''} sum_k s_k^2 e^{-i a_k}) / (3 d0) = -l0 sin phi2 + O(phi2^2),
+/// so sin(phi2) follows from the first harmonic and cos x from the mean; x = +-acos(...) are the
+/// two sides of the fold. For other gamma these are only starts; Gauss-Newton does the rest.
+template <typename S>
+void foldStarts(const GeometryTpl<S>& g, const Vec3<S>& s, double out[2][2]) {
+  const double b0 = value(g.b0), d0 = value(g.d0), l0 = value(g.l0), pp = value(g.phi3pp);
+  double mean = 0, re = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double s2 = value(s(k)) * value(s(k)), a = value(g.legAngle(k));
+    mean += s2 / 3;
+    re += s2 * std::cos(a + pp);  // Re(e^{-i phi3''} s_k^2 e^{-i a_k})
+  }
+  const double sin_phi2 = std::clamp(-re / (3 * l0 * d0), -1.0, 1.0);
+  const double phi2 = std::asin(sin_phi2);
+  const double K = l0 * l0 + b0 * b0 + d0 * d0;
+  const double cos_x = std::clamp((K - mean) / (b0 * d0 * (1 + std::cos(phi2))), -1.0, 1.0);
+  const double x = std::acos(cos_x);
+  out[0][0] = out[1][0] = phi2;
+  out[0][1] = x - pp;
+  out[1][1] = -x - pp;
+}
+
+/// One Gauss-Newton run of forwardKinematics() from x0.
+template <typename S>
+struct GaussNewtonRun {
+  Vec2<S> x;
+  LegsTpl<S> L;
+  int iterations = 0;
+  bool converged = false;     ///< stopped at a stationary point or with a vanishing step
+  bool met_singular = false;  ///< passed a rank-deficient iterate
+  double residual = 0;        ///< max_k |s_k(x) - s_k| [m]
+};
+
+template <typename S>
+GaussNewtonRun<S> gaussNewton(const GeometryTpl<S>& g, const Vec3<S>& s, double phi2_0,
+                              double phi3_0, const ForwardOptions& opt) {
+  auto cost = [&](const LegsTpl<S>& L) { return value((L.s - s).squaredNorm()); };
+  GaussNewtonRun<S> run;
+  Vec2<S>& x = run.x;
+  x = Vec2<S>(S(phi2_0), S(phi3_0));
+  LegsTpl<S>& L = run.L;
+  L = computeLegs(g, x(0), x(1));
+  const double d0 = value(g.d0);
+  const double sigma_singular = opt.min_singular_value * d0;
+  int& it = run.iterations;
+  bool& converged = run.converged;
+  double last_step = std::numeric_limits<double>::infinity();
+  while (it < opt.max_iterations) {
+    const Vec3<S> r = L.s - s;
+    const Mat32<S> J = legJacobian(g, L);
+    const double sigma_min = minSingularValue(J);
+    bool singular = !(sigma_min >= sigma_singular) || !(sigma_min > 0);
+    Eigen::Matrix<S, 2, 2> A = J.transpose() * J;  // Gauss-Newton: 2 x 2 normal equations
+    Vec2<S> dx;
+    // A rank-deficient iterate (the neutral pose with phi3'' = 0) is left by a damped
+    // (Levenberg-Marquardt) step; a singular solution is rejected by forwardKinematics().
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      if (singular) A += Eigen::Matrix<S, 2, 2>::Identity() * S(1e-4 * d0 * d0);
+      dx = -A.inverse() * (J.transpose() * r);
+      last_step = value(dx.template lpNorm<Eigen::Infinity>());
+      if (std::isfinite(last_step) || singular) break;
+      singular = true;  // A too ill-conditioned to invert: damp it
+    }
+    run.met_singular = run.met_singular || singular;
+    if (last_step > opt.max_step) dx *= S(opt.max_step / last_step);
+    ++it;
+    if (singular && last_step == 0) {  // at a singular point with zero gradient
+      converged = true;
+      break;
+    }
+    // Rounding of s (about eps |s|) moves the solution by about eps |s| / sigma_min: no step
+    // can be trusted below that floor.
+    const double noise_floor =
+        singular ? 0.0
+                 : 8 * std::numeric_limits<double>::epsilon() *
+                       value(s.template lpNorm<Eigen::Infinity>()) / sigma_min;
+    if (!singular && last_step <= 1e-8) {  // the quadratic phase: take the full step
+      x += dx;
+      L = computeLegs(g, x(0), x(1));
+      if (last_step <= opt.step_tolerance || last_step <= noise_floor) {
+        converged = true;
+        break;
+      }
+      continue;
+    }
+    const double c0 = cost(L);
+    S t(1);
+    LegsTpl<S> Lt = computeLegs(g, S(x(0) + dx(0)), S(x(1) + dx(1)));
+    while (cost(Lt) > c0 && value(t) > 1.0 / 1024) {
+      t = t / S(2);
+      Lt = computeLegs(g, S(x(0) + t * dx(0)), S(x(1) + t * dx(1)));
+    }
+    if (cost(Lt) > c0) {  // no descent along the Gauss-Newton direction: a stationary point
+      converged = true;
+      break;
+    }
+    x += t * dx;
+    L = Lt;
+  }
+  run.residual = value((L.s - s).template lpNorm<Eigen::Infinity>());
+  // A nonzero-residual least-squares point converges only linearly: a settled iteration that
+  // misses the lengths counts as converged (to an infeasible point), not as a failure.
+  if (!converged && last_step <= 1e-6 && run.residual > opt.feasibility_tolerance) converged = true;
+  return run;
+}
+}  // namespace detail
 
 /// Forward kinematics: the tilt (phi2, phi3) with leg lengths s. Three lengths for two angles
 /// (one leg is redundant, Section 2.2), so this is Gauss-Newton on the least-squares problem
 /// min |s(phi) - s|^2 with the analytic Jacobian (legJacobian), a step limit and backtracking;
 /// for consistent lengths the residual is zero and the convergence is quadratic.
+///
+/// The mean of s_k^2 depends on phi3 only through cos(phi3 + phi3''), so the length map folds
+/// along phi3 = -phi3'' and Gauss-Newton stays on its start's side of the fold, where the mirror
+/// pose is a local minimum with a small nonzero residual (docs/stewart.md). Hence three starts:
+/// (initial_phi2, initial_phi3), then the closed-form starts on both sides of the fold
+/// (cos(phi3 + phi3'') from the mean of s_k^2, sin(phi2) from its first harmonic); then the
+/// mirror images (phi2, -2 phi3'' - phi3) of the points where a start settled without fitting.
+/// The result is the closest fit (of equally close fits, the earliest start); a second,
+/// different pose that fits within feasibility_tolerance too is reported as an ambiguity
+/// (ForwardResult::ambiguous, alternative_phi2/3), never dropped silently.
 /// \throws std::invalid_argument if a length is not finite or not positive;
-///         ForwardKinematicsError(kInfeasible) if a length is outside lengthRange() or the
-///         least-squares residual exceeds feasibility_tolerance (lengths no tilt produces);
-///         ForwardKinematicsError(kNoConvergence) after max_iterations;
+///         ForwardKinematicsError(kInfeasible) if a length is outside lengthRange() or every
+///         start settles with a least-squares residual above feasibility_tolerance (lengths no
+///         tilt produces);
+///         ForwardKinematicsError(kNoConvergence) if no start fits and some start did not
+///         settle within max_iterations;
 ///         SingularConfigurationError if the Jacobian is rank-deficient at the solution (the
 ///         lengths do not determine the tilt there; with phi3'' = 0 the neutral pose). A
 ///         rank-deficient iterate on the way (the neutral start with phi3'' = 0) is left by a
@@ -387,96 +532,114 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
               " m is infeasible: every leg lies in [" + detail::fmt(detail::value(range(0))) + ", " +
               detail::fmt(detail::value(range(1))) + "] m");
   }
-  auto cost = [&](const LegsTpl<S>& L) { return detail::value((L.s - s).squaredNorm()); };
-  Vec2<S> x(S(opt.initial_phi2), S(opt.initial_phi3));
-  LegsTpl<S> L = computeLegs(g, x(0), x(1));
-  const double d0 = detail::value(g.d0);
-  const double sigma_singular = opt.min_singular_value * d0;
-  int it = 0;
-  bool converged = false, met_singular = false;
-  double last_step = std::numeric_limits<double>::infinity();
-  while (it < opt.max_iterations) {
-    const Vec3<S> r = L.s - s;
-    const Mat32<S> J = legJacobian(g, L);
-    const double sigma_min = detail::minSingularValue(J);
-    const bool singular = !(sigma_min >= sigma_singular);
-    met_singular = met_singular || singular;
-    Eigen::Matrix<S, 2, 2> A = J.transpose() * J;  // Gauss-Newton: 2 x 2 normal equations
-    // A rank-deficient iterate (the neutral pose with phi3'' = 0) is left by a damped
-    // (Levenberg-Marquardt) step; a singular solution is rejected after the loop.
-    if (singular) A += Eigen::Matrix<S, 2, 2>::Identity() * S(1e-4 * d0 * d0);
-    Vec2<S> dx = -A.inverse() * (J.transpose() * r);
-    last_step = detail::value(dx.template lpNorm<Eigen::Infinity>());
-    if (last_step > opt.max_step) dx *= S(opt.max_step / last_step);
-    ++it;
-    if (singular && last_step == 0) {  // at a singular point with zero gradient: checked below
-      converged = true;
-      break;
-    }
-    // Rounding of s (about eps |s|) moves the solution by about eps |s| / sigma_min: no step
-    // can be trusted below that floor.
-    const double noise_floor =
-        singular ? 0.0
-                 : 8 * std::numeric_limits<double>::epsilon() *
-                       detail::value(s.template lpNorm<Eigen::Infinity>()) / sigma_min;
-    if (!singular && last_step <= 1e-8) {  // the quadratic phase: take the full step
-      x += dx;
-      L = computeLegs(g, x(0), x(1));
-      if (last_step <= opt.step_tolerance || last_step <= noise_floor) {
-        converged = true;
-        break;
+  const double pi = 3.14159265358979323846;
+  const double pp = detail::value(g.phi3pp);
+  double fold[2][2];
+  detail::foldStarts(g, s, fold);
+  const int n_first = opt.both_sides ? 3 : 1;
+  // Starts: the user's (or the neutral pose), both sides of the fold, then (appended below) the
+  // mirror images of the points where a start settled without fitting the lengths.
+  // Last resort (gamma != 2 pi / 3, where the closed form is only approximate): a ring of
+  // eight starts around phi3 = -phi3''.
+  constexpr int kMaxStarts = 6 + 8 + 1;
+  double starts[kMaxStarts][2] = {{opt.initial_phi2, opt.initial_phi3}, {fold[0][0], fold[0][1]},
+                                  {fold[1][0], fold[1][1]}};
+  int n_starts = n_first;
+  bool have_solution = false, any_unconverged = false, met_singular = false;
+  detail::GaussNewtonRun<S> best, settled;  // the solution; the best non-fitting settled point
+  settled.residual = std::numeric_limits<double>::infinity();
+  ForwardResultTpl<S> res;
+  // Two fits within this of each other are equally good: the rounding of s, about eps |s|.
+  const double noise =
+      64 * std::numeric_limits<double>::epsilon() * detail::value(s.template lpNorm<Eigen::Infinity>());
+  const auto same_pose = [&](double a2, double a3, double b2, double b3) {
+    return std::abs(a2 - b2) <= opt.ambiguity_tolerance &&
+           std::abs(std::remainder(a3 - b3, 2 * pi)) <= opt.ambiguity_tolerance;
+  };
+  const auto try_start = [&](int i) {
+    const detail::GaussNewtonRun<S> run = detail::gaussNewton(g, s, starts[i][0], starts[i][1], opt);
+    met_singular = met_singular || run.met_singular;
+    const double x2 = detail::value(run.x(0)), x3 = detail::value(run.x(1));
+    if (run.converged && run.residual <= opt.feasibility_tolerance) {
+      if (!have_solution) {
+        best = run;
+        have_solution = true;
+        return;
       }
-      continue;
+      const double b2 = detail::value(best.x(0)), b3 = detail::value(best.x(1));
+      if (same_pose(x2, x3, b2, b3)) return;
+      // Two poses fit. The primary one is the closer fit, unless both fit to rounding (a true
+      // ambiguity such as the pure yaw and its mirror image): then the earlier start.
+      const bool swap = run.residual < best.residual && best.residual > noise;
+      if (!res.ambiguous || swap) {
+        res.ambiguous = true;
+        res.alternative_phi2 = swap ? b2 : x2;
+        res.alternative_phi3 = std::remainder(swap ? b3 : x3, 2 * pi);
+      }
+      if (swap) best = run;
+      return;
     }
-    const double c0 = cost(L);
-    S t(1);
-    LegsTpl<S> Lt = computeLegs(g, S(x(0) + dx(0)), S(x(1) + dx(1)));
-    while (cost(Lt) > c0 && detail::value(t) > 1.0 / 1024) {
-      t = t / S(2);
-      Lt = computeLegs(g, S(x(0) + t * dx(0)), S(x(1) + t * dx(1)));
+    if (!run.converged) {
+      any_unconverged = true;
+      return;
     }
-    if (cost(Lt) > c0) {  // no descent along the Gauss-Newton direction: a stationary point
-      converged = true;
-      break;
+    if (run.residual < settled.residual) settled = run;
+    if (opt.both_sides && i < 3 && !have_solution) {  // the other side of the fold from here
+      starts[n_starts][0] = x2;
+      starts[n_starts][1] = -2 * pp - x3;
+      ++n_starts;
     }
-    x += t * dx;
-    L = Lt;
+  };
+  int i = 0;
+  for (; i < n_starts; ++i) try_start(i);
+  if (!have_solution && opt.both_sides) {
+    for (int k = 0; k < 8; ++k) {
+      starts[n_starts][0] = fold[0][0];
+      starts[n_starts][1] = -pp + k * pi / 4;
+      ++n_starts;
+    }
+    for (; i < n_starts; ++i) try_start(i);
   }
-  const double residual = detail::value((L.s - s).template lpNorm<Eigen::Infinity>());
-  // A nonzero-residual least-squares point converges only linearly: a settled iteration that
-  // misses the lengths is reported as infeasible, not as a failure to converge.
-  if (!converged && last_step <= 1e-6 && residual > opt.feasibility_tolerance) converged = true;
-  if (!converged)
-    throw ForwardKinematicsError(
-        ForwardKinematicsError::Reason::kNoConvergence,
-        "Stewart: forward kinematics did not converge in " + std::to_string(opt.max_iterations) +
-            " iterations from phi2 = " + detail::fmt(opt.initial_phi2) + ", phi3 = " +
-            detail::fmt(opt.initial_phi3) + " (last " +
-            detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
-            ", residual " + detail::fmt(residual) + " m)");
-  if (!(residual <= opt.feasibility_tolerance))
+  if (opt.both_sides && have_solution && best.residual > noise && n_starts < kMaxStarts) {
+    // A fit that is not exact may be the mirror image of the pose (near phi2 = 0 both fit
+    // within the tolerance): try the other side of the fold from it.
+    starts[n_starts][0] = detail::value(best.x(0));
+    starts[n_starts][1] = -2 * pp - detail::value(best.x(1));
+    ++n_starts;
+    try_start(i);
+  }
+  if (!have_solution) {
+    if (any_unconverged)
+      throw ForwardKinematicsError(
+          ForwardKinematicsError::Reason::kNoConvergence,
+          "Stewart: forward kinematics did not converge in " + std::to_string(opt.max_iterations) +
+              " iterations from phi2 = " + detail::fmt(opt.initial_phi2) + ", phi3 = " +
+              detail::fmt(opt.initial_phi3) + " nor from the starts on both sides of the fold " +
+              "phi3 = -phi3'' (leg lengths " + detail::fmt(detail::value(s(0))) + ", " +
+              detail::fmt(detail::value(s(1))) + ", " + detail::fmt(detail::value(s(2))) + " m)");
     throw ForwardKinematicsError(
         ForwardKinematicsError::Reason::kInfeasible,
         "Stewart: leg lengths (" + detail::fmt(detail::value(s(0))) + ", " +
             detail::fmt(detail::value(s(1))) + ", " + detail::fmt(detail::value(s(2))) +
-            ") m are not reachable by a tilt: the iteration settled at " +
-            detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
-            ", which misses them by " + detail::fmt(residual) + " m (tolerance " +
+            ") m are not reachable by a tilt: from every start (both sides of the fold) the "
+            "iteration settled, at best at " +
+            detail::pose(detail::value(settled.x(0)), detail::value(settled.x(1)), pp) +
+            ", which misses them by " + detail::fmt(settled.residual) + " m (tolerance " +
             detail::fmt(opt.feasibility_tolerance) + " m)" +
             (met_singular ? "; it passed a singular pose, so another start may find a tilt" : ""));
-  const double sigma_end = detail::minSingularValue(legJacobian(g, L));
-  if (!(sigma_end >= sigma_singular))
+  }
+  const double sigma_end = detail::minSingularValue(legJacobian(g, best.L));
+  if (!(sigma_end >= opt.min_singular_value * detail::value(g.d0)))
     throw SingularConfigurationError(
         "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at the solution " +
-        detail::pose(detail::value(x(0)), detail::value(x(1)), detail::value(g.phi3pp)) +
+        detail::pose(detail::value(best.x(0)), detail::value(best.x(1)), pp) +
         " (sigma_min = " + detail::fmt(sigma_end) +
         " m): the lengths do not determine the tilt there (with phi3'' = 0: the neutral pose, "
         "and phi3 -> -phi3 at phi2 = 0 gives the same lengths; use phi3'' != 0)");
-  ForwardResultTpl<S> res;
-  res.phi2 = x(0);
-  res.phi3 = x(1);
-  res.iterations = it;
-  res.residual = residual;
+  res.phi2 = best.x(0);
+  res.phi3 = detail::wrapAngle(best.x(1));
+  res.iterations = best.iterations;
+  res.residual = best.residual;
   return res;
 }
 
