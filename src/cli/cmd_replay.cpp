@@ -1,0 +1,133 @@
+// `acuav replay TRAJ.csv --out flight.html`: one self-contained HTML page with a 3D replay of a
+// trajectory (three.js, data embedded; docs/replay.md). The page template is built from
+// web/replay/ by CMake (npm ci + esbuild) into <build>/replay/replay_template.html and installed
+// into <prefix>/share/acuav/replay/; this command fills in the title and the data.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "acuav/io/atomic_file.hpp"
+#include "acuav/io/replay_page.hpp"
+#include "acuav/io/trajectory_csv.hpp"
+#include "common.hpp"
+
+namespace acuav::cli {
+namespace {
+
+struct ReplayArgs {
+  std::string csv, out, title;
+  ModelOption model;
+};
+
+constexpr const char* kReplayTemplateName = "replay_template.html";
+constexpr const char* kReplayTemplateEnv = "ACUAV_REPLAY_TEMPLATE";
+
+/// The page template: $ACUAV_REPLAY_TEMPLATE, else beside the program (<dir>/replay/, the build
+/// tree) or in the installed share directory (<dir>/../share/acuav/replay/).
+/// \throws std::runtime_error (exit 1) with one line naming the places looked at.
+std::string replayTemplatePath() {
+  namespace fs = std::filesystem;
+  if (const char* env = std::getenv(kReplayTemplateEnv); env && *env) {
+    std::error_code ec;
+    if (!fs::is_regular_file(env, ec))
+      throw std::runtime_error(std::string("replay: the page template $") + kReplayTemplateEnv +
+                               " = '" + env + "' is not a file");
+    return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> candidates;
+  if (!ec) {
+    candidates.push_back(exe.parent_path() / "replay" / kReplayTemplateName);
+    candidates.push_back(exe.parent_path().parent_path() / "share" / "acuav" / "replay" / kReplayTemplateName);
+  }
+  std::string looked;
+  for (const fs::path& p : candidates) {
+    if (fs::is_regular_file(p, ec)) return p.string();
+    looked += (looked.empty() ? "" : ", ") + p.string();
+  }
+  throw std::runtime_error(
+      "replay: the page template is not built (looked for " +
+      (looked.empty() ? std::string("the program's directory") : looked) +
+      "); configure with node and npm on PATH (-DACUAV_BUILD_REPLAY=ON) and build the target "
+      "acuav_replay_page, or set $" + kReplayTemplateEnv + " (docs/replay.md)");
+}
+
+std::string replayReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (!in.good() && !in.eof()) throw std::runtime_error("replay: cannot read '" + path + "'");
+  return ss.str();
+}
+
+int runReplay(const ReplayArgs& a) {
+  io::CsvTable table;
+  try {
+    table = io::readCsv(a.csv);
+    io::validateReplayTable(table, a.csv);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("replay: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("replay: ") + e.what());
+  }
+  const Model model = a.model.load();
+  const std::string source = std::filesystem::path(a.csv).filename().string();
+  const std::string title = a.title.empty() ? "acuav replay: " + source : a.title;
+  const std::string data = io::replayDataJson(table, model, title, source);
+  const std::string tmpl_path = replayTemplatePath();
+  const std::string page = io::fillReplayTemplate(replayReadText(tmpl_path), tmpl_path, title, data);
+
+  io::AtomicFile out(a.out);  // std::invalid_argument (exit 2) for an unwritable path
+  out.stream() << page;
+  out.commit();
+  const double t0 = table.rows.front()[table.column("t")], t1 = table.rows.back()[table.column("t")];
+  std::fprintf(stderr, "acuav replay: %zu rows, t = %s ... %s s -> %s (%.2f MB)\n", table.rows.size(),
+               formatNumber(t0).c_str(), formatNumber(t1).c_str(), a.out.c_str(),
+               static_cast<double>(page.size()) / 1e6);
+  return 0;
+}
+
+const CommandRegistrar kReplayRegistrar{Command{
+    "replay",
+    "Write a self-contained HTML page with a 3D replay of a trajectory CSV (three.js; "
+    "docs/replay.md)",
+    [](CLI::App& sub) -> std::function<int()> {
+      auto a = std::make_shared<ReplayArgs>();
+      sub.add_option("csv", a->csv, "trajectory CSV written by `acuav simulate` (open or closed loop, "
+                                    "with or without --reactions and --stewart)")
+          ->required()
+          ->type_name("TRAJ.csv");
+      sub.add_option("--out", a->out, "output HTML page (written to a temporary file, renamed on success)")
+          ->required()
+          ->type_name("flight.html");
+      sub.add_option("--title", a->title, "title of the page (default: 'acuav replay: TRAJ.csv')")
+          ->type_name("T");
+      a->model.add(sub);
+      sub.footer(
+          "The page needs no network: three.js and the data are inside it. It shows the bodies to\n"
+          "scale (B1 with its fins, the cross-link, B2, the shaft, the rotors B3 and B4 turning by\n"
+          "theta3, theta4, the three Stewart legs), the path of B, the reference path x_ref y_ref\n"
+          "z_ref of a closed-loop CSV, arrows of the leg forces f1 f2 f3 of a --stewart CSV, and a HUD;\n"
+          "controls: play/pause, speed, time slider, camera follow/orbit, keys (H in the page).\n"
+          "--params: the model whose geometry is drawn (b0 d0 l0 h0 h1 c1 c2 tp hf lf h_hub r_shaft\n"
+          "gamma phi3pp); give the file the CSV was simulated with.\n"
+          "CSV: needs t x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4, all finite, t\n"
+          "non-decreasing; uses theta3_dot theta4_dot, x_ref y_ref z_ref, s1..s3 f1..f3 if present.\n"
+          "Page template: $ACUAV_REPLAY_TEMPLATE, else <dir of acuav>/replay/replay_template.html\n"
+          "(build tree), else <dir>/../share/acuav/replay/ (installed).\n"
+          "Exit status: 0 success; 2 bad input (unreadable or bad CSV: missing columns, NaN, no\n"
+          "rows; bad --params; unwritable --out), nothing is written then; 1 the page template is\n"
+          "missing (not built: node and npm were not found at configure time).");
+      return [a]() { return runReplay(*a); };
+    }}};
+
+}  // namespace
+}  // namespace acuav::cli
