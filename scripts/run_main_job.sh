@@ -12,7 +12,10 @@
 #     parameters, all loads) with the reactions, writing open_loop.csv,
 #  4. plots it with scripts/plot_trajectory.py (inputs, two sets of position states, three sets
 #     of velocity states, reactions),
-#  5. prints the output folder. Default: output/open_loop-YYYYmmdd-HHMMSS/ in the repository.
+#  5. writes replay.html, the 3D replay of the run (`acuav replay`, docs/replay.md; needs node and
+#     npm at configure time for the page template, skipped with a warning otherwise), prints its
+#     path,
+#  6. prints the output folder. Default: output/open_loop-YYYYmmdd-HHMMSS/ in the repository.
 #
 # Environment: ACUAV_BUILD_DIR (default <repo>/build), ACUAV_JOBS (default: nproc),
 # ACUAV_NO_INSTALL=1 skips step 1.
@@ -60,6 +63,10 @@ say "configuring a Release build in $BUILD"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
 say "building the acuav program (-j$JOBS)"
 cmake --build "$BUILD" -j"$JOBS" --target acuav_cli >&2
+if cmake --build "$BUILD" --target help 2>/dev/null | grep -q acuav_replay_page; then
+  say "building the replay page template (npm ci + esbuild)"
+  cmake --build "$BUILD" --target acuav_replay_page >&2 || say "warning: the replay page template did not build"
+fi
 ACUAV="$BUILD/acuav"
 [[ -x "$ACUAV" ]] || die "the build did not produce $ACUAV"
 
@@ -96,7 +103,16 @@ say "plotting with $PY"
 "$PY" "$ROOT/scripts/plot_trajectory.py" "$CSV" --out-dir "$OUT" \
   --title "open-loop scenario (Table 6.1, all loads): T1c3, Tc22 ramps from hover" >/dev/null
 
-# ---- 5. report ---------------------------------------------------------------------------
+# ---- 5. replay page ------------------------------------------------------------------------
+REPLAY="$OUT/replay.html"
+if "$ACUAV" replay "$CSV" --out "$REPLAY" \
+     --title "acuav open-loop scenario (Table 6.1, all loads)" 2>"$OUT/replay.log"; then
+  say "replay page: $REPLAY (open it in a browser; no network needed)"
+else
+  say "warning: no replay page: $(tail -1 "$OUT/replay.log")"
+fi
+
+# ---- 6. report ---------------------------------------------------------------------------
 say "wrote $(ls "$OUT" | wc -l) files:"
 ls -1 "$OUT" | sed 's/^/  /' >&2
 echo "$OUT"
