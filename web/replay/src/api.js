@@ -3,7 +3,7 @@
 //   errors       [] when all is well; every uncaught error and failed start adds a message
 //   duration     t_end - t0 [s];  frameCount  the number of CSV rows;  t0, tEnd  [s]
 //   setTime(t)   draws the state at CSV time t (clamped to [t0, tEnd]), linear between rows
-//   time, playing, play(), pause(), setSpeed(s), setCameraMode('follow' | 'orbit'),
+//   time, playing, speed, cameraMode, play(), pause(), setSpeed(s), setCameraMode('follow' | 'orbit'),
 //   setRotorSlowdown(s), setLayer(name, visible)
 //   pose(name)   {position: [x, y, z], quaternion: [x, y, z, w]} of "B1" ... "B4" in F0 at the
 //                current time, from the CSV's state in double precision (src/kinematics.js: the
@@ -109,5 +109,7 @@ export function attachApi(api, player, scene, kin) {
   });
   Object.defineProperty(api, 'time', { get: () => player.time, enumerable: true });
   Object.defineProperty(api, 'playing', { get: () => player.playing, enumerable: true });
+  Object.defineProperty(api, 'speed', { get: () => player.speed, enumerable: true });
+  Object.defineProperty(api, 'cameraMode', { get: () => scene.cameraMode, enumerable: true });
   return rendered;
 }

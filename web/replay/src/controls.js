@@ -63,7 +63,10 @@ export function installControls(player, scene) {
     player.invalidate();
   };
 
-  play.addEventListener('click', () => player.toggle());
+  play.addEventListener('click', () => {
+    player.toggle();
+    play.blur();  // so that Space, handled below, does not press the button a second time
+  });
   speed.addEventListener('change', () => player.setSpeed(Number(speed.value)));
   slider.addEventListener('input', () => player.setTime(Number(slider.value)));
   camera.addEventListener('change', () => {
@@ -91,6 +94,8 @@ export function installControls(player, scene) {
   };
 
   window.addEventListener('keydown', (e) => {
+    // A focused menu or text field keeps its own keys.
+    if (e.target instanceof HTMLSelectElement) return;
     if (e.target instanceof HTMLInputElement && e.target.type !== 'range' && e.target.type !== 'checkbox') return;
     if (e.ctrlKey || e.metaKey || e.altKey) return;
     const big = e.shiftKey ? 1 : 0.1;

@@ -16,6 +16,7 @@ function start() {
   const data = readReplayData(document);
   const source = document.getElementById('source');
   if (source) source.textContent = `${data.source} · ${data.n} rows · t = ${data.t[0]} … ${data.t[data.n - 1]} s`;
+  if (!data.has.reference) document.getElementById('legend-reference').hidden = true;
   const kin = new VehicleKinematics(data.geometry);
   const canvas = document.getElementById('view');
   const scene = new ReplayScene(canvas, data, kin);

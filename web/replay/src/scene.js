@@ -37,6 +37,19 @@ function zCylinder(radius, z0, z1, material, segments = 24) {
   return mesh(geo, material, 0, 0, 0.5 * (z0 + z1));
 }
 
+/** A line through the n points (xs[i], ys[i], zs[i]). */
+function lineGeometry(xs, ys, zs, n) {
+  const pos = new Float32Array(3 * n);
+  for (let i = 0; i < n; ++i) {
+    pos[3 * i] = xs[i];
+    pos[3 * i + 1] = ys[i];
+    pos[3 * i + 2] = zs[i];
+  }
+  const geo = new THREE.BufferGeometry();
+  geo.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  return geo;
+}
+
 export class ReplayScene {
   /**
    * @param {HTMLCanvasElement} canvas
@@ -96,14 +109,7 @@ export class ReplayScene {
     this.scene.add(axes);
     this.layers.axes = axes;
 
-    const trailPos = new Float32Array(3 * n);
-    for (let i = 0; i < n; ++i) {
-      trailPos[3 * i] = t.x[i];
-      trailPos[3 * i + 1] = t.y[i];
-      trailPos[3 * i + 2] = t.z[i];
-    }
-    const trailGeo = new THREE.BufferGeometry();
-    trailGeo.setAttribute('position', new THREE.BufferAttribute(trailPos, 3));
+    const trailGeo = lineGeometry(t.x, t.y, t.z, n);
     trailGeo.setDrawRange(0, 1);
     this.trail = new THREE.Line(trailGeo, new THREE.LineBasicMaterial({ color: COLORS.trail }));
     this.trail.frustumCulled = false;
@@ -111,15 +117,7 @@ export class ReplayScene {
     this.layers.trail = this.trail;
 
     if (data.has.reference) {
-      const refPos = new Float32Array(3 * n);
-      for (let i = 0; i < n; ++i) {
-        refPos[3 * i] = t.x_ref[i];
-        refPos[3 * i + 1] = t.y_ref[i];
-        refPos[3 * i + 2] = t.z_ref[i];
-      }
-      const refGeo = new THREE.BufferGeometry();
-      refGeo.setAttribute('position', new THREE.BufferAttribute(refPos, 3));
-      const ref = new THREE.Line(refGeo, new THREE.LineDashedMaterial({
+      const ref = new THREE.Line(lineGeometry(t.x_ref, t.y_ref, t.z_ref, n), new THREE.LineDashedMaterial({
         color: COLORS.ref, dashSize: 0.05, gapSize: 0.03,
       }));
       ref.computeLineDistances();

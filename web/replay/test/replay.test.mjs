@@ -212,28 +212,19 @@ for (const [name, what] of Object.entries(CASES)) {
     });
 
     test('leg-force arrows exactly when the CSV has f1..f3', async () => {
-      const hasForces = csv.header.includes('f1');
-      const r = await s.page.evaluate(() => {
+      const tryLayer = (layer) => s.page.evaluate((l) => {
         try {
-          acuavReplay.setLayer('forces', true);
+          acuavReplay.setLayer(l, true);
           return 'ok';
         } catch (e) {
           return e.message;
         }
-      });
-      if (hasForces) assert.equal(r, 'ok');
-      else assert.match(r, /unknown 'forces'/);
-      const hasRef = csv.header.includes('x_ref');
-      const r2 = await s.page.evaluate(() => {
-        try {
-          acuavReplay.setLayer('reference', true);
-          return 'ok';
-        } catch (e) {
-          return e.message;
-        }
-      });
-      if (hasRef) assert.equal(r2, 'ok');
-      else assert.match(r2, /unknown 'reference'/);
+      }, layer);
+      for (const [layer, column] of [['forces', 'f1'], ['reference', 'x_ref']]) {
+        const r = await tryLayer(layer);
+        if (csv.header.includes(column)) assert.equal(r, 'ok');
+        else assert.match(r, new RegExp(`unknown '${layer}'`));
+      }
     });
   });
 }
@@ -259,6 +250,55 @@ describe('screenshots show the vehicle', () => {
       }
     });
   }
+});
+
+describe('controls', () => {
+  test('keys and buttons drive the player: Home End , . Space [ ] C, the play button, the slider', async () => {
+    const s = await open('mission');
+    const csv = readCsv(path.join(dir, 'mission.csv'));
+    const t = csv.col('t');
+    try {
+      const state = () => s.page.evaluate(() => ({
+        time: acuavReplay.time, playing: acuavReplay.playing, speed: acuavReplay.speed, camera: acuavReplay.cameraMode,
+      }));
+      await s.page.focus('#view');
+      await s.page.keyboard.press('End');
+      assert.equal((await state()).time, t[csv.n - 1]);
+      await s.page.keyboard.press('Home');
+      assert.equal((await state()).time, t[0]);
+      await s.page.keyboard.press('.');
+      await s.page.keyboard.press('.');
+      await s.page.keyboard.press(',');
+      assert.equal((await state()).time, t[1]);
+      await s.page.keyboard.press(']');
+      assert.equal((await state()).speed, 2);
+      await s.page.keyboard.press('[');
+      await s.page.keyboard.press('[');
+      assert.equal((await state()).speed, 0.5);
+      await s.page.keyboard.press('c');
+      assert.equal((await state()).camera, 'orbit');
+      await s.page.keyboard.press('C');
+      assert.equal((await state()).camera, 'follow');
+      await s.page.keyboard.press('Space');
+      assert.equal((await state()).playing, true);
+      await s.page.waitForFunction((t1) => acuavReplay.time > t1, { timeout: 5000 }, t[1]);  // it moves
+      await s.page.keyboard.press('Space');
+      assert.equal((await state()).playing, false);
+      await s.page.click('#play');
+      assert.equal((await state()).playing, true);
+      await s.page.click('#play');
+      assert.equal((await state()).playing, false);
+      await s.page.$eval('#time', (el) => {
+        el.value = '7.5';
+        el.dispatchEvent(new Event('input'));
+      });
+      assert.equal((await state()).time, 7.5);
+      assert.deepEqual(s.problems, []);
+      assert.deepEqual(await s.page.evaluate(() => acuavReplay.errors), []);
+    } finally {
+      await s.page.close();
+    }
+  });
 });
 
 describe('targets', () => {
