@@ -19,7 +19,11 @@ function row(table, label, unit) {
   return text;
 }
 
-const fmt = (v, digits) => (Object.is(v, -0) ? 0 : v).toFixed(digits);
+/** v to `digits` decimals, without the sign of a value that rounds to zero ("-0.000"). */
+function fmt(v, digits) {
+  const s = v.toFixed(digits);
+  return s.charCodeAt(0) === 45 && Number(s) === 0 ? s.slice(1) : s;
+}
 
 export class Hud {
   constructor(table, data, scene) {
