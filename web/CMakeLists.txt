@@ -33,4 +33,5 @@ add_custom_command(OUTPUT ${ACUAV_REPLAY_TEMPLATE}
   COMMENT "esbuild: the replay page template"
   VERBATIM)
 add_custom_target(acuav_replay_page ALL DEPENDS ${ACUAV_REPLAY_TEMPLATE})
-install(FILES ${ACUAV_REPLAY_TEMPLATE} DESTINATION ${CMAKE_INSTALL_DATADIR}/acuav/replay)
+# OPTIONAL: a build of selected targets (acuav_cli only) still installs.
+install(FILES ${ACUAV_REPLAY_TEMPLATE} DESTINATION ${CMAKE_INSTALL_DATADIR}/acuav/replay OPTIONAL)
