@@ -335,13 +335,13 @@ describe('targets', () => {
       // arrows appear once the legs carry a load).
       await s.page.evaluate(() => acuavReplay.runFrames(30, 2, 'play'));
       const before = await s.page.evaluate(() => acuavReplay.stats());
-      const update = await sample('update', 3000, 16);
+      const update = await sample('update', 10000, 16);
       const play = await sample('play', 120, 512);
       const render = await sample('render', 120, 512);
       const afterStats = await s.page.evaluate(() => acuavReplay.stats());
       measured.renderLoop = { update, play, render, before, after: afterStats };
       for (const k of ['geometries', 'textures', 'programs'])
-        assert.equal(afterStats[k], before[k], `${k}: ${before[k]} before, ${afterStats[k]} after 3480 frames`);
+        assert.equal(afterStats[k], before[k], `${k}: ${before[k]} before, ${afterStats[k]} after 10480 frames`);
       // The state, kinematics and scene update (our code; 'render' is three.js's renderer):
       // below one 16-byte V8 number box per frame on average, i.e. no objects.
       assert.ok(update.bytesPerFrame < 16, `scene update: ${update.bytesPerFrame} bytes per frame`);
