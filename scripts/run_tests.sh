@@ -63,7 +63,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 phase "whole suite passed under ASan + UBSan"
-bash scripts/test_browser.sh build-asan && phase "replay page passed its browser tests (headless chromium)"
+bash scripts/test_browser.sh build-asan
+phase "replay page passed its browser tests (headless chromium)"
 
 # 3. Install into a prefix; the find_package consumer against it.
 build-asan/acuav --version
