@@ -4,7 +4,8 @@
 #   scripts/coverage.sh            # build-coverage/, g++ --coverage -O0, all tests but the soak
 #
 # Not part of CI: the -O0 build of every test file and the run take long (docs/testing.md has
-# the measured time). Environment: ACUAV_COVERAGE_DIR (default build-coverage), JOBS (default 2),
+# the measured time). Like the CI's sanitizer build, the test files share one precompiled header
+# and the explicit instantiations of tests/test_pch.cpp, and the CLI is one unity source. Environment: ACUAV_COVERAGE_DIR (default build-coverage), JOBS (default 2),
 # ACUAV_COVERAGE_HTML=1 also writes build-coverage/coverage/index.html.
 # Exit status: that of ctest (the numbers are printed either way), 1 on a build failure.
 set -euo pipefail
@@ -23,7 +24,8 @@ start=$(date +%s)
 cmake -S . -B "$BUILD" "${generator[@]}" "${launcher[@]}" \
   -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=g++ \
   -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g --coverage" -DCMAKE_EXE_LINKER_FLAGS="--coverage" \
-  -DACUAV_BUILD_TESTS=ON -DACUAV_BUILD_CLI=ON -DACUAV_BUILD_EXAMPLES=ON -DACUAV_BUILD_BENCHMARKS=OFF
+  -DACUAV_BUILD_TESTS=ON -DACUAV_BUILD_CLI=ON -DACUAV_BUILD_EXAMPLES=ON -DACUAV_BUILD_BENCHMARKS=OFF \
+  -DACUAV_TEST_PCH=ON -DCMAKE_UNITY_BUILD=ON
 cmake --build "$BUILD" -j "$JOBS"
 built=$(date +%s)
 

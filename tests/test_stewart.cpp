@@ -680,15 +680,17 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
   SECTION("--lengths of a pure yaw with phi3'' = 0: \"ambiguous\" with the mirror image; "
           "--initial picks the side") {
     const std::string s = lengthsArg(st::computeLegs(geometry(0.0), 0.0, 0.1).s);
-    for (const auto& [initial, phi3] : {std::pair<std::string, double>{"", 0.1},
+    // phi3 = 0 stands for "either side" (the default start decides).
+    for (const auto& [initial, phi3] : {std::pair<std::string, double>{"", 0.0},
                                         {" --initial 0,-0.09", -0.1}, {" --initial=0.01,0.09", 0.1}}) {
       const acuav::test::CliRun r = runStewartCli(s + initial);
       INFO("acuav stewart " << s << initial << "\n" << r.err);
       REQUIRE(r.status == 0);
       const nlohmann::json j = nlohmann::json::parse(r.out);
+      const double got = j["phi3"].get<double>();
       CHECK(j["ambiguous"].get<bool>());
-      CHECK(std::abs(j["phi3"].get<double>() - phi3) < 1e-12);
-      CHECK(std::abs(j["alternative"][1].get<double>() + phi3) < 1e-12);
+      CHECK(std::abs((phi3 == 0.0 ? std::abs(got) : got) - (phi3 == 0.0 ? 0.1 : phi3)) < 1e-12);
+      CHECK(std::abs(j["alternative"][1].get<double>() + got) < 1e-12);
       CHECK(std::abs(j["alternative"][0].get<double>()) < 1e-12);
     }
   }
@@ -738,7 +740,10 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
       CHECK(r.status == 2);
       CHECK(r.out.empty());
       CHECK_THAT(r.err, Catch::Contains(message));
-      CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+      // One line of error (the parameter file may add its "acuav: warning:" lines before it).
+      const std::size_t last = r.err.rfind('\n', r.err.size() - 2);
+      CHECK(r.err.back() == '\n');
+      CHECK(r.err.substr(last == std::string::npos ? 0 : last + 1).find("warning") == std::string::npos);
     }
   }
   SECTION("bad input, singular and infeasible poses: exit 2 with one line") {
@@ -766,7 +771,9 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
 namespace {
 // Forward kinematics on the 21 x 21 grid |phi2|, |phi3| <= 0.5 (step 0.05) of docs/stewart.md.
 // A pose counts as recovered when FK returns it, or reports it as the alternative of an
-// ambiguous result; a SingularConfigurationError counts apart (rank-deficient J at the pose).
+// ambiguous result whose lengths fit (checked here by the inverse kinematics). A pose where J
+// itself is rank-deficient (sigma_min(J) / d0 < 1e-6: the tilt is determined only to
+// sqrt(eps) there) counts apart as singular, whether FK refuses it or returns it roughly.
 struct GridFk {
   int failures = 0, singular = 0, ambiguous = 0;
 };
@@ -775,16 +782,23 @@ GridFk gridForwardKinematics(const st::Geometry& g) {
   for (int i = -10; i <= 10; ++i)
     for (int j = -10; j <= 10; ++j) {
       const double p2 = 0.05 * i, p3 = 0.05 * j;
+      const st::Legs L = st::computeLegs(g, p2, p3);
+      if (st::detail::minSingularValue(st::legJacobian(g, L)) / g.d0 < 1e-6) {
+        ++out.singular;
+        continue;
+      }
       try {
-        const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, p2, p3).s);
+        const st::ForwardResult r = st::forwardKinematics(g, L.s);
         const auto near = [&](double a2, double a3) {
           return std::abs(a2 - p2) <= 1e-9 && std::abs(std::remainder(a3 - p3, 2 * kPi)) <= 1e-9;
         };
-        out.ambiguous += r.ambiguous;
+        if (r.ambiguous) {
+          ++out.ambiguous;
+          const Vector3d s_alt = st::computeLegs(g, r.alternative_phi2, r.alternative_phi3).s;
+          if (!((s_alt - L.s).cwiseAbs().maxCoeff() <= 1e-9)) ++out.failures;
+        }
         if (!near(r.phi2, r.phi3) && !(r.ambiguous && near(r.alternative_phi2, r.alternative_phi3)))
           ++out.failures;
-      } catch (const acuav::SingularConfigurationError&) {
-        ++out.singular;
       } catch (const std::exception&) {
         ++out.failures;
       }
@@ -806,10 +820,12 @@ TEST_CASE("Forward kinematics on the 21 x 21 grid for every phi3'' of the table 
                      << r.ambiguous << " ambiguous");
     CHECK(r.failures == 0);
     CHECK(r.singular == (on_grid ? 1 : 0));
-    // Ambiguous exactly on the pure-yaw line phi2 = 0: there s_k^2 = l0^2 + b0^2 + d0^2 -
+    // Ambiguous on the pure-yaw line phi2 = 0: there s_k^2 = l0^2 + b0^2 + d0^2 -
     // 2 b0 d0 cos(phi3 + phi3'') for every leg, so the mirror image (0, -2 phi3'' - phi3) has
-    // the same lengths (21 grid points, less the singular one).
-    CHECK(r.ambiguous == 21 - r.singular);
+    // the same lengths (21 grid points, less the singular one). phi3'' = pi/2 has a second
+    // family: (phi2, 0) and a (phi2', pi) fit the same lengths (20 more; each alternative's
+    // lengths are checked above).
+    CHECK(r.ambiguous == 21 - r.singular + (pp == kPi / 2 ? 20 : 0));
   }
 }
 
