@@ -37,6 +37,8 @@ if(SUNDIALS_FOUND)
   set_target_properties(acuav_cvode PROPERTIES EXPORT_NAME cvode)
   target_link_libraries(acuav_cvode INTERFACE acuav SUNDIALS::cvode SUNDIALS::nvecserial
                         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  # scenario/run.hpp runs CVODE scenarios only where this target is linked.
+  target_compile_definitions(acuav_cvode INTERFACE ACUAV_HAVE_CVODE=1)
 endif()
 
 # ---- acuav::io : JSON parameter and scenario files (nlohmann-json) -------------------------

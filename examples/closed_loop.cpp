@@ -21,9 +21,11 @@
 #include <system_error>
 
 #include "acuav/acuav.hpp"
-#include "acuav/control/simulate.hpp"
 #include "acuav/io/atomic_file.hpp"
-#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/metrics_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#include "acuav/io/trajectory_csv.hpp"
+#include "acuav/scenario/run.hpp"
 
 namespace {
 
@@ -68,20 +70,19 @@ int main(int argc, char** argv) {
     }
     if (scenario.empty()) return usage("expected a scenario file");
 
-    acuav::io::ClosedLoopScenarioFile f = acuav::io::loadClosedLoopScenario(scenario);
-    for (const auto& w : f.plant.warnings) std::cerr << "closed_loop: warning: " << w << "\n";
-    acuav::ControlScenario& s = f.control;
-    if (integrator == "cvode-bdf") s.integrator = acuav::ClosedLoopIntegrator::kCvode;
-    else if (integrator == "cvode-adams") s.integrator = acuav::ClosedLoopIntegrator::kCvodeAdams;
-    else if (integrator == "rk4") s.integrator = acuav::ClosedLoopIntegrator::kRk4;
+    acuav::Scenario s = acuav::io::loadClosedLoopScenario(scenario);
+    for (const auto& w : s.warnings) std::cerr << "closed_loop: warning: " << w << "\n";
+    if (integrator == "cvode-bdf") s.integrator.kind = acuav::IntegratorKind::kCvodeBdf;
+    else if (integrator == "cvode-adams") s.integrator.kind = acuav::IntegratorKind::kCvodeAdams;
+    else if (integrator == "rk4") s.integrator.kind = acuav::IntegratorKind::kRk4;
     else if (!integrator.empty())
       throw std::invalid_argument("--integrator: expected cvode-bdf, cvode-adams or rk4, got '" + integrator + "'");
-    if (rk4_step > 0) s.rk4_step = rk4_step;
-    if (tilt == "torque") s.options.tilt_mode = acuav::TiltServoMode::kTorque;
-    else if (tilt == "acceleration") s.options.tilt_mode = acuav::TiltServoMode::kAcceleration;
+    if (rk4_step > 0) s.integrator.rk4_step = rk4_step;
+    if (tilt == "torque") s.controller->options.tilt_mode = acuav::TiltServoMode::kTorque;
+    else if (tilt == "acceleration") s.controller->options.tilt_mode = acuav::TiltServoMode::kAcceleration;
     else if (!tilt.empty())
       throw std::invalid_argument("--tilt-servo: expected acceleration or torque, got '" + tilt + "'");
-    if (mass_scale > 0) s.controller_mass_scale = mass_scale;
+    if (mass_scale > 0) s.controller->mass_scale = mass_scale;
 
     // The output directory is checked before the run: an unwritable --out is bad input (exit 2),
     // found before minutes of simulation, not after.
@@ -92,18 +93,17 @@ int main(int argc, char** argv) {
                                   (ec ? ec.message() : std::string("not a directory")));
     const std::string csv = (std::filesystem::path(out_dir) / "trajectory.csv").string();
     const std::string json = (std::filesystem::path(out_dir) / "metrics.json").string();
-    { const acuav::io::AtomicFile probe(csv); }  // throws std::invalid_argument if unwritable
-    // Both files go through io::AtomicFile: a failed run or write leaves the previous ones.
-    const acuav::ClosedLoopLog log = acuav::runControlScenario(f.plant.model, s, f.plant.loads);
-    acuav::writeClosedLoopCsv(log, csv);
-    const acuav::ClosedLoopMetrics m = acuav::computeMetrics(log);
-    const auto targets = acuav::checkTargets(m, s.targets);
-    acuav::writeMetricsJson(json, s.name, m, targets, log.result.stats);
-    std::cout << acuav::formatSummary(s.name, m, targets, log.result.stats);
+    // Both files go through io::AtomicFile: a failed run or write leaves the previous ones. The
+    // rows stream into the CSV as the run goes (runScenario's observer).
+    acuav::io::AtomicFile file(csv);  // throws std::invalid_argument if unwritable
+    acuav::io::ScenarioCsvObserver rows(file.stream(), /*closed_loop=*/true);
+    rows.writeHeader();
+    const acuav::ScenarioResult r = acuav::runScenario(s, rows);
+    file.commit();
+    acuav::io::writeMetricsJson(json, s.name, r.metrics, r.targets, r.integration.stats);
+    std::cout << acuav::io::formatSummary(s.name, r.metrics, r.targets, r.integration.stats);
     std::cout << "  wrote " << csv << " and " << json << "\n";
-    bool all = true;
-    for (const auto& t : targets) all = all && t.passed;
-    return check && !all ? 3 : 0;
+    return check && !r.allPassed() ? 3 : 0;
   } catch (const std::invalid_argument& e) {
     std::cerr << "closed_loop: " << e.what() << "\n";
     return 2;

@@ -30,7 +30,8 @@
 #include <string>
 
 #include "acuav/acuav.hpp"
-#include "acuav/control/simulate.hpp"
+#include "acuav/scenario/builtin.hpp"
+#include "acuav/scenario/run.hpp"
 
 namespace {
 
@@ -93,33 +94,23 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const acuav::Model plant = acuav::Model::thesis();
-  const acuav::LoadOptions loads;  // all loads on
-  acuav::ControlScenario s;        // default gains (6.3)-(6.5), reference: hold the origin, yaw 0
-  s.name = "hover-soak";
-  s.t_end = t_end;
-  const acuav::ComputedTorqueController controller = acuav::scenarioController(plant, s);
-  acuav::VecX x0 = acuav::scenarioInitialState(plant, loads);
-  x0[acuav::kX] = x0[acuav::kY] = x0[acuav::kZ] = 5e-3 * disturbance;
-  x0[acuav::kYaw] = acuav::kDegree * disturbance;
-
-  acuav::CvodeOptions o;
-  o.rtol = s.rtol;
-  o.atol = s.atol;
-  o.max_steps = s.max_steps;
-  acuav::CvodeIntegrator<acuav::ComputedTorqueController> sim(plant, controller, loads, o);
-  sim.setBreakpoints(controller.reference().breakpoints());
-  const std::vector<double> t_out = acuav::outputTimes(0.0, t_end, s.dt_out);
+  // At rest in hover trim, default gains (6.3)-(6.5), reference: hold the origin, yaw 0; then
+  // displaced by the disturbance (the reference starts at the origin, not at the initial state).
+  acuav::Scenario s = acuav::closedLoopScenario("hover-soak", "600 s hover from a displaced start", t_end);
+  s.q0[acuav::kX] = s.q0[acuav::kY] = s.q0[acuav::kZ] = 5e-3 * disturbance;
+  s.q0[acuav::kYaw] = acuav::kDegree * disturbance;
 
   double z_max = 0, yaw_max = 0, z_late = 0, yaw_late = 0, pos_late = 0;
   double w_z = 0, w_yaw = 0, w_xy = 0, w_tilt = 0, next_window = kSettle;  // per 60 s window
   long rows = 0, nonfinite = 0;
   Memory at_settle, at_end;
   const auto start = std::chrono::steady_clock::now();
-  auto observe = [&](double t, const acuav::VecX& x) {
+  auto observe = [&](const acuav::ScenarioRow& row) {
+    const double t = row.t;
+    const acuav::VecX& x = row.x;
     ++rows;
     if (!x.allFinite()) ++nonfinite;  // the integrator throws first; counted for the report
-    const acuav::ControlOutput u = controller.evaluate(t, x.head<acuav::kNq>(), x.tail<acuav::kNq>());
+    const acuav::ControlOutput& u = *row.control;
     if (!u.Q.allFinite()) ++nonfinite;
     const double ez = std::abs(u.z.pos - x[acuav::kZ]);
     const double eyaw = std::abs(acuav::wrapToPi(u.yaw.pos - x[acuav::kYaw])) / acuav::kDegree;
@@ -146,7 +137,7 @@ int main(int argc, char** argv) {
   };
   acuav::IntegrationResult res;
   try {
-    res = sim.integrate(0.0, x0, t_out, observe);
+    res = acuav::runScenario(s, observe).integration;
   } catch (const std::exception& e) {
     std::cerr << "soak: FAILED: the run stopped: " << e.what() << "\n";
     return 1;

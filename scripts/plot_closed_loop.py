@@ -8,7 +8,10 @@ Input: the CSV of examples/closed_loop (or of `acuav simulate` with the controll
   yaw_ref yaw_dot_ref yaw_ddot_ref phi2_ref phi3_ref ax_cmd ay_cmd azimuth_weight condition
 (SI units, radians; the plots show angles in degrees).
 
-Output (in --out, default: next to the CSV):
+Usage:  /usr/bin/python3 scripts/plot_closed_loop.py traj.csv [--out-dir DIR] [--prefix P]
+                                                       [--title TEXT] [--figures]
+
+Output (in --out-dir, default: next to the CSV):
   <prefix>_tracking.png  the six panels of Figs. 6.8-6.13 (+ y, y_dot): reference dashed
   <prefix>_errors.png    tracking errors, base roll/pitch, platform tilt/azimuth, torques,
                          rotor speeds
@@ -47,15 +50,23 @@ TRACKING = [
 
 
 def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        sys.exit(f"plot_closed_loop.py: cannot read '{path}': {e.strerror}")
     if len(rows) < 2:
         sys.exit(f"plot_closed_loop.py: '{path}' has no data rows")
     head = rows[0]
     cols = {name: [] for name in head}
-    for r in rows[1:]:
+    for line, r in enumerate(rows[1:], start=2):
+        if len(r) != len(head):
+            sys.exit(f"plot_closed_loop.py: '{path}' line {line}: {len(r)} fields, expected {len(head)}")
         for name, v in zip(head, r):
-            cols[name].append(float(v))
+            try:
+                cols[name].append(float(v))
+            except ValueError:
+                sys.exit(f"plot_closed_loop.py: '{path}' line {line}, column '{name}': expected a number, got '{v}'")
     required = ["t", "x", "z", "phi3p", "x_ref", "z_ref", "yaw_ref"]
     missing = [c for c in required if c not in cols]
     if missing:
@@ -88,16 +99,17 @@ def wrap(a):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("csv", help="closed-loop CSV (examples/closed_loop --out DIR: DIR/trajectory.csv)")
-    p.add_argument("--out", help="output directory (default: the CSV's directory)")
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("csv", help="closed-loop CSV (acuav simulate --out traj.csv, or examples/closed_loop "
+                               "--out DIR: DIR/trajectory.csv)")
+    p.add_argument("--out-dir", help="directory for the PNG files (created; default: the CSV's directory)")
     p.add_argument("--prefix", default=None, help="file name prefix (default: the CSV's directory name)")
     p.add_argument("--title", default=None, help="figure title (default: the prefix)")
     p.add_argument("--figures", action="store_true", help="also write one PNG per thesis figure")
     a = p.parse_args()
 
     c = read_csv(a.csv)
-    out = a.out or os.path.dirname(os.path.abspath(a.csv))
+    out = a.out_dir or os.path.dirname(os.path.abspath(a.csv))
     os.makedirs(out, exist_ok=True)
     prefix = a.prefix or os.path.basename(os.path.dirname(os.path.abspath(a.csv))) or "closed_loop"
     title = a.title or prefix
@@ -179,4 +191,7 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except (OSError, ValueError, KeyError) as e:  # one line, no traceback
+        sys.exit(f"plot_closed_loop.py: error: {e}")

@@ -11,7 +11,7 @@ open-loop figures (Section 6.2):
   reactions.png     (only when the CSV has the --reactions columns)
   stewart.png       leg lengths s1..s3 and leg forces f1..f3 (only with the --stewart columns)
 
-Usage:  /usr/bin/python3 scripts/plot_trajectory.py traj.csv --out-dir DIR [--title TEXT]
+Usage:  /usr/bin/python3 scripts/plot_trajectory.py traj.csv [--out-dir DIR] [--title TEXT]
 
 Needs matplotlib and numpy (Debian: python3-matplotlib, for /usr/bin/python3).
 """
@@ -69,11 +69,17 @@ REACTIONS = ["F1c1", "F1c2", "F1c3", "Fc21", "Fc22", "Fc23", "F231", "F232", "F2
 
 
 def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        sys.exit("plot_trajectory.py: cannot read '%s': %s" % (path, e.strerror))
     if not rows:
         sys.exit("plot_trajectory.py: %s is empty" % path)
     header = rows[0]
+    for line, r in enumerate(rows[1:], start=2):
+        if r and len(r) != len(header):
+            sys.exit("plot_trajectory.py: %s line %d: %d fields, expected %d" % (path, line, len(r), len(header)))
     try:
         data = np.array([[float(v) for v in r] for r in rows[1:] if r], dtype=float)
     except ValueError as e:
@@ -184,4 +190,7 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except (OSError, ValueError, KeyError) as e:  # one line, no traceback
+        sys.exit("plot_trajectory.py: error: %s" % e)

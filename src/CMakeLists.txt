@@ -7,6 +7,5 @@ set_target_properties(acuav_cli PROPERTIES OUTPUT_NAME acuav RUNTIME_OUTPUT_DIRE
 target_link_libraries(acuav_cli PRIVATE acuav acuav_io CLI11::CLI11 acuav_warnings)
 if(TARGET acuav_cvode)
   target_link_libraries(acuav_cli PRIVATE acuav_cvode)
-  target_compile_definitions(acuav_cli PRIVATE ACUAV_HAVE_CVODE=1)
 endif()
 install(TARGETS acuav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -3,8 +3,8 @@
 // writeMetricsJson). Each case must end in the documented exception type with a one-line message
 // naming the file and the field. See test_bad_input_api.cpp for the conventions.
 //
-// Reference: the \throws clauses of io/control_scenario_json.hpp, control/closed_loop.hpp and
-// control/metrics.hpp; docs/control.md, "Scenario files".
+// Reference: the \throws clauses of io/scenario_json.hpp, io/trajectory_csv.hpp and
+// io/metrics_json.hpp; docs/control.md, "Scenario files".
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -14,7 +14,9 @@
 
 #include "acuav/control/closed_loop.hpp"
 #include "acuav/control/metrics.hpp"
-#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/metrics_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#include "acuav/io/trajectory_csv.hpp"
 #include "bad_input_helpers.hpp"
 
 namespace {
@@ -102,19 +104,19 @@ TEST_CASE("Bad-input battery, API: closed-loop scenario files and writers",
   const std::string missing = dir + "/no_such_dir/trajectory.csv";
   const std::string csv = test::writeFile(scratchDir() / "previous_trajectory.csv", "t,x\n0,0\n");
   c.push_back({"writeClosedLoopCsv: a NaN value keeps the previous file",
-               [csv] { writeClosedLoopCsv(oneRowLog(std::numeric_limits<double>::quiet_NaN()), csv); }, kRuntime,
+               [csv] { io::writeClosedLoopCsv(oneRowLog(std::numeric_limits<double>::quiet_NaN()), csv); }, kRuntime,
                {csv, "non-finite", "'z'"}, [csv] { return test::fileIntact(csv, "t,x\n0,0\n"); }});
-  c.push_back({"writeClosedLoopCsv: a missing directory", [missing] { writeClosedLoopCsv(oneRowLog(0), missing); },
+  c.push_back({"writeClosedLoopCsv: a missing directory", [missing] { io::writeClosedLoopCsv(oneRowLog(0), missing); },
                kArgument, {missing, "No such file or directory"}});
-  c.push_back({"writeClosedLoopCsv: /dev/full", [] { writeClosedLoopCsv(oneRowLog(0), "/dev/full"); }, kRuntime,
+  c.push_back({"writeClosedLoopCsv: /dev/full", [] { io::writeClosedLoopCsv(oneRowLog(0), "/dev/full"); }, kRuntime,
                {"/dev/full", "No space left on device"}});
   c.push_back({"writeMetricsJson: a directory",
-               [dir] { writeMetricsJson(dir, "s", ClosedLoopMetrics(), {}, IntegratorStats()); }, kArgument,
+               [dir] { io::writeMetricsJson(dir, "s", ClosedLoopMetrics(), {}, IntegratorStats()); }, kArgument,
                {dir, "directory"}});
   c.push_back({"writeMetricsJson: under /proc",
-               [] { writeMetricsJson("/proc/self/metrics.json", "s", ClosedLoopMetrics(), {}, IntegratorStats()); },
+               [] { io::writeMetricsJson("/proc/self/metrics.json", "s", ClosedLoopMetrics(), {}, IntegratorStats()); },
                kArgument, {"/proc/self/metrics.json"}});
-  c.push_back({"writeMetricsJson: an empty path", [] { writeMetricsJson("", "s", ClosedLoopMetrics(), {}, IntegratorStats()); },
+  c.push_back({"writeMetricsJson: an empty path", [] { io::writeMetricsJson("", "s", ClosedLoopMetrics(), {}, IntegratorStats()); },
                kArgument, {"empty"}});
   const std::size_t passed = test::checkBattery(c, "bad-input battery (API: closed loop)");
   CHECK(passed == c.size());

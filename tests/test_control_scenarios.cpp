@@ -1,7 +1,7 @@
 // The three closed-loop scenarios of examples/scenarios/ (altitude-yaw: Figs. 6.8-6.11; xy:
 // Figs. 6.12-6.13; mission), run with CVODE through the computed-torque controller, against the
 // targets written in each file; the files against the built-in definitions of
-// control/scenario.hpp; the altitude loop with a wrong model (+10 % mass) against the closed
+// scenario/builtin.hpp; the altitude loop with a wrong model (+10 % mass) against the closed
 // form of its steady error; and the stiffness of the thesis' literal tilt PD on the torque.
 #include <catch2/catch.hpp>
 
@@ -10,8 +10,10 @@
 #include <string>
 
 #include "acuav/acuav.hpp"
-#include "acuav/control/simulate.hpp"
-#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/metrics_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#include "acuav/scenario/builtin.hpp"
+#include "acuav/scenario/run.hpp"
 
 namespace {
 
@@ -20,28 +22,29 @@ std::string scenarioPath(const std::string& stem) {
 }
 
 struct Run {
-  acuav::io::ClosedLoopScenarioFile file;
+  acuav::Scenario file;
   acuav::ClosedLoopLog log;
   acuav::ClosedLoopMetrics metrics;
   std::vector<acuav::TargetResult> targets;
 };
 
-Run run(acuav::io::ClosedLoopScenarioFile f) {
+Run run(acuav::Scenario f) {
   Run r{std::move(f), {}, {}, {}};
-  r.log = acuav::runControlScenario(r.file.plant.model, r.file.control, r.file.plant.loads);
-  r.metrics = acuav::computeMetrics(r.log);
-  r.targets = acuav::checkTargets(r.metrics, r.file.control.targets);
+  acuav::RecordedRun rec = acuav::recordScenario(r.file);
+  r.log = std::move(rec.log);
+  r.metrics = rec.result.metrics;
+  r.targets = rec.result.targets;
   return r;
 }
 
 void requireTargets(const Run& r) {
-  std::cout << acuav::formatSummary(r.file.control.name, r.metrics, r.targets, r.log.result.stats);
+  std::cout << acuav::io::formatSummary(r.file.name, r.metrics, r.targets, r.log.result.stats);
   REQUIRE(!r.targets.empty());
   for (const auto& t : r.targets) {
-    INFO(r.file.control.name << ": " << t.target.metric << " = " << t.value << " (target <= " << t.target.max << ")");
+    INFO(r.file.name << ": " << t.target.metric << " = " << t.value << " (target <= " << t.target.max << ")");
     CHECK(t.passed);
   }
-  REQUIRE(r.log.result.t_final == Approx(r.file.control.t_end));
+  REQUIRE(r.log.result.t_final == Approx(r.file.t_end));
 }
 
 /// The file's reference equals the built-in one at a grid of times.
@@ -59,7 +62,7 @@ void requireSameReference(const acuav::FlightReference& a, const acuav::FlightRe
 TEST_CASE("Closed loop altitude-yaw (Sections 6.3.1-6.3.2, Figs. 6.8-6.11): z RMS <= 1 mm, yaw RMS "
           "<= 0.05 deg, |roll|, |pitch| <= 1 deg", "[control][scenario]") {
   const Run r = run(acuav::io::loadClosedLoopScenario(scenarioPath("altitude_yaw")));
-  requireSameReference(r.file.control.reference, acuav::altitudeYawScenario().reference, 10);
+  requireSameReference(r.file.controller->reference, acuav::altitudeYawScenario().controller->reference, 10);
   requireTargets(r);
   CHECK(r.metrics.at("z_final") <= 1e-6);
   CHECK(r.metrics.at("yaw_final_deg") <= 1e-4);
@@ -68,21 +71,21 @@ TEST_CASE("Closed loop altitude-yaw (Sections 6.3.1-6.3.2, Figs. 6.8-6.11): z RM
 TEST_CASE("Closed loop xy (Section 6.3.3, Figs. 6.12-6.13): final x error <= 5 mm, overshoot <= 2 %, "
           "|roll|, |pitch| <= 5 deg, altitude within 5 mm", "[control][scenario]") {
   const Run r = run(acuav::io::loadClosedLoopScenario(scenarioPath("xy")));
-  requireSameReference(r.file.control.reference, acuav::xyScenario().reference, 15);
+  requireSameReference(r.file.controller->reference, acuav::xyScenario().controller->reference, 15);
   requireTargets(r);
 }
 
 TEST_CASE("Closed loop mission (yaw 45 deg, then x and y 2 m): reaches the point within 1 cm, "
           "heading within 0.5 deg, altitude within 5 mm", "[control][scenario]") {
   const Run r = run(acuav::io::loadClosedLoopScenario(scenarioPath("mission")));
-  requireSameReference(r.file.control.reference, acuav::missionScenario().reference, 15);
+  requireSameReference(r.file.controller->reference, acuav::missionScenario().controller->reference, 15);
   requireTargets(r);
 }
 
 TEST_CASE("Altitude loop with a wrong model (+10 % mass) converges - its steady error equals the "
           "closed form Kd g (1 - 1/1.1) / Ki of the dynamic extension", "[control][scenario]") {
-  acuav::io::ClosedLoopScenarioFile f = acuav::io::loadClosedLoopScenario(scenarioPath("altitude_yaw"));
-  f.control.controller_mass_scale = 1.1;
+  acuav::Scenario f = acuav::io::loadClosedLoopScenario(scenarioPath("altitude_yaw"));
+  f.controller->mass_scale = 1.1;
   const Run r = run(std::move(f));
   const auto& rows = r.log.rows;
   REQUIRE(rows.size() > 200);
@@ -90,8 +93,8 @@ TEST_CASE("Altitude loop with a wrong model (+10 % mass) converges - its steady 
   const double e_final = last.u.z.pos - last.q[acuav::kZ];
   // The model over-estimates the weight, so its z'' estimate is -g (1 - 1/1.1) at the true hover;
   // the D term Kd (0 - z''_model) is balanced by Ki e.
-  const auto& A = r.file.control.options.altitude;
-  const double predicted = -A.kd * r.file.plant.model.g * (1 - 1 / 1.1) / A.ki;
+  const auto& A = r.file.controller->options.altitude;
+  const double predicted = -A.kd * r.file.model.g * (1 - 1 / 1.1) / A.ki;
   std::cout << "wrong model (+10 % mass): steady z error " << 1e3 * e_final << " mm (closed form "
             << 1e3 * predicted << " mm), z RMS " << 1e3 * r.metrics.at("z_rms") << " mm\n";
   CHECK(e_final == Approx(predicted).epsilon(0.02));
@@ -104,10 +107,10 @@ TEST_CASE("Altitude loop with a wrong model (+10 % mass) converges - its steady 
 
 TEST_CASE("The thesis' literal tilt PD on the torque (Tc22 = 200 e - 50 e') is stiff: a pole near "
           "-5e4 1/s - CVODE BDF needs more steps, RK4 at 1 ms diverges", "[control][scenario][stiff]") {
-  acuav::io::ClosedLoopScenarioFile f = acuav::io::loadClosedLoopScenario(scenarioPath("xy"));
+  acuav::Scenario f = acuav::io::loadClosedLoopScenario(scenarioPath("xy"));
   const Run accel = run(f);
-  acuav::io::ClosedLoopScenarioFile g = f;
-  g.control.options.tilt_mode = acuav::TiltServoMode::kTorque;
+  acuav::Scenario g = f;
+  g.controller->options.tilt_mode = acuav::TiltServoMode::kTorque;
   const Run torque = run(g);
   std::cout << "xy, CVODE BDF: acceleration servo " << accel.log.result.stats.steps << " steps, "
             << accel.log.result.stats.totalRhsEvals() << " rhs; torque servo "
@@ -119,15 +122,15 @@ TEST_CASE("The thesis' literal tilt PD on the torque (Tc22 = 200 e - 50 e') is s
 
   // RK4 at 1 ms: stable with the acceleration servo (poles -4.4, -45.6), unstable with the torque
   // PD (h |lambda| = 1e-3 * 5e4 >> 2.79, the RK4 limit on the real axis). One second suffices.
-  acuav::io::ClosedLoopScenarioFile h = f;
-  h.control.integrator = acuav::ClosedLoopIntegrator::kRk4;
-  h.control.rk4_step = 1e-3;
-  h.control.t_end = 1.0;
+  acuav::Scenario h = f;
+  h.integrator.kind = acuav::IntegratorKind::kRk4;
+  h.integrator.rk4_step = 1e-3;
+  h.t_end = 1.0;
   const Run rk_accel = run(h);
   const auto& xa = rk_accel.log.rows.back();
   const auto& xc = accel.log.rows[100];  // t = 1 s of the CVODE run
   REQUIRE(xc.t == Approx(1.0));
   CHECK(std::abs(xa.q[acuav::kX] - xc.q[acuav::kX]) <= 1e-6);
-  h.control.options.tilt_mode = acuav::TiltServoMode::kTorque;
-  CHECK_THROWS(run(h));
+  h.controller->options.tilt_mode = acuav::TiltServoMode::kTorque;
+  CHECK_THROWS_AS(run(h), acuav::ScenarioRunError);
 }

@@ -16,13 +16,12 @@
 #include "acuav/integration/rk4.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #if __has_include(<cvode/cvode.h>)
-#include "acuav/control/simulate.hpp"
 #include "acuav/integration/cvode.hpp"
+#include "acuav/scenario/run.hpp"
 #endif
 #if __has_include(<nlohmann/json.hpp>)
 #include <nlohmann/json.hpp>
 
-#include "acuav/io/control_scenario_json.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/io/scenario_json.hpp"
 #endif

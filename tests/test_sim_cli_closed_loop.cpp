@@ -1,17 +1,18 @@
 // `acuav simulate` on the closed-loop scenarios and with --stewart: the CSV and metrics.json the
-// CLI writes against the library run directly (runControlScenario + computeMetrics, an
+// CLI writes against the library run directly (recordScenario, an
 // independent path through the C++ API), the targets of the control issue, the Stewart columns
 // against Eq. (5.39) in closed form and against the mechanism header, and the bad-input exits.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "acuav/control/simulate.hpp"
-#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#include "acuav/scenario/run.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "acuav/mechanism/stewart.hpp"
 #include "cli_run.hpp"
@@ -45,9 +46,9 @@ TEST_CASE("acuav simulate --scenario altitude-yaw: CSV rows and metrics.json equ
   CHECK(lines(r.out) <= 25);  // one screen
 
   // The library run of the same file.
-  const acuav::io::ClosedLoopScenarioFile f = acuav::io::loadClosedLoopScenario(scenarioFile("altitude_yaw"));
-  const acuav::ClosedLoopLog log = acuav::runControlScenario(f.plant.model, f.control, f.plant.loads);
-  const acuav::ClosedLoopMetrics m = acuav::computeMetrics(log);
+  const acuav::RecordedRun run = acuav::recordScenario(acuav::io::loadClosedLoopScenario(scenarioFile("altitude_yaw")));
+  const acuav::ClosedLoopLog& log = run.log;
+  const acuav::ClosedLoopMetrics& m = run.result.metrics;
 
   const acuav::io::CsvTable t = acuav::io::readCsv((sub / "traj.csv").string());
   REQUIRE(t.rows.size() == log.rows.size());
@@ -64,7 +65,7 @@ TEST_CASE("acuav simulate --scenario altitude-yaw: CSV rows and metrics.json equ
     CHECK(row[25 + 6] == log.rows[i].u.z.pos);  // z_ref
   }
 
-  std::ifstream jf(sub / "metrics.json");
+  std::ifstream jf(sub / "traj.metrics.json");  // the default: --out without .csv, .metrics.json
   const nlohmann::json j = nlohmann::json::parse(jf);
   for (const char* k : {"z_rms", "yaw_rms_deg", "roll_max_deg", "pitch_max_deg", "omega3_min", "T233_max"})
     CHECK(j["metrics"][k].get<double>() == Approx(m.at(k)).epsilon(1e-12).margin(1e-300));
@@ -122,6 +123,18 @@ TEST_CASE("acuav simulate --stewart: legs equal Eq. (5.39) in closed form at the
     CHECK(row[ns - 20 + 12] == Approx(dr.R[12]).epsilon(1e-9).margin(1e-14));
   }
   CHECK(peak > 0);  // the x manoeuvre loads the legs
+  // The summary reports the peak |f_k| over the rows: the maxima of the CSV's own columns (4 digits).
+  const std::size_t at = r.out.find("peak leg forces");
+  REQUIRE(at != std::string::npos);
+  std::string line = r.out.substr(at, r.out.find('\n', at) - at);
+  for (int k = 0; k < 3; ++k) {
+    double col_max = 0;
+    for (const auto& row : t.rows) col_max = std::max(col_max, std::abs(row[ns + 3 + k]));
+    const std::string key = "|f" + std::to_string(k + 1) + "| ";
+    const std::size_t p = line.find(key);
+    REQUIRE(p != std::string::npos);
+    CHECK(std::stod(line.substr(p + key.size())) == Approx(col_max).epsilon(1e-3));
+  }
 }
 
 TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one line and keeps a "
@@ -141,6 +154,17 @@ TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one 
       {"simulate --scenario xy --t-end -1" + o, "--t-end"},
       {"simulate --scenario xy --dt-out 0" + o, "--dt-out"},
       {"simulate --scenario xy --metrics " + q(dir() / "no_such_dir" / "m.json") + o, "--metrics"},
+      // Options that the integrator that runs does not read (issue #18, item 4).
+      {"simulate --scenario xy --integrator rk4 --rtol 1e-6" + o, "--rtol: only for the CVODE"},
+      {"simulate --scenario xy --integrator rk4 --max-steps 10" + o, "--max-steps: only for the CVODE"},
+      {"simulate --scenario xy --rk4-step 0.01" + o, "--rk4-step: only for --integrator rk4"},
+      {"simulate --scenario open-loop --controller-params " + q(dir() / "none.json") + o, "--controller-params"},
+      {"simulate --scenario xy --set params.m9=1" + o, "unknown parameter 'm9'"},
+      {"simulate --scenario xy --set 'controller.reference.yaw[3].to_deg=1'" + o, "--set"},
+      {"simulate --scenario xy --set time.t_end" + o, "expected PATH=VALUE"},
+      // "did you mean" for options and subcommands (issue #18, item 5).
+      {"simulate --scenario xy --rtl 1e-6" + o, "did you mean '--rtol'"},
+      {"simulat --scenario xy" + o, "did you mean 'simulate'"},
   };
   for (const auto& [args, needle] : cases) {
     const acuav::test::CliRun r = runCli(args, dir());
@@ -167,5 +191,68 @@ TEST_CASE("acuav simulate --check exits 3 when a closed-loop target is missed", 
   INFO(r.out << r.err);
   CHECK(r.status == 3);
   CHECK_THAT(r.out, Contains("MISSED"));
-  CHECK(fs::exists(sub / "metrics.json"));  // the run itself succeeded: its outputs are kept
+  CHECK(fs::exists(sub / "t.metrics.json"));  // the run itself succeeded: its outputs are kept
+}
+
+TEST_CASE("acuav simulate: the metrics do not depend on --dt-out (issue #18: 0.01 and 1 give the same maxima "
+          "to 0.1 %), and --metrics - prints them on stdout", "[sim][cli][control]") {
+  if (!acuav::test::haveCli()) return;
+  nlohmann::json m[2];
+  const char* dts[2] = {"0.01", "1"};
+  for (int k = 0; k < 2; ++k) {
+    const acuav::test::CliRun r = runCli(std::string("simulate --scenario mission --t-end 12 --quiet --metrics - --dt-out ") +
+                                             dts[k] + " --out " + q(dir() / "dt.csv"), dir());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    m[k] = nlohmann::json::parse(r.out);
+  }
+  for (const char* key : {"x_max", "y_max", "z_max", "pitch_max_deg", "phi2_max_deg", "Tc22_max", "x_rms", "yaw_max_deg"}) {
+    const double a = m[0]["metrics"][key].get<double>(), b = m[1]["metrics"][key].get<double>();
+    INFO(key << ": " << a << " vs " << b);
+    CHECK(std::abs(a - b) <= 1e-3 * std::abs(a));
+  }
+  CHECK(m[0]["metrics"]["pitch_max_deg"].get<double>() > 8);  // the peak of the manoeuvre, not a row near hover
+}
+
+TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value written in; --params changes the "
+          "plant and --controller-params the controller's model", "[sim][cli][control]") {
+  if (!acuav::test::haveCli()) return;
+  // Reference: the same change written into a copy of the file.
+  std::ifstream in(scenarioFile("mission"));
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, true, true);
+  j["params"] = {{"m1", 0.65}};
+  j["controller"]["reference"]["yaw"][0]["to_deg"] = 30.0;
+  j["time"]["t_end"] = 4.0;
+  const fs::path file = dir() / "mission_set.json";
+  std::ofstream(file) << j.dump(2);
+  const std::string common = " --t-end 4 --quiet --metrics - --out " + q(dir() / "set.csv");
+  const acuav::test::CliRun a = runCli("simulate --scenario " + q(file) + common, dir());
+  const acuav::test::CliRun b = runCli("simulate --scenario mission --set params.m1=0.65 "
+                                       "--set 'controller.reference.yaw[0].to_deg=30'" + common, dir());
+  INFO(a.err << b.err);
+  REQUIRE(a.status == 0);
+  REQUIRE(b.status == 0);
+  const nlohmann::json ma = nlohmann::json::parse(a.out)["metrics"], mb = nlohmann::json::parse(b.out)["metrics"];
+  CHECK(ma == mb);
+  CHECK(mb["yaw_reached_deg"].get<double>() == Approx(30).margin(0.05));
+
+  // Plant m1 = 0.65 with a nominal controller (--controller-params) against the library's run.
+  const fs::path nominal = dir() / "nominal.json", heavy = dir() / "heavy.json";
+  std::ofstream(nominal) << "{}";
+  std::ofstream(heavy) << "{\"m1\": 0.65}";
+  const acuav::test::CliRun c = runCli("simulate --scenario mission --params " + q(heavy) + " --controller-params " +
+                                       q(nominal) + common, dir());
+  INFO(c.err);
+  REQUIRE(c.status == 0);
+  CHECK(c.err.find("triangle") == std::string::npos);  // the files do not set the rotor inertia: no warning
+  acuav::Scenario ref = acuav::io::loadScenario(scenarioFile("mission"));
+  ref.t_end = 4;
+  ref.model.m1 = 0.65;
+  ref.model.omega_switch = ref.model.dragFitCrossing();  // as the parameter loader recomputes it
+  ref.controller->model = acuav::Model();
+  ref.controller->model->omega_switch = ref.controller->model->dragFitCrossing();
+  const acuav::ScenarioResult lib = acuav::runScenario(ref);
+  const nlohmann::json mc = nlohmann::json::parse(c.out)["metrics"];
+  for (const char* key : {"z_rms", "z_max", "point_final", "x_max"}) CHECK(mc[key].get<double>() == lib.metrics.at(key));
+  CHECK(mc["z_rms"].get<double>() != ma["z_rms"].get<double>());  // the controller's model differs from the plant
 }

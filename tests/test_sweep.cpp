@@ -4,6 +4,7 @@
 //    file (an independent path: its own file, its own trajectory CSV): the same doubles;
 //  - --jobs 1 against --jobs 2 and 0: the same bytes;
 //  - the merged shards against the unsharded output: the same bytes;
+//  - a closed-loop sweep row against the library's runScenario() of the same point;
 //  - the exit status 2 with one line on stderr, and the previous --out left as it was, for bad
 //    input (the contract of docs/cli.md).
 // Skipped when the CLI is not built.
@@ -19,7 +20,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "acuav/io/params_json.hpp"
+#include "acuav/io/scenario_json.hpp"
 #include "acuav/io/trajectory_csv.hpp"
+#include "acuav/scenario/run.hpp"
 #include "cli_run.hpp"
 
 namespace fs = std::filesystem;
@@ -312,4 +316,36 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
   }
   for (const auto& e : fs::directory_iterator(workDir()))
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
+TEST_CASE("acuav sweep of a closed-loop scenario: each row's metrics and target flags equal the library's "
+          "runScenario() of that point (plant m1 and the controller's m1 varied separately); the same "
+          "bytes for --jobs 1 and 2", "[sweep][cli][control]") {
+  if (!haveCli()) return;
+  const std::string out1 = path("cl1.csv"), out2 = path("cl2.csv");
+  const std::string args = "sweep --scenario mission --t-end 2 --vary params.m1=0.5,0.6 --vary controller.params.m1=0.55 --quiet";
+  const Run r1 = runCli(args + " --jobs 1 --out '" + out1 + "'");
+  INFO(r1.err);
+  REQUIRE(r1.status == 0);
+  REQUIRE(runCli(args + " --jobs 2 --out '" + out2 + "'").status == 0);
+  CHECK(slurp(out1) == slurp(out2));
+  const Sweep s = readSweep(out1);
+  REQUIRE(s.rows.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double m1 = k == 0 ? 0.5 : 0.6;
+    acuav::Scenario ref = acuav::io::loadScenario(std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/mission.json");
+    ref.t_end = 2;
+    ref.model = acuav::io::modelFromJson(nlohmann::json{{"m1", m1}});
+    ref.controller->model = acuav::io::modelFromJson(nlohmann::json{{"m1", 0.55}});
+    const acuav::ScenarioResult lib = acuav::runScenario(ref);
+    const auto& row = s.rows[k];
+    CHECK(row[s.col("status")] == "ok");
+    for (const char* m : {"x_max", "z_rms", "z_max", "point_final", "pitch_max_deg", "yaw_final_deg"}) {
+      INFO(m);
+      CHECK(std::stod(row[s.col(m)]) == lib.metrics.at(m));
+    }
+    for (const auto& t : lib.targets) CHECK(row[s.col("pass:" + t.target.metric)] == (t.passed ? "1" : "0"));
+    CHECK(row[s.col("all_passed")] == (lib.allPassed() ? "1" : "0"));
+    CHECK(std::stol(row[s.col("steps")]) == lib.integration.stats.steps);
+  }
 }

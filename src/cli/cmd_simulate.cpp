@@ -1,44 +1,36 @@
-// `acuav simulate`: integrate a scenario (examples/scenarios/*.json, docs/scenarios.md) with
-// CVODE (BDF or Adams) or fixed-step RK4 and write the trajectory as CSV. An open-loop scenario
-// takes its torques from the file ("torques"); a closed-loop scenario ("controller") runs the
-// computed-torque controller of include/acuav/control/ and writes metrics.json as well.
+// `acuav simulate`: run a scenario (examples/scenarios/*.json, docs/scenarios.md) with CVODE
+// (BDF or Adams) or fixed-step RK4 through the library's runner (scenario/run.hpp) and write the
+// trajectory as CSV. An open-loop scenario takes its torques from the file ("torques"); a
+// closed-loop scenario ("controller") runs the computed-torque controller and writes its metrics
+// (metrics.json) as well. Parse -> load -> run -> write.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#if defined(ACUAV_HAVE_CVODE)
-#include "acuav/control/simulate.hpp"  // includes integration/cvode.hpp
-#include "acuav/io/control_scenario_json.hpp"
-#endif
 #include "acuav/io/atomic_file.hpp"
+#include "acuav/io/metrics_json.hpp"
+#include "acuav/io/number_format.hpp"
 #include "acuav/io/scenario_json.hpp"
 #include "acuav/io/stewart_columns.hpp"
 #include "acuav/io/trajectory_csv.hpp"
+#include "acuav/scenario/run.hpp"
 #include "common.hpp"
-#include "scenario_integrator.hpp"
-#include "scenario_lookup.hpp"
+#include "scenario_source.hpp"
 
 namespace acuav::cli {
 namespace {
 
-namespace fs = std::filesystem;
-
 struct SimulateArgs {
   std::string scenario, out;
   std::string t_end, dt_out, rtol, atol, integrator, rk4_step, jacobian, max_steps;
-  std::string metrics, mass_scale;
+  std::string metrics, mass_scale, controller_params;
+  std::vector<std::string> sets;
   ModelOption model;
   LoadFlags loads;
   bool reactions = false;
@@ -47,11 +39,9 @@ struct SimulateArgs {
   bool quiet = false;
 };
 
-// ---- the output files ------------------------------------------------------------------------
-
 /// Opens `path` through io::AtomicFile (temporary file, renamed on commit()); a path that cannot
 /// be written is bad input (exit 2), named with the flag.
-std::unique_ptr<io::AtomicFile> openOutput(const char* flag, const std::string& path) {
+std::unique_ptr<io::AtomicFile> openSimulateOutput(const char* flag, const std::string& path) {
   try {
     return std::make_unique<io::AtomicFile>(path);
   } catch (const std::invalid_argument& e) {
@@ -59,14 +49,7 @@ std::unique_ptr<io::AtomicFile> openOutput(const char* flag, const std::string& 
   }
 }
 
-// ---- the run ---------------------------------------------------------------------------------
-
-std::string fmt(double v, int digits = 6) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << v;
-  return os.str();
-}
+std::string shortNum(double v, int digits = 6) { return io::formatShort(v, digits); }
 
 /// Prints progress on stderr once the run has taken a second of wall time, then every second.
 struct Progress {
@@ -80,15 +63,21 @@ struct Progress {
     if (wall < next_report) return;
     next_report = wall + 1.0;
     const double frac = t_end > t0 ? (t - t0) / (t_end - t0) : 1.0;
-    std::cerr << "acuav simulate: t = " << fmt(t, 4) << " s of " << fmt(t_end, 4) << " s ("
-              << fmt(100 * frac, 3) << "%), " << fmt(wall, 3) << " s wall\n";
+    std::cerr << "acuav simulate: t = " << shortNum(t, 4) << " s of " << shortNum(t_end, 4) << " s ("
+              << shortNum(100 * frac, 3) << "%), " << shortNum(wall, 3) << " s wall\n";
   }
 };
 
-/// Column groups after the base 25 (and, closed loop, the controller's reference columns):
-/// --reactions adds the twenty R (F1c1 ... M242), --stewart the legs s1 s2 s3 f1 f2 f3.
+/// The largest |f_k| of the Stewart legs over the rows written (--stewart).
+struct LegPeaks {
+  double f[3] = {0, 0, 0};
+};
+
+/// Column groups after the base 25 (and, closed loop, the controller's columns): --reactions
+/// adds the twenty R (F1c1 ... M242), --stewart the legs s1 s2 s3 f1 f2 f3 (their peak forces
+/// go to `peaks`).
 void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Model& model,
-                     const LoadOptions& loads, const VecX& x0) {
+                     const LoadOptions& loads, const VecX& x0, LegPeaks& peaks) {
   if (a.reactions) io::addReactionColumns(w, model, loads);
   if (!a.stewart) return;
   stewart::Geometry g;
@@ -106,14 +95,26 @@ void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Mo
                      ", phi3'' = " + formatNumber(g.phi3pp) +
                      " rad): the leg forces are undefined there; set \"phi3pp\" in the parameter file, e.g. "
                      "1.0471975511965976 (pi/3, docs/stewart.md)");
-  io::addStewartColumns(w, model, loads);
+  auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
+  w.addColumns(io::stewartColumnNames(), [model, g, loads, ws, &peaks](double t, const VecX& x,
+                                                                       const VecTau<double>& Q, double* out) {
+    io::stewartColumnValues(model, g, loads, t, x, Q, *ws, out);
+    for (int k = 0; k < 3; ++k) peaks.f[k] = std::max(peaks.f[k], std::abs(out[3 + k]));
+  });
 }
 
-/// The command-line overrides of the time span and the integrator, parsed once.
+/// "peak leg forces |f1| 1.23, |f2| ..., |f3| ... N (over the rows)".
+std::string legPeaksLine(const LegPeaks& p) {
+  return "peak leg forces |f1| " + shortNum(p.f[0], 4) + ", |f2| " + shortNum(p.f[1], 4) + ", |f3| " +
+         shortNum(p.f[2], 4) + " N (Stewart legs, over the rows written)";
+}
+
+/// The command-line overrides of the time span and the integrator, parsed once; options that do
+/// not apply to the integrator that runs are refused (one line, exit 2).
 struct RunOverrides {
   std::optional<double> t_end, dt_out, rtol, atol, rk4_step;
   std::optional<long> max_steps;
-  std::optional<io::IntegratorKind> kind;
+  std::optional<IntegratorKind> kind;
   std::optional<bool> exact_jacobian;
 
   explicit RunOverrides(const SimulateArgs& a) {
@@ -136,9 +137,9 @@ struct RunOverrides {
       max_steps = static_cast<long>(v);
     }
     if (!a.integrator.empty()) {
-      if (a.integrator == "cvode-bdf") kind = io::IntegratorKind::kCvodeBdf;
-      else if (a.integrator == "cvode-adams") kind = io::IntegratorKind::kCvodeAdams;
-      else if (a.integrator == "rk4") kind = io::IntegratorKind::kRk4;
+      if (a.integrator == "cvode-bdf") kind = IntegratorKind::kCvodeBdf;
+      else if (a.integrator == "cvode-adams") kind = IntegratorKind::kCvodeAdams;
+      else if (a.integrator == "rk4") kind = IntegratorKind::kRk4;
       else throw UsageError("--integrator: expected cvode-bdf, cvode-adams or rk4, got '" + a.integrator + "'");
     }
     if (!a.jacobian.empty()) {
@@ -148,35 +149,47 @@ struct RunOverrides {
     }
   }
 
-  /// Applies the overrides to the time span and the integrator settings of a scenario file.
-  void apply(double t0, double& t_end_s, double& dt_out_s, io::IntegratorSettings& I) const {
+  /// Applies the overrides to the scenario.
+  void apply(Scenario& s) const {
     if (t_end) {
-      if (*t_end < t0)
-        throw UsageError("--t-end: expected a time >= t0 = " + formatNumber(t0) + " s, got " + formatNumber(*t_end));
-      t_end_s = *t_end;
+      if (*t_end < s.t0)
+        throw UsageError("--t-end: expected a time >= t0 = " + formatNumber(s.t0) + " s, got " + formatNumber(*t_end));
+      s.t_end = *t_end;
     }
-    if (dt_out) dt_out_s = *dt_out;
+    if (dt_out) s.dt_out = *dt_out;
+    IntegratorSettings& I = s.integrator;
+    if (kind) I.kind = *kind;
+    const bool rk4 = I.kind == IntegratorKind::kRk4;
+    const std::string method = std::string(integratorName(I.kind)) + (kind ? " (--integrator)" : " (the scenario's integrator.method)");
+    auto cvodeOnly = [&](const char* flag, bool given) {
+      if (given && rk4) throw UsageError(std::string(flag) + ": only for the CVODE integrators; the integrator is " + method);
+    };
+    cvodeOnly("--rtol", rtol.has_value());
+    cvodeOnly("--atol", atol.has_value());
+    cvodeOnly("--max-steps", max_steps.has_value());
+    cvodeOnly("--jacobian", exact_jacobian.has_value());
+    if (rk4_step && !rk4) throw UsageError("--rk4-step: only for --integrator rk4; the integrator is " + method);
     if (rtol) I.rtol = *rtol;
     if (atol) I.atol = *atol;
     if (rk4_step) I.rk4_step = *rk4_step;
     if (max_steps) I.max_steps = *max_steps;
-    if (kind) I.kind = *kind;
     if (exact_jacobian) I.exact_jacobian = *exact_jacobian;
+    if (s.controller && I.exact_jacobian && !rk4)
+      throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use dq");
   }
 };
 
-std::vector<double> checkedOutputTimes(double t0, double t_end, double dt_out) {
-  std::vector<double> times = outputTimes(t0, t_end, dt_out);
-  if (times.size() > 50'000'000)
-    throw UsageError("--dt-out: " + std::to_string(times.size()) + " rows; choose a larger interval");
-  return times;
-}
-
-/// The integrator's name and settings, for the report.
-std::string integratorLabel(const io::IntegratorSettings& I) {
-  std::string label = io::integratorName(I.kind);
-  if (I.kind == io::IntegratorKind::kRk4) return label + " (step " + fmt(I.rk4_step) + " s)";
-  return label + " (rtol " + fmt(I.rtol) + ", atol " + fmt(I.atol) + ", Jacobian " +
+/// The integrator's name and settings, for the report; RK4 says the step it takes.
+std::string integratorLabel(const Scenario& s) {
+  const IntegratorSettings& I = s.integrator;
+  std::string label = integratorName(I.kind);
+  if (I.kind == IntegratorKind::kRk4) {
+    const double used = rk4StepUsed(s);
+    if (used == I.rk4_step) return label + " (step " + shortNum(I.rk4_step) + " s)";
+    return label + " (step " + shortNum(I.rk4_step) + " s requested; steps of at most " + shortNum(used) +
+           " s: each step ends on an output time, --dt-out " + shortNum(s.dt_out) + ")";
+  }
+  return label + " (rtol " + shortNum(I.rtol) + ", atol " + shortNum(I.atol) + ", Jacobian " +
          (I.exact_jacobian ? "exact" : "difference quotients") + ")";
 }
 
@@ -185,9 +198,9 @@ void reportRun(const std::string& name, const std::string& label, double t0, con
                const std::string& out) {
   const double span = res.t_final - t0;
   const double wall = res.stats.wall_seconds;
-  std::cerr << "acuav simulate: " << name << ": " << label << ": " << fmt(span) << " s simulated in "
-            << fmt(wall, 4) << " s wall";
-  if (wall > 0 && span > 0) std::cerr << " (" << fmt(span / wall, 4) << "x real time)";
+  std::cerr << "acuav simulate: " << name << ": " << label << ": " << shortNum(span) << " s simulated in "
+            << shortNum(wall, 4) << " s wall";
+  if (wall > 0 && span > 0) std::cerr << " (" << shortNum(span / wall, 4) << "x real time)";
   std::cerr << ", " << res.rows << " rows -> " << out << "\n";
   std::cerr << "acuav simulate: " << formatStats(res.stats) << "\n";
   if (res.event)
@@ -204,171 +217,119 @@ void reportRun(const std::string& name, const std::string& label, double t0, con
   if (partial) kept = partial->keepPartial();
   throw UsageError("simulate '" + name + "': " + e.what() + " (output not written" +
                    (kept.empty() ? std::string() : "; the rows up to the failure are in '" + kept + "'") +
-                   "; " + label + ", statistics up to t = " + fmt(stats.t_reached) + " s: " +
+                   "; " + label + ", statistics up to t = " + shortNum(stats.t_reached) + " s: " +
                    formatStats(stats) + ")");
 }
 
-template <typename Integrator>
-IntegrationResult runIntegrator(Integrator& sim, const io::Scenario& s, io::TrajectoryCsvWriter& w,
-                                const std::vector<double>& times, Progress& progress) {
-  sim.setEvents(s.events.build());
-  sim.setBreakpoints(s.torques.breakpoints());
-  auto observer = [&](double t, const VecX& x) {
-    w.writeRow(t, x, s.torques.at(t));
-    progress(t);
-  };
-  return sim.integrate(s.t0, s.x0(), times, observer);
-}
-
-/// Whether the scenario file has a "controller" object (a closed-loop scenario). A file that
-/// does not parse is left to the loaders, which report the error.
-bool isClosedLoopScenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false, true);
-  return !j.is_discarded() && j.is_object() && j.contains("controller");
-}
-
-io::ScenarioOverrides scenarioOverrides(const SimulateArgs& a) {
-  io::ScenarioOverrides ov;
-  if (!a.model.path.empty()) ov.model = a.model.load();
-  const LoadFlags& lf = a.loads;
-  if (lf.no_aero || lf.no_lift || lf.no_drag_moment || lf.no_downwash || lf.no_damping ||
-      lf.no_translational_drag)
-    ov.loads = lf.options();
-  return ov;
-}
-
-int runOpenLoop(const SimulateArgs& a, const std::string& path) {
-  if (!a.metrics.empty() || !a.mass_scale.empty() || a.check)
-    throw UsageError(std::string(!a.metrics.empty() ? "--metrics" : (!a.mass_scale.empty() ? "--mass-scale" : "--check")) +
-                     ": only for a closed-loop scenario (one with a \"controller\"); '" + path +
-                     "' is open loop");
-  // 1. Scenario, with --params, the load switches and the time/integrator flags in place of the file's.
-  io::Scenario s = io::loadScenario(path, scenarioOverrides(a));
-  for (const auto& wmsg : s.warnings) std::cerr << "acuav: warning: " << path << ": " << wmsg << "\n";
-  RunOverrides(a).apply(s.t0, s.t_end, s.dt_out, s.integrator);
-  const std::vector<double> times = checkedOutputTimes(s.t0, s.t_end, s.dt_out);
-
-  // 2. Output: header now, rows as they come, rename at the end (a failure removes the
-  //    temporary file and leaves a previous output intact).
-  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
-  io::TrajectoryCsvWriter writer(out->stream());
-  addExtraColumns(writer, a, s.model, s.loads, s.x0());
-  writer.writeHeader();
-
-  // 3. Integrate.
-  Progress progress{s.t0, s.t_end, a.quiet};
-  const io::IntegratorSettings& I = s.integrator;
-  const std::string label = integratorLabel(I);
-  const IntegrationResult res = withScenarioIntegrator(s, [&](auto& sim) {
-    try {
-      return runIntegrator(sim, s, writer, times, progress);
-    } catch (const UsageError&) {
-      throw;
-    } catch (const std::exception& e) {
-      failRun(s.name, label, sim.stats(), e, out.get());
-    }
-  });
-  out->commit();
-  reportRun(s.name, label, s.t0, res, a.out);
-  return 0;
-}
-
-#if defined(ACUAV_HAVE_CVODE)
-/// metrics.json beside the trajectory unless --metrics names it.
+/// The metrics file: --metrics, or "<out without .csv>.metrics.json" beside --out.
 std::string metricsPath(const SimulateArgs& a) {
   if (!a.metrics.empty()) return a.metrics;
-  const std::filesystem::path dir = std::filesystem::path(a.out).parent_path();
-  return (dir / "metrics.json").string();
+  std::string base = a.out;
+  if (base.size() > 4 && base.compare(base.size() - 4, 4, ".csv") == 0) base.resize(base.size() - 4);
+  return base + ".metrics.json";
 }
 
-int runClosedLoopFile(const SimulateArgs& a, const std::string& path) {
-  // 1. Scenario (plant part as for open loop, then "controller"), overrides.
-  io::ClosedLoopScenarioFile f = io::loadClosedLoopScenario(path, scenarioOverrides(a));
-  for (const auto& wmsg : f.plant.warnings) std::cerr << "acuav: warning: " << path << ": " << wmsg << "\n";
-  io::IntegratorSettings& I = f.plant.integrator;
-  ControlScenario& c = f.control;
-  RunOverrides(a).apply(c.t0, c.t_end, c.dt_out, I);
-  if (I.exact_jacobian)
-    throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use dq");
-  c.integrator = I.kind == io::IntegratorKind::kRk4          ? ClosedLoopIntegrator::kRk4
-                 : I.kind == io::IntegratorKind::kCvodeAdams ? ClosedLoopIntegrator::kCvodeAdams
-                                                             : ClosedLoopIntegrator::kCvode;
-  c.rtol = I.rtol;
-  c.atol = I.atol;
-  c.rk4_step = I.rk4_step;
-  c.max_steps = I.max_steps;
-  if (!a.mass_scale.empty()) {
-    c.controller_mass_scale = parseFiniteNumber("--mass-scale", a.mass_scale);
-    if (!(c.controller_mass_scale > 0))
-      throw UsageError("--mass-scale: expected a positive factor, got " + a.mass_scale);
-  }
-  checkedOutputTimes(c.t0, c.t_end, c.dt_out);
-  const VecX x0 = c.x0 ? *c.x0 : scenarioInitialState(f.plant.model, f.plant.loads);
-
-  // 2. Outputs: opened (and checked) before the run, committed after it.
-  const ControlOutput* current = nullptr;
-  auto add_columns = [&](io::TrajectoryCsvWriter& w) {
-    w.addColumns(controlColumnNames(), [&current](double, const VecX&, const VecTau<double>&, double* out) {
-      controlColumnValues(*current, out);
-    });
-    addExtraColumns(w, a, f.plant.model, f.plant.loads, x0);
-  };
-  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
-  const std::string mpath = metricsPath(a);
-  const std::unique_ptr<io::AtomicFile> mout = openOutput("--metrics", mpath);
-
-  // 3. Run, then write the rows (the controller's outputs are part of each row).
-  const std::string label = integratorLabel(I) + ", closed loop";
-  ClosedLoopLog log;
-  try {
-    log = runControlScenario(f.plant.model, c, f.plant.loads);
-  } catch (const std::exception& e) {
-    IntegratorStats none;
-    none.t_reached = c.t0;
-    failRun(c.name, label, none, e);
-  }
-  io::TrajectoryCsvWriter writer(out->stream());
-  add_columns(writer);
-  writer.writeHeader();
-  try {
-    for (const ClosedLoopRow& r : log.rows) {
-      current = &r.u;
-      writer.writeRow(r.t, stackState(r.q, r.qd), r.u.Q);
+/// 1. The scenario: the file, --set, then --params / --controller-params / the load switches in
+/// place of the file's, then the time and integrator flags.
+Scenario loadSimulateScenario(const SimulateArgs& a) {
+  ScenarioSource src = readScenarioSource(a.scenario);
+  for (const std::string& set : a.sets) applySet(src, set);
+  io::ScenarioOverrides ov;
+  if (!a.model.path.empty() || (a.model.option && a.model.option->count() > 0)) ov.model = a.model.load();
+  if (!a.controller_params.empty()) {
+    std::vector<std::string> warnings;
+    try {
+      ov.controller_model = io::loadModel(a.controller_params, &warnings, {}, io::ModelWarnings::kSetKeysOnly);
+    } catch (const InvalidParameterError& e) {
+      throw UsageError(std::string("--controller-params: ") + e.what());
     }
-  } catch (const std::exception& e) {
-    failRun(c.name, label, log.result.stats, e);
+    for (const auto& w : warnings) std::cerr << "acuav: warning: " << a.controller_params << ": " << w << "\n";
   }
-  const ClosedLoopMetrics m = computeMetrics(log);
-  const std::vector<TargetResult> targets = checkTargets(m, c.targets);
-  mout->stream() << metricsJson(c.name, m, targets, log.result.stats);
-  out->commit();
-  mout->commit();
-
-  // 4. Report: the one-screen summary on stdout, the statistics on stderr.
-  std::cout << formatSummary(c.name, m, targets, log.result.stats);
-  std::cout << "  wrote " << a.out << " and " << mpath << "\n";
-  reportRun(c.name, label, c.t0, log.result, a.out);
-  bool all = true;
-  for (const TargetResult& t : targets) all = all && t.passed;
-  return a.check && !all ? 3 : 0;
+  const LoadFlags& lf = a.loads;
+  if (lf.no_aero || lf.no_lift || lf.no_drag_moment || lf.no_downwash || lf.no_damping || lf.no_translational_drag)
+    ov.loads = lf.options();
+  const bool closed = src.doc.is_object() && src.doc.contains("controller");
+  if (!closed) {
+    const char* flag = !a.metrics.empty()             ? "--metrics"
+                       : !a.mass_scale.empty()        ? "--mass-scale"
+                       : !a.controller_params.empty() ? "--controller-params"
+                       : a.check                      ? "--check"
+                                                      : nullptr;
+    if (flag)
+      throw UsageError(std::string(flag) + ": only for a closed-loop scenario (one with a \"controller\"); '" +
+                       src.path + "' is open loop");
+  }
+  Scenario s = src.load(ov);
+  for (const auto& w : s.warnings) std::cerr << "acuav: warning: " << src.path << ": " << w << "\n";
+  RunOverrides(a).apply(s);
+  if (!a.mass_scale.empty()) {
+    s.controller->mass_scale = parseFiniteNumber("--mass-scale", a.mass_scale);
+    if (!(s.controller->mass_scale > 0)) throw UsageError("--mass-scale: expected a positive factor, got " + a.mass_scale);
+  }
+  try {
+    validateScenario(s);
+    if (outputTimes(s.t0, s.t_end, s.dt_out).size() > 50'000'000)
+      throw UsageError("--dt-out: more than 5e7 rows; choose a larger interval");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  return s;
 }
-#endif
 
 int runSimulate(const SimulateArgs& a) {
-  const std::string path = resolveScenario(a.scenario);
-  if (!isClosedLoopScenario(path)) return runOpenLoop(a, path);
-#if defined(ACUAV_HAVE_CVODE)
-  return runClosedLoopFile(a, path);
-#else
-  throw UsageError("--scenario " + a.scenario + ": closed-loop scenarios need SUNDIALS (CVODE); this acuav was built without it");
-#endif
+  const Scenario s = loadSimulateScenario(a);
+  const bool closed = s.closedLoop();
+  const std::string label = integratorLabel(s) + (closed ? ", closed loop" : "");
+
+  // 2. Outputs: opened (and checked) before the run, committed after it; the header now, the
+  //    rows as they come.
+  const std::unique_ptr<io::AtomicFile> out = openSimulateOutput("--out", a.out);
+  const bool metrics_stdout = a.metrics == "-";
+  const std::string mpath = closed && !metrics_stdout ? metricsPath(a) : std::string();
+  const std::unique_ptr<io::AtomicFile> mout = mpath.empty() ? nullptr : openSimulateOutput("--metrics", mpath);
+  io::ScenarioCsvObserver csv(out->stream(), closed);
+  LegPeaks peaks;
+  addExtraColumns(csv.writer(), a, s.model, s.loads, s.x0(), peaks);
+  csv.writeHeader();
+
+  // 3. Run.
+  Progress progress{s.t0, s.t_end, a.quiet};
+  ScenarioResult res;
+  try {
+    res = runScenario(s, [&](const ScenarioRow& row) {
+      csv(row);
+      progress(row.t);
+    });
+  } catch (const ScenarioRunError& e) {
+    failRun(s.name, label, e.stats(), e, out.get());
+  }
+  out->commit();
+  if (!closed) {
+    reportRun(s.name, label, s.t0, res.integration, a.out);
+    if (a.stewart) std::cerr << "acuav simulate: " << legPeaksLine(peaks) << "\n";
+    return 0;
+  }
+
+  // 4. Metrics and the one-screen summary (stdout; stderr when the metrics go to stdout).
+  const IntegratorStats& stats = res.integration.stats;
+  const std::string doc = io::metricsJson(s.name, res.metrics, res.targets, stats);
+  if (mout) {
+    mout->stream() << doc;
+    mout->commit();
+  }
+  std::ostream& summary = metrics_stdout ? std::cerr : std::cout;
+  summary << io::formatSummary(s.name, res.metrics, res.targets, stats);
+  if (a.stewart) summary << "  " << legPeaksLine(peaks) << "\n";
+  summary << "  metrics every " << shortNum(res.metrics_dt) << " s of the integration; wrote " << a.out << " and "
+          << (metrics_stdout ? std::string("the metrics to stdout") : mpath) << "\n";
+  if (metrics_stdout) std::cout << doc;
+  reportRun(s.name, label, s.t0, res.integration, a.out);
+  return a.check && !res.allPassed() ? 3 : 0;
 }
 
 const CommandRegistrar kSimulateRegistrar{Command{
     "simulate",
-    "Integrate a scenario (hover, open-loop, free, or a FILE.json) and write the trajectory as CSV",
+    "Integrate a scenario (hover, open-loop, free, altitude-yaw, xy, mission, or a FILE.json) and write the trajectory as CSV",
     [](CLI::App& sub) -> std::function<int()> {
       auto a = std::make_shared<SimulateArgs>();
       sub.add_option("--scenario", a->scenario,
@@ -377,28 +338,48 @@ const CommandRegistrar kSimulateRegistrar{Command{
           ->required()
           ->type_name("NAME|FILE");
       a->model.add(sub);
+      a->model.option->description(
+          "the PLANT's parameters: a JSON parameter file (keys m1 ... omega_switch, gamma, phi3pp; docs/cli.md); "
+          "any subset overrides Table 6.1; replaces the scenario's \"params\". In closed loop the controller's "
+          "model follows it unless the scenario has \"controller.params\" or --controller-params is given");
+      sub.add_option("--controller-params", a->controller_params,
+                     "closed loop: the CONTROLLER's model parameters (a parameter file; replaces the scenario's "
+                     "\"controller.params\"); the plant keeps --params / \"params\"")
+          ->type_name("P.json");
+      sub.add_option("--set", a->sets,
+                     "change one value of the scenario file before it is read: PATH=VALUE with the paths of "
+                     "`acuav sweep --vary` (params.m1=0.65, controller.params.m1=0.5, "
+                     "controller.reference.yaw[0].to_deg=30, integrator.method=rk4); repeatable")
+          ->type_name("PATH=VALUE")
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
       sub.add_option("--t-end", a->t_end, "end time [s] (default: the scenario's time.t_end)")->type_name("T");
-      sub.add_option("--dt-out", a->dt_out, "output interval [s] (default: the scenario's time.dt_out)")->type_name("DT");
-      sub.add_option("--rtol", a->rtol, "CVODE relative tolerance (default: scenario, else 1e-8)")->type_name("R");
-      sub.add_option("--atol", a->atol, "CVODE absolute tolerance (default: scenario, else 1e-10)")->type_name("A");
+      sub.add_option("--dt-out", a->dt_out,
+                     "output interval [s] (default: the scenario's time.dt_out); the metrics do not depend on it")
+          ->type_name("DT");
       sub.add_option("--integrator", a->integrator, "cvode-bdf (default), cvode-adams or rk4")
           ->type_name("cvode-bdf|cvode-adams|rk4");
-      sub.add_option("--rk4-step", a->rk4_step, "RK4 fixed step [s] (default: scenario, else 1e-3)")->type_name("H");
+      sub.add_option("--rtol", a->rtol, "CVODE only: relative tolerance (default: scenario, else 1e-8)")->type_name("R");
+      sub.add_option("--atol", a->atol, "CVODE only: absolute tolerance (default: scenario, else 1e-10)")->type_name("A");
       sub.add_option("--jacobian", a->jacobian,
-                     "CVODE Newton matrix: dq = CVODE's difference quotients (default), exact = "
-                     "automatic differentiation")
+                     "CVODE only: Newton matrix, dq = CVODE's difference quotients (default), exact = "
+                     "automatic differentiation (open loop only)")
           ->type_name("dq|exact");
-      sub.add_option("--max-steps", a->max_steps, "CVODE steps per output interval (default 500000)")->type_name("N");
+      sub.add_option("--max-steps", a->max_steps, "CVODE only: steps per output interval (default 500000)")->type_name("N");
+      sub.add_option("--rk4-step", a->rk4_step,
+                     "RK4 only: fixed step [s] (default: scenario, else 1e-3); a step never crosses an output "
+                     "time, so the report says the step taken when --dt-out is smaller")
+          ->type_name("H");
       a->loads.add(sub);
       sub.add_flag("--reactions", a->reactions, "append the 20 reactions F1c1 ... M242 (Eq. 3.85)");
       sub.add_flag("--stewart", a->stewart,
                    "append the Stewart legs s1 s2 s3 [m] and forces f1 f2 f3 [N] from R (docs/stewart.md); "
                    "needs a regular initial pose: set phi3pp in --params (phi3'' = 0 makes hover singular)");
       sub.add_option("--metrics", a->metrics,
-                     "closed loop: the metrics file (default: metrics.json beside --out)")
-          ->type_name("FILE");
+                     "closed loop: the metrics file, '-' for stdout (default: <out>.metrics.json, --out without .csv)")
+          ->type_name("FILE|-");
       sub.add_option("--mass-scale", a->mass_scale,
-                     "closed loop: the controller's model has every mass times S (robustness check)")
+                     "closed loop: the CONTROLLER's model has every mass times S (robustness check); the plant is unchanged")
           ->type_name("S");
       sub.add_flag("--check", a->check, "closed loop: exit status 3 when a target of the scenario is missed");
       sub.add_flag("--quiet", a->quiet, "no progress lines (the final statistics are still printed)");
@@ -408,23 +389,27 @@ const CommandRegistrar kSimulateRegistrar{Command{
       sub.footer(
           "Scenarios: open loop (the file gives the torques: hover, open-loop, free) or closed loop\n"
           "  (the file has a \"controller\": altitude-yaw, xy, mission; docs/control.md).\n"
+          "Models: --params, --no-aero ... change the PLANT; --controller-params and --mass-scale the\n"
+          "  CONTROLLER's model; --set reaches either (params.NAME, controller.params.NAME).\n"
           "Output: CSV, header\n"
           "  t x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4 x_dot ... theta4_dot T1c3 Tc22 T233 T243\n"
           "  [closed loop: + x_ref ... condition, the controller's reference and commands]\n"
           "  [+ F1c1 ... M242 with --reactions] [+ s1 s2 s3 f1 f2 f3 with --stewart],\n"
           "  comma-separated, SI units and radians, 17 significant digits, one row per output\n"
           "  time t0, t0 + DT, ..., t_end.\n"
-          "Closed loop: also writes metrics.json (tracking errors, maxima, rotor speeds, targets)\n"
-          "  and prints a one-screen summary on stdout.\n"
-          "A run that takes more than a second prints progress on stderr (open loop); at the end it\n"
-          "prints the integrator statistics and the wall time (stderr). An event of the scenario\n"
-          "(ground, tilt limit) ends the run early; its time is the last row.\n"
+          "Closed loop: also writes the metrics (tracking errors, reached values, maxima, rotor speeds,\n"
+          "  targets; sampled every 10 ms of the integration, whatever --dt-out) and prints a\n"
+          "  one-screen summary on stdout (lengths in mm).\n"
+          "A run that takes more than a second prints progress on stderr; at the end it prints the\n"
+          "integrator statistics and the wall time (stderr). An event of the scenario (ground, tilt\n"
+          "limit) ends the run early; its time is the last row.\n"
           "Exit status: 0 success; 2 bad input (unknown scenario, bad scenario field, negative or\n"
-          "NaN --t-end, --dt-out <= 0, unwritable --out, --stewart at a singular pose) or a failed\n"
-          "run (divergence, gimbal lock, CVODE error; the one line names t and the statistics):\n"
-          "nothing is written then, a previous output stays intact; 3 with --check, a\n"
-          "closed-loop target was missed.\n"
-          "Example: acuav simulate --scenario mission --out mission.csv   (also writes ./metrics.json)");
+          "NaN --t-end, --dt-out <= 0, an option that does not apply (--rtol with rk4, --rk4-step\n"
+          "with CVODE), unwritable --out, --stewart at a singular pose) or a failed run (divergence,\n"
+          "gimbal lock, CVODE error; the one line names t and the statistics): nothing is written\n"
+          "then, a previous output stays intact; 3 with --check, a closed-loop target was missed.\n"
+          "Example: acuav simulate --scenario mission --out mission.csv   (also mission.metrics.json)\n"
+          "         acuav simulate --scenario mission --set params.m1=0.65 --metrics - --out m.csv");
       return [a]() { return runSimulate(*a); };
     }}};
 

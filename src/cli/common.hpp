@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/io/number_format.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/model.hpp"
 #include "acuav/state.hpp"
@@ -47,11 +48,7 @@ inline const char* kStateHelp =
 // ---- numbers ---------------------------------------------------------------------------------
 
 /// Formats with 17 significant digits, so that the printed decimal reads back to the same double.
-inline std::string formatNumber(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+using io::formatNumber;
 
 /// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')").
 /// Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing junk,
@@ -152,8 +149,9 @@ struct ModelOption {
         ->type_name("P.json");
   }
 
-  /// Loads the model. Warnings of the file (e.g. the triangle inequality, erratum 5) go to
-  /// stderr as "acuav: warning: ...". The Table 6.1 defaults are used silently.
+  /// Loads the model. Warnings about the keys the file sets (e.g. the triangle inequality of a
+  /// rotor inertia, erratum 5) go to stderr as "acuav: warning: ..."; the Table 6.1 values the
+  /// file leaves alone are used silently.
   /// \throws InvalidParameterError for every problem with the file (main exits 2).
   Model load() const {
     if (path.empty()) {
@@ -162,7 +160,7 @@ struct ModelOption {
       return Model::thesis();
     }
     std::vector<std::string> warnings;
-    Model m = io::loadModel(path, &warnings);
+    Model m = io::loadModel(path, &warnings, {}, io::ModelWarnings::kSetKeysOnly);
     for (const auto& w : warnings) std::cerr << "acuav: warning: " << path << ": " << w << "\n";
     return m;
   }

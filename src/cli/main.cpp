@@ -4,8 +4,33 @@
 #include <iostream>
 #include <map>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "acuav/fwd.hpp"
+#include "acuav/io/json_reader.hpp"  // closestName(): the "did you mean" of the scenario keys
 #include "command.hpp"
+
+namespace {
+
+/// "; did you mean 'x'?" for an unknown word, or "" when no name is close.
+std::string didYouMean(const std::string& word, const std::vector<std::string>& names) {
+  const std::string near = acuav::io::detail::closestName(word, names);
+  return near.empty() ? std::string() : "; did you mean '" + near + "'?";
+}
+
+/// The long and short option names of `app` ("--rtol", "-h").
+std::vector<std::string> optionNames(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app.get_options()) {
+    for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+    for (const std::string& sn : o->get_snames()) names.push_back("-" + sn);
+  }
+  return names;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace acuav::cli;
@@ -21,7 +46,9 @@ int main(int argc, char** argv) {
   }
   if (argc > 1 && argv[1][0] != '-' &&
       std::none_of(cmds.begin(), cmds.end(), [&](const Command& c) { return c.name == argv[1]; })) {
-    std::cerr << "acuav: unknown subcommand '" << argv[1] << "' (see --help)\n";
+    std::vector<std::string> names;
+    for (const Command& c : cmds) names.push_back(c.name);
+    std::cerr << "acuav: unknown subcommand '" << argv[1] << "'" << didYouMean(argv[1], names) << " (see --help)\n";
     return kExitBadInput;
   }
   try {
@@ -32,6 +59,23 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ExtrasError& e) {
+    // Unknown options: name the closest option of the subcommand.
+    const CLI::App* sub = &app;
+    for (const auto& entry : actions)
+      if (entry.first->parsed()) sub = entry.first;
+    std::string hint;
+    const std::string what = e.what();
+    std::istringstream extras(what.substr(what.find(": ") == std::string::npos ? 0 : what.find(": ") + 2));
+    for (std::string extra; extras >> extra;) {
+      const std::string word = extra.substr(0, extra.find('='));
+      if (!word.empty() && word[0] == '-' && hint.empty()) {
+        hint = didYouMean(word, optionNames(*sub));
+        if (!hint.empty()) hint = " ('" + word + "'" + hint.substr(1) + ")";
+      }
+    }
+    std::cerr << "acuav: " << e.what() << hint << " (see " << (sub == &app ? "" : sub->get_name() + " ") << "--help)\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     std::cerr << "acuav: " << e.what() << " (see --help)\n";
     return kExitBadInput;

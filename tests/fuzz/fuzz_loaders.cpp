@@ -1,4 +1,5 @@
-// libFuzzer target for the parameter, scenario and closed-loop scenario loaders (include/acuav/io).
+// libFuzzer target for the parameter and scenario loaders (include/acuav/io; one loader reads open-
+// and closed-loop scenario files).
 // Build and run: scripts/run_fuzz.sh [runs]. Every input must end in a documented exception
 // (std::invalid_argument and subclasses) or a valid object: never a crash, a hang, UB, a leak
 // or another exception type.
@@ -7,7 +8,6 @@
 #include <cstdlib>
 #include <string>
 
-#include "acuav/io/control_scenario_json.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/io/scenario_json.hpp"
 
@@ -20,14 +20,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const std::invalid_argument&) {
   }
   try {
-    // The scenario loaders' own parser (comments, duplicate keys, overflow), then both the
-    // open-loop and the closed-loop builders on the same document.
+    // The scenario loader's own parser (comments, duplicate keys, overflow), then the builder
+    // (open or closed loop, as the document says).
     const nlohmann::json j = acuav::io::parseScenarioText(text, "fuzz.json");
-    try {
-      (void)acuav::io::scenarioFromJson(j, "fuzz.json", "/nonexistent");
-    } catch (const std::invalid_argument&) {
-    }
-    (void)acuav::io::closedLoopScenarioFromJson(j, "fuzz.json", "/nonexistent");
+    (void)acuav::io::scenarioFromJson(j, "fuzz.json", "/nonexistent");
   } catch (const std::invalid_argument&) {
   }
   return 0;

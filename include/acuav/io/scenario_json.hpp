@@ -1,32 +1,35 @@
 /// \file scenario_json.hpp
-/// \brief Simulation scenarios as JSON files (examples/scenarios/*.json; schema in
-///        docs/scenarios.md): parameters, loads, times, initial state, torque schedule,
-///        integrator settings and events. Link `acuav::io` (nlohmann-json).
+/// \brief Scenario files (examples/scenarios/*.json; schema in docs/scenarios.md and, for the
+///        "controller" object, docs/control.md): one strict loader for open-loop files (a
+///        "torques" schedule) and closed-loop files (a "controller"), into acuav::Scenario
+///        (scenario/scenario.hpp). Link `acuav::io` (nlohmann-json).
 ///
-/// Every error throws ScenarioError (a std::invalid_argument) with one line that names the
-/// file and the field, e.g.
-///   scenario 'open_loop.json': field 'torques.Tc22.points[2][0]': expected a number, got "1s"
+/// Every error throws ScenarioError (a std::invalid_argument) with one line that names the file
+/// and the field, e.g.
+///   scenario 'open_loop.json': field 'torques.Tc22.points[2][0]': expected a number, got string "1s"
+/// Every key of a file is either read or rejected (unknown keys get a "did you mean").
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <optional>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "acuav/control/computed_torque.hpp"
+#include "acuav/control/metrics.hpp"
 #include "acuav/dynamics/trim.hpp"
 #include "acuav/integration/common.hpp"
+#include "acuav/io/json_reader.hpp"
+#include "acuav/io/number_format.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/model.hpp"
+#include "acuav/scenario/scenario.hpp"
 #include "acuav/state.hpp"
 
 namespace acuav::io {
@@ -37,231 +40,27 @@ class ScenarioError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// ---- torque schedule -------------------------------------------------------------------------
+/// Reads one scenario file: JsonReader with the prefix "scenario '<file>'".
+using ScenarioReader = JsonReader<ScenarioError>;
 
-/// One torque channel: value(t) = offset + p(t), with p interpolating the knots (t_i, v_i) and
-/// held constant before the first and after the last knot. No knots: p = 0.
-struct TorqueProfile {
-  enum class Interpolation {
-    kLinear,     ///< piecewise linear (ramps): continuous, kinks at the knots
-    kPrevious,   ///< zero-order hold (steps): jumps at the knots
-    kSmoothstep  ///< v_i + (v_{i+1} - v_i)(3 s^2 - 2 s^3) per segment: C1 ramps
-  };
-  Interpolation interpolation = Interpolation::kLinear;
-  std::vector<double> t, v;  ///< knots, t strictly increasing
-  double offset = 0;         ///< added everywhere [N m]
-
-  double operator()(double time) const {
-    if (t.empty()) return offset;
-    if (time <= t.front()) return offset + v.front();
-    if (time >= t.back()) return offset + v.back();
-    const auto it = std::upper_bound(t.begin(), t.end(), time);
-    const std::size_t i = static_cast<std::size_t>(it - t.begin()) - 1;  // t[i] <= time < t[i+1]
-    const double s = (time - t[i]) / (t[i + 1] - t[i]);
-    switch (interpolation) {
-      case Interpolation::kPrevious: return offset + v[i];
-      case Interpolation::kSmoothstep: return offset + v[i] + (v[i + 1] - v[i]) * s * s * (3 - 2 * s);
-      case Interpolation::kLinear: break;
-    }
-    return offset + v[i] + (v[i + 1] - v[i]) * s;
-  }
-};
-
-/// Q(t) = [T1c3, Tc22, T233, T243](t), independent of the state. Its template operator()
-/// accepts every scalar, so the exact CVODE Jacobian sees dQ/dx = 0 exactly.
-struct TorqueSchedule {
-  static constexpr bool kDifferentiable = true;  ///< see integration/jacobian.hpp
-  std::array<TorqueProfile, kNQ> channel;
-
-  VecTau<double> at(double t) const {
-    VecTau<double> Q;
-    for (int i = 0; i < kNQ; ++i) Q[i] = channel[static_cast<std::size_t>(i)](t);
-    return Q;
-  }
-  template <typename S>
-  VecTau<S> operator()(double t, const VecQ<S>&, const VecQ<S>&) const {
-    return at(t).template cast<S>();
-  }
-  /// Every knot time (jumps of steps, kinks of ramps): the integrators restart there.
-  std::vector<double> breakpoints() const {
-    std::vector<double> b;
-    for (const auto& c : channel) b.insert(b.end(), c.t.begin(), c.t.end());
-    std::sort(b.begin(), b.end());
-    b.erase(std::unique(b.begin(), b.end()), b.end());
-    return b;
-  }
-};
-
-// ---- scenario --------------------------------------------------------------------------------
-
-enum class IntegratorKind { kCvodeBdf, kCvodeAdams, kRk4 };
-
-/// "cvode-bdf", "cvode-adams", "rk4".
-inline const char* integratorName(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::kCvodeAdams: return "cvode-adams";
-    case IntegratorKind::kRk4: return "rk4";
-    case IntegratorKind::kCvodeBdf: break;
-  }
-  return "cvode-bdf";
-}
-
-/// The integrator block of a scenario (the CLI flags override it).
-struct IntegratorSettings {
-  IntegratorKind kind = IntegratorKind::kCvodeBdf;
-  double rtol = 1e-8;
-  double atol = 1e-10;
-  long max_steps = 500000;     ///< CVODE: steps per output interval
-  double max_step = 0;         ///< CVODE: largest step [s], 0 = no limit
-  double rk4_step = 1e-3;      ///< RK4: fixed step [s]
-  bool exact_jacobian = false; ///< CVODE Newton: AutoDiff Jacobian instead of difference quotients
-};
-
-/// Optional terminal events (integration/common.hpp helpers).
-struct EventSettings {
-  std::optional<double> z_min;              ///< stop when z < z_min [m]
-  std::optional<double> base_tilt_max;      ///< stop when the base tilts more [rad]
-  std::optional<double> platform_tilt_max;  ///< stop when |phi2| exceeds it [rad]
-
-  Events build() const {
-    Events ev;
-    if (z_min) addGroundEvent(ev, *z_min);
-    if (base_tilt_max) addBaseTiltEvent(ev, *base_tilt_max);
-    if (platform_tilt_max) addPlatformTiltEvent(ev, *platform_tilt_max);
-    return ev;
-  }
-};
-
-/// A scenario with every reference resolved (the hover trim computed, paths loaded).
-struct Scenario {
-  std::string name;         ///< "name", or the file stem
-  std::string description;  ///< free text
-  std::string source;       ///< the file it came from
-  Model model;              ///< "params" (or the override)
-  std::vector<std::string> warnings;  ///< Model::validate() warnings of the parameters
-  LoadOptions loads;
-  std::optional<HoverTrim> trim;  ///< set when the file refers to "hover"
-  double t0 = 0, t_end = 0, dt_out = 0;
-  VecQ<double> q0 = VecQ<double>::Zero(), qd0 = VecQ<double>::Zero();
-  TorqueSchedule torques;
-  IntegratorSettings integrator;
-  EventSettings events;
-
-  VecX x0() const { return stackState(q0, qd0); }
-};
+// The scenario types live in scenario/scenario.hpp; these names keep io:: spellings working.
+using acuav::EventSettings;
+using acuav::IntegratorKind;
+using acuav::IntegratorSettings;
+using acuav::integratorName;
+using acuav::Scenario;
+using acuav::TorqueProfile;
+using acuav::TorqueSchedule;
 
 /// What the caller (the CLI's --params, --no-aero) puts in place of the file's settings,
 /// before "hover" references are resolved.
 struct ScenarioOverrides {
-  std::optional<Model> model;
-  std::optional<LoadOptions> loads;
+  std::optional<Model> model;             ///< the plant, in place of "params"
+  std::optional<LoadOptions> loads;       ///< the plant's loads, in place of "loads"
+  std::optional<Model> controller_model;  ///< the controller's model, in place of "controller.params"
 };
 
 namespace detail {
-
-inline std::string scenarioDescribe(const nlohmann::json& v) {
-  std::string s = v.dump();
-  if (s.size() > 60) s.replace(57, std::string::npos, "...");
-  switch (v.type()) {
-    case nlohmann::json::value_t::string: return "the string " + s;
-    case nlohmann::json::value_t::boolean: return "the boolean " + s;
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::array: return "an array " + s;
-    case nlohmann::json::value_t::object: return "an object " + s;
-    default: return s;
-  }
-}
-
-inline std::size_t scenarioEditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-/// Reads one scenario file; each accessor names the field it reads in its errors.
-class ScenarioReader {
- public:
-  explicit ScenarioReader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& msg) const {
-    throw ScenarioError("scenario '" + source_ + "': field '" + field + "': " + msg);
-  }
-  [[noreturn]] void failFile(const std::string& msg) const {
-    throw ScenarioError("scenario '" + source_ + "': " + msg);
-  }
-
-  /// Rejects keys of `obj` not in `known`, suggesting the closest one.
-  void requireKnownKeys(const nlohmann::json& obj, const std::string& field,
-                        const std::vector<std::string>& known) const {
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-      if (std::find(known.begin(), known.end(), it.key()) != known.end()) continue;
-      std::string best;
-      std::size_t best_d = std::string::npos;
-      for (const auto& k : known) {
-        const std::size_t d = scenarioEditDistance(it.key(), k);
-        if (d < best_d) best_d = d, best = k;
-      }
-      std::string msg = "unknown key";
-      if (best_d <= std::max<std::size_t>(2, it.key().size() / 3)) msg += "; did you mean '" + best + "'?";
-      else {
-        msg += "; expected one of:";
-        for (const auto& k : known) msg += " " + k;
-      }
-      fail(join(field, it.key()), msg);
-    }
-  }
-
-  const nlohmann::json& object(const nlohmann::json& v, const std::string& field) const {
-    if (!v.is_object()) fail(field, "expected an object, got " + scenarioDescribe(v));
-    return v;
-  }
-  double number(const nlohmann::json& v, const std::string& field) const {
-    if (!v.is_number()) fail(field, "expected a number, got " + scenarioDescribe(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(field, "expected a finite number, got " + v.dump());
-    return d;
-  }
-  double positive(const nlohmann::json& v, const std::string& field) const {
-    const double d = number(v, field);
-    if (!(d > 0)) fail(field, "expected a positive number, got " + v.dump());
-    return d;
-  }
-  bool boolean(const nlohmann::json& v, const std::string& field) const {
-    if (!v.is_boolean()) fail(field, "expected true or false, got " + scenarioDescribe(v));
-    return v.get<bool>();
-  }
-  std::string string(const nlohmann::json& v, const std::string& field) const {
-    if (!v.is_string()) fail(field, "expected a string, got " + scenarioDescribe(v));
-    return v.get<std::string>();
-  }
-  std::string choice(const nlohmann::json& v, const std::string& field,
-                     const std::vector<std::string>& options) const {
-    std::string s = string(v, field);
-    if (std::find(options.begin(), options.end(), s) == options.end()) {
-      std::string msg = "expected one of";
-      for (const auto& o : options) msg += " \"" + o + "\"";
-      fail(field, msg + ", got \"" + s + "\"");
-    }
-    return s;
-  }
-
-  static std::string join(const std::string& a, const std::string& b) {
-    return a.empty() ? b : a + "." + b;
-  }
-  static std::string index(const std::string& a, std::size_t i) {
-    return a + "[" + std::to_string(i) + "]";
-  }
-  const std::string& source() const { return source_; }
-
- private:
-  std::string source_;
-};
 
 /// The index of a coordinate name ("x" ... "theta4"), also accepting "<name>_dot" when
 /// `rates` is set; -1 if unknown.
@@ -286,7 +85,7 @@ inline VecQ<double> readStateVector(const ScenarioReader& r, const nlohmann::jso
   }
   if (!v.is_object())
     r.fail(field, "expected an array of 10 numbers or an object of coordinate names, got " +
-                      scenarioDescribe(v));
+                      describe(v));
   for (auto it = v.begin(); it != v.end(); ++it) {
     const int i = coordIndex(it.key(), rates);
     if (i < 0) {
@@ -299,19 +98,187 @@ inline VecQ<double> readStateVector(const ScenarioReader& r, const nlohmann::jso
   return base;
 }
 
+
+/// "params" (or "controller.params"): "thesis" | a parameter file (relative to `base_dir`) | an
+/// object of parameters over Table 6.1. Model::validate() warnings about the keys it sets go to
+/// `warnings`, prefixed with the field.
+inline Model readParams(const ScenarioReader& r, const nlohmann::json& p, const std::string& field,
+                        const std::string& base_dir, std::vector<std::string>& warnings) {
+  std::vector<std::string> w;
+  Model m;
+  try {
+    if (p.is_string()) {
+      const std::string v = p.get<std::string>();
+      if (v != "thesis") {
+        std::filesystem::path path(v);
+        if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
+        m = loadModel(path.string(), &w, {}, ModelWarnings::kSetKeysOnly);
+      }
+    } else if (p.is_object()) {
+      m = modelFromJson(p, &w, {}, ModelWarnings::kSetKeysOnly);
+    } else {
+      r.fail(field, "expected \"thesis\", a parameter file name or an object of parameters, got " + describe(p));
+    }
+  } catch (const InvalidParameterError& e) {
+    r.fail(field, e.what());
+  }
+  for (const std::string& msg : w) warnings.push_back(field == "params" ? msg : field + ": " + msg);
+  return m;
+}
+
+/// "loads": { lift, drag_moment, downwash, damping, translational_drag } | "all" | "none".
+inline LoadOptions readLoads(const ScenarioReader& r, const nlohmann::json& l, const std::string& f) {
+  LoadOptions o;
+  if (l.is_string()) return r.choice(l, f, {"all", "none"}) == "all" ? LoadOptions::all() : LoadOptions::none();
+  r.object(l, f);
+  r.requireKnownKeys(l, f, {"lift", "drag_moment", "downwash", "damping", "translational_drag"});
+  if (l.contains("lift")) o.lift = r.boolean(l["lift"], f + ".lift");
+  if (l.contains("drag_moment")) o.drag_moment = r.boolean(l["drag_moment"], f + ".drag_moment");
+  if (l.contains("downwash")) o.downwash = r.boolean(l["downwash"], f + ".downwash");
+  if (l.contains("damping")) o.damping = r.boolean(l["damping"], f + ".damping");
+  if (l.contains("translational_drag")) o.translational_drag = r.boolean(l["translational_drag"], f + ".translational_drag");
+  return o;
+}
+
+/// The metric names a "targets" key may name (control/metrics.hpp).
+inline const std::vector<std::string>& targetMetricNames() {
+  static const std::vector<std::string> names = {
+      "x_rms", "x_max", "x_final", "y_rms", "y_max", "y_final", "z_rms", "z_max", "z_final",
+      "yaw_rms_deg", "yaw_max_deg", "yaw_final_deg", "point_final", "x_overshoot_pct",
+      "y_overshoot_pct", "z_overshoot_pct", "roll_max_deg", "pitch_max_deg", "phi2_max_deg",
+      "phi3_max_deg", "T1c3_max", "Tc22_max", "T233_max", "T243_max", "omega3_min",
+      "omega3_max", "omega4_min", "omega4_max", "condition_max", "steps", "rhs_evals",
+      "x_reached", "y_reached", "z_reached", "yaw_reached_deg"};
+  return names;
+}
+
+inline void readPd(const ScenarioReader& r, const nlohmann::json& v, const std::string& f, PdGains& g) {
+  r.object(v, f);
+  r.requireKnownKeys(v, f, {"kp", "kd"});
+  if (v.contains("kp")) g.kp = r.number(v["kp"], f + ".kp");
+  if (v.contains("kd")) g.kd = r.number(v["kd"], f + ".kd");
+}
+
+inline void readPid(const ScenarioReader& r, const nlohmann::json& v, const std::string& f, PidGains& g) {
+  r.object(v, f);
+  r.requireKnownKeys(v, f, {"kp", "ki", "kd"});
+  if (v.contains("kp")) g.kp = r.number(v["kp"], f + ".kp");
+  if (v.contains("ki")) g.ki = r.number(v["ki"], f + ".ki");
+  if (v.contains("kd")) g.kd = r.number(v["kd"], f + ".kd");
+}
+
+/// Reads an array of moves {"t0", "t1", "to" | "to_deg"} into a schedule starting at `initial`.
+inline PiecewiseTrajectory readMoves(const ScenarioReader& r, const nlohmann::json& v,
+                                     const std::string& f, double initial, bool angle) {
+  if (!v.is_array()) r.fail(f, "expected an array of moves {\"t0\", \"t1\", \"to\"}, got " + describe(v));
+  PiecewiseTrajectory p(initial);
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string fi = ScenarioReader::index(f, i);
+    const auto& m = r.object(v[i], fi);
+    if (angle) r.requireKnownKeys(m, fi, {"t0", "t1", "to", "to_deg"});
+    else r.requireKnownKeys(m, fi, {"t0", "t1", "to"});
+    if (!m.contains("t0")) r.fail(fi + ".t0", "missing; expected the start time [s]");
+    if (!m.contains("t1")) r.fail(fi + ".t1", "missing; expected the end time [s]");
+    const double t0 = r.number(m["t0"], fi + ".t0"), t1 = r.number(m["t1"], fi + ".t1");
+    if (!(t1 > t0)) r.fail(fi + ".t1", "expected t1 > t0 = " + m["t0"].dump() + ", got " + m["t1"].dump());
+    if (!p.segments().empty() && t0 < p.segments().back().t1())
+      r.fail(fi + ".t0", "expected t0 >= " + formatShort(p.segments().back().t1(), 17) +
+                             " (the end of the previous move), got " + m["t0"].dump());
+    double to = 0;
+    if (m.contains("to") && m.contains("to_deg")) r.fail(fi, "give \"to\" or \"to_deg\", not both");
+    if (m.contains("to")) to = r.number(m["to"], fi + ".to");
+    else if (angle && m.contains("to_deg")) to = r.number(m["to_deg"], fi + ".to_deg") * kDeg;
+    else r.fail(fi + ".to", angle ? "missing; expected the target angle (\"to\" [rad] or \"to_deg\")"
+                                  : "missing; expected the target [m]");
+    p.moveTo(t0, t1, to);
+  }
+  return p;
+}
+
+/// Reads the "controller" object (reference, gains, options, its own model, targets). `q0` gives
+/// the initial values of the references; "controller.params" paths are resolved against `base_dir`.
+inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::json& j, const VecQ<double>& q0,
+                                     const std::string& base_dir, const ScenarioOverrides& overrides,
+                                     std::vector<std::string>& warnings) {
+  const std::string F = "controller";
+  r.object(j, F);
+  r.requireKnownKeys(j, F, {"type", "reference", "gains", "tilt_servo", "acceleration_feedforward",
+                            "compensate_base_tilt", "compensate_drag", "azimuth_tilt_threshold_deg",
+                            "azimuth_rest_deg", "params", "loads", "model_mass_scale", "targets"});
+  ControllerSpec c;
+  if (j.contains("type")) r.choice(j["type"], F + ".type", {"computed-torque"});
+  c.reference.x = PiecewiseTrajectory(q0[kX]);
+  c.reference.y = PiecewiseTrajectory(q0[kY]);
+  c.reference.z = PiecewiseTrajectory(q0[kZ]);
+  c.reference.yaw = YawTrajectory(q0[kYaw]);
+  if (j.contains("reference")) {
+    const std::string f = F + ".reference";
+    const auto& ref = r.object(j["reference"], f);
+    r.requireKnownKeys(ref, f, {"x", "y", "z", "yaw"});
+    if (ref.contains("x")) c.reference.x = readMoves(r, ref["x"], f + ".x", q0[kX], false);
+    if (ref.contains("y")) c.reference.y = readMoves(r, ref["y"], f + ".y", q0[kY], false);
+    if (ref.contains("z")) c.reference.z = readMoves(r, ref["z"], f + ".z", q0[kZ], false);
+    if (ref.contains("yaw")) {
+      const PiecewiseTrajectory a = readMoves(r, ref["yaw"], f + ".yaw", q0[kYaw], true);
+      YawTrajectory y(q0[kYaw]);
+      for (const QuinticSegment& s : a.segments()) y.rotateTo(s.t0(), s.t1(), s.evaluate(s.t1()).pos);
+      c.reference.yaw = y;
+    }
+  }
+  ComputedTorqueOptions& o = c.options;
+  if (j.contains("gains")) {
+    const std::string f = F + ".gains";
+    const auto& g = r.object(j["gains"], f);
+    r.requireKnownKeys(g, f, {"altitude", "yaw", "velocity", "tilt", "azimuth"});
+    if (g.contains("altitude")) readPid(r, g["altitude"], f + ".altitude", o.altitude);
+    if (g.contains("yaw")) readPd(r, g["yaw"], f + ".yaw", o.yaw);
+    if (g.contains("velocity")) readPid(r, g["velocity"], f + ".velocity", o.velocity);
+    if (g.contains("tilt")) readPd(r, g["tilt"], f + ".tilt", o.tilt);
+    if (g.contains("azimuth")) readPd(r, g["azimuth"], f + ".azimuth", o.azimuth);
+  }
+  if (j.contains("tilt_servo"))
+    o.tilt_mode = r.choice(j["tilt_servo"], F + ".tilt_servo", {"acceleration", "torque"}) == "torque"
+                      ? TiltServoMode::kTorque
+                      : TiltServoMode::kAcceleration;
+  if (j.contains("acceleration_feedforward"))
+    o.acceleration_feedforward = r.boolean(j["acceleration_feedforward"], F + ".acceleration_feedforward");
+  if (j.contains("compensate_base_tilt"))
+    o.compensate_base_tilt = r.boolean(j["compensate_base_tilt"], F + ".compensate_base_tilt");
+  if (j.contains("compensate_drag")) o.compensate_drag = r.boolean(j["compensate_drag"], F + ".compensate_drag");
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  if (j.contains("azimuth_tilt_threshold_deg"))
+    o.azimuth_tilt_threshold = r.positive(j["azimuth_tilt_threshold_deg"], F + ".azimuth_tilt_threshold_deg") * kDeg;
+  if (j.contains("azimuth_rest_deg")) o.azimuth_rest = r.number(j["azimuth_rest_deg"], F + ".azimuth_rest_deg") * kDeg;
+  if (overrides.controller_model) c.model = *overrides.controller_model;
+  else if (j.contains("params")) c.model = readParams(r, j["params"], F + ".params", base_dir, warnings);
+  if (j.contains("loads")) o.loads = readLoads(r, j["loads"], F + ".loads");
+  if (j.contains("model_mass_scale")) c.mass_scale = r.positive(j["model_mass_scale"], F + ".model_mass_scale");
+  if (j.contains("targets")) {
+    const std::string f = F + ".targets";
+    const auto& t = r.object(j["targets"], f);
+    r.requireKnownKeys(t, f, targetMetricNames());
+    for (auto it = t.begin(); it != t.end(); ++it) c.targets.push_back({it.key(), r.number(it.value(), f + "." + it.key())});
+  }
+  return c;
+}
+
 }  // namespace detail
 
-/// Builds a scenario from parsed JSON. `source` names it in messages; relative "params" paths
-/// are resolved against `base_dir`.
+/// Builds a scenario from parsed JSON: an open-loop file ("torques", or none) or a closed-loop
+/// file ("controller"; "torques" must be absent). `source` names it in messages; relative
+/// "params" paths are resolved against `base_dir`. `overrides` replace the file's settings
+/// before "hover" references are resolved.
 /// \throws ScenarioError naming the field.
 inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& source,
                                  const std::string& base_dir = ".",
                                  const ScenarioOverrides& overrides = {}) {
-  using detail::ScenarioReader;
-  const ScenarioReader r(source);
-  if (!j.is_object()) r.failFile("expected a JSON object at the top level, got " + detail::scenarioDescribe(j));
+  const ScenarioReader r("scenario '" + source + "'");
+  if (!j.is_object()) r.failFile("expected a JSON object at the top level, got " + detail::describe(j));
   r.requireKnownKeys(j, "", {"schema", "name", "description", "params", "loads", "time", "initial",
-                             "torques", "integrator", "events"});
+                             "torques", "controller", "integrator", "events"});
+  if (j.contains("controller") && j.contains("torques"))
+    r.fail("torques", "a closed-loop scenario takes its torques from the controller; remove \"torques\"");
   Scenario s;
   s.source = source;
   if (j.contains("schema")) {
@@ -323,47 +290,12 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   if (j.contains("description")) s.description = r.string(j["description"], "description");
 
   // params: "thesis" | "file.json" | { overrides }
-  if (overrides.model) {
-    s.model = *overrides.model;
-  } else if (j.contains("params")) {
-    const auto& p = j["params"];
-    try {
-      if (p.is_string()) {
-        const std::string v = p.get<std::string>();
-        if (v != "thesis") {
-          std::filesystem::path path(v);
-          if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
-          s.model = loadModel(path.string(), &s.warnings);
-        }
-      } else if (p.is_object()) {
-        s.model = modelFromJson(p, &s.warnings);
-      } else {
-        r.fail("params", "expected \"thesis\", a parameter file name or an object of parameters, got " +
-                             detail::scenarioDescribe(p));
-      }
-    } catch (const InvalidParameterError& e) {
-      r.fail("params", e.what());
-    }
-  }
+  if (overrides.model) s.model = *overrides.model;
+  else if (j.contains("params")) s.model = detail::readParams(r, j["params"], "params", base_dir, s.warnings);
 
   // loads: { lift, drag_moment, downwash, damping, translational_drag } | "all" | "none"
-  if (overrides.loads) {
-    s.loads = *overrides.loads;
-  } else if (j.contains("loads")) {
-    const auto& l = j["loads"];
-    if (l.is_string()) {
-      s.loads = r.choice(l, "loads", {"all", "none"}) == "all" ? LoadOptions::all() : LoadOptions::none();
-    } else {
-      r.object(l, "loads");
-      r.requireKnownKeys(l, "loads", {"lift", "drag_moment", "downwash", "damping", "translational_drag"});
-      if (l.contains("lift")) s.loads.lift = r.boolean(l["lift"], "loads.lift");
-      if (l.contains("drag_moment")) s.loads.drag_moment = r.boolean(l["drag_moment"], "loads.drag_moment");
-      if (l.contains("downwash")) s.loads.downwash = r.boolean(l["downwash"], "loads.downwash");
-      if (l.contains("damping")) s.loads.damping = r.boolean(l["damping"], "loads.damping");
-      if (l.contains("translational_drag"))
-        s.loads.translational_drag = r.boolean(l["translational_drag"], "loads.translational_drag");
-    }
-  }
+  if (overrides.loads) s.loads = *overrides.loads;
+  else if (j.contains("loads")) s.loads = detail::readLoads(r, j["loads"], "loads");
 
   // The hover trim, computed once, on first use.
   auto trim = [&](const std::string& field) -> const HoverTrim& {
@@ -426,7 +358,7 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
           r.choice(v, f, {"hover"});
           return hoverValue(f);
         }
-        if (!v.is_number()) r.fail(f, "expected a number [N m] or \"hover\", got " + detail::scenarioDescribe(v));
+        if (!v.is_number()) r.fail(f, "expected a number [N m] or \"hover\", got " + detail::describe(v));
         return r.number(v, f);
       };
       const auto& v = tq[name];
@@ -446,11 +378,11 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
         const auto& pts = v["points"];
         const std::string pf = field + ".points";
         if (!pts.is_array() || pts.empty())
-          r.fail(pf, "expected a non-empty array of [t, value] pairs, got " + detail::scenarioDescribe(pts));
+          r.fail(pf, "expected a non-empty array of [t, value] pairs, got " + detail::describe(pts));
         for (std::size_t i = 0; i < pts.size(); ++i) {
           const std::string f = ScenarioReader::index(pf, i);
           if (!pts[i].is_array() || pts[i].size() != 2)
-            r.fail(f, "expected a pair [t, value], got " + detail::scenarioDescribe(pts[i]));
+            r.fail(f, "expected a pair [t, value], got " + detail::describe(pts[i]));
           const double ti = r.number(pts[i][0], ScenarioReader::index(f, 0));
           const double vi = r.number(pts[i][1], ScenarioReader::index(f, 1));
           if (!p.t.empty() && !(ti > p.t.back()))
@@ -476,12 +408,7 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     }
     if (in.contains("rtol")) I.rtol = r.positive(in["rtol"], "integrator.rtol");
     if (in.contains("atol")) I.atol = r.positive(in["atol"], "integrator.atol");
-    if (in.contains("max_steps")) {
-      const auto& v = in["max_steps"];
-      if (!v.is_number_integer() || v.get<long>() <= 0)
-        r.fail("integrator.max_steps", "expected a positive integer, got " + detail::scenarioDescribe(v));
-      I.max_steps = v.get<long>();
-    }
+    if (in.contains("max_steps")) I.max_steps = r.positiveInteger(in["max_steps"], "integrator.max_steps");
     if (in.contains("max_step")) {
       I.max_step = r.number(in["max_step"], "integrator.max_step");
       if (I.max_step < 0) r.fail("integrator.max_step", "expected >= 0 (0 = no limit), got " + in["max_step"].dump());
@@ -505,6 +432,26 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     if (ev.contains("base_tilt_max")) s.events.base_tilt_max = angle("base_tilt_max");
     if (ev.contains("platform_tilt_max")) s.events.platform_tilt_max = angle("platform_tilt_max");
   }
+
+  // controller: the closed loop (its references start at the initial state).
+  if (j.contains("controller"))
+    s.controller = detail::readController(r, j["controller"], s.q0, base_dir, overrides, s.warnings);
+  else if (overrides.controller_model)
+    r.fail("controller", "missing: a controller model was given, but the scenario is open loop");
+  // A setting that only one kind of integrator reads, given for the other, is rejected.
+  if (j.contains("integrator")) {
+    const auto& in = j["integrator"];
+    const bool rk4 = s.integrator.kind == IntegratorKind::kRk4;
+    for (const char* k : {"rtol", "atol", "max_steps", "max_step", "jacobian"})
+      if (rk4 && in.contains(k))
+        r.fail(std::string("integrator.") + k, "only for the CVODE methods; the method is \"rk4\" (remove it)");
+    if (!rk4 && in.contains("rk4_step"))
+      r.fail("integrator.rk4_step", std::string("only for \"rk4\"; the method is \"") + integratorName(s.integrator.kind) +
+                                        "\" (remove it)");
+    if (s.controller && s.integrator.exact_jacobian)
+      r.fail("integrator.jacobian", "\"exact\" is not available in closed loop (the controller is not "
+                                    "differentiated); use \"difference-quotient\"");
+  }
   return s;
 }
 
@@ -513,34 +460,13 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
 /// and a duplicate key (at any depth) are errors. `source` names the file in the messages.
 /// \throws ScenarioError naming the file, and the field for an overflow or a duplicate key.
 inline nlohmann::json parseScenarioText(const std::string& text, const std::string& source) {
-  const detail::ScenarioReader r(source);
-  try {
-    return detail::parseJsonStrict(text);
-  } catch (const detail::JsonTextError& e) {
-    using K = detail::JsonTextError::Kind;
-    if (e.kind() == K::kEmpty) r.failFile("the file is empty; expected a JSON object");
-    if ((e.kind() == K::kDuplicateKey || e.kind() == K::kOverflow) && !e.field().empty())
-      r.fail(e.field(), e.what());
-    r.failFile(e.what());
-  }
+  return ScenarioReader("scenario '" + source + "'").parse(text);
 }
 
 namespace detail {
 /// The text of a scenario file. \throws ScenarioError for a directory or an unreadable file.
 inline std::string readScenarioFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw ScenarioError("scenario '" + path + "': expected a file, got a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw ScenarioError("scenario '" + path + "': cannot open the file" +
-                        (err ? std::string(": ") + std::strerror(err) : std::string()));
-  }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw ScenarioError("scenario '" + path + "': cannot read the file");
-  return text;
+  return readTextFile<ScenarioError>(path, "scenario '" + path + "'");
 }
 
 /// The directory relative "params" paths of the file at `path` are resolved against.
@@ -550,11 +476,23 @@ inline std::string scenarioBaseDir(const std::string& path) {
 }
 }  // namespace detail
 
-/// Reads a scenario file (comments allowed; see parseScenarioText() for the text checks).
+/// Reads a closed-loop scenario file: loadScenario(), and a "controller" is required.
+/// \throws ScenarioError naming the file and the field.
+inline Scenario loadClosedLoopScenario(const std::string& path, const ScenarioOverrides& overrides = {});
+
+/// Reads a scenario file, open or closed loop (comments allowed; see parseScenarioText() for
+/// the text checks).
 /// \throws ScenarioError naming the file and the field (missing file, malformed JSON, ...).
 inline Scenario loadScenario(const std::string& path, const ScenarioOverrides& overrides = {}) {
   const nlohmann::json j = parseScenarioText(detail::readScenarioFile(path), path);
   return scenarioFromJson(j, path, detail::scenarioBaseDir(path), overrides);
+}
+
+inline Scenario loadClosedLoopScenario(const std::string& path, const ScenarioOverrides& overrides) {
+  Scenario s = loadScenario(path, overrides);
+  if (!s.controller)
+    throw ScenarioError("scenario '" + path + "': field 'controller': missing; a closed-loop scenario needs a controller object");
+  return s;
 }
 
 }  // namespace acuav::io

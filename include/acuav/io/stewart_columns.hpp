@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "acuav/dynamics/direct_dynamics.hpp"
+#include "acuav/io/number_format.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "acuav/mechanism/stewart.hpp"
 #include "acuav/model.hpp"
@@ -33,10 +34,7 @@ inline void stewartColumnValues(const Model& model, const stewart::Geometry& g, 
   try {
     f = stewart::legForces(g, legs, stewart::m1cFromReactions(r.R, Q));
   } catch (const SingularConfigurationError& e) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "--stewart at t = " << t << " s: " << e.what();
-    throw SingularConfigurationError(os.str());
+    throw SingularConfigurationError("--stewart at t = " + formatNumber(t) + " s: " + e.what());
   }
   for (int k = 0; k < 3; ++k) {
     out[k] = legs.s[k];

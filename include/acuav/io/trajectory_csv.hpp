@@ -1,10 +1,12 @@
 /// \file trajectory_csv.hpp
-/// \brief Trajectory CSV files: one row per output time, comma-separated, SI units and radians,
-///        17 significant digits (every double reads back exactly). Needs Eigen only.
+/// \brief Trajectory CSV files, the one writer of open- and closed-loop runs: one row per output
+///        time, comma-separated, SI units and radians, 17 significant digits (every double reads
+///        back exactly). Needs Eigen only.
 ///
 /// Columns: `t`, the 20 states (`x ... theta4`, then `x_dot ... theta4_dot`), the 4 torques
-/// (`T1c3 Tc22 T233 T243`), then any column groups added with addColumns() (the reactions
-/// `F1c1 ... M242` with addReactionColumns(); later e.g. the Stewart legs).
+/// (`T1c3 Tc22 T233 T243`), then any column groups added with addColumns(): in closed loop the
+/// controller's `x_ref ... condition` (addControlColumns(), control/closed_loop.hpp), the
+/// reactions `F1c1 ... M242` (addReactionColumns()), the Stewart legs (stewart_columns.hpp).
 #pragma once
 
 #include <charconv>
@@ -19,7 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "acuav/control/closed_loop.hpp"
 #include "acuav/integration/common.hpp"
+#include "acuav/io/atomic_file.hpp"
+#include "acuav/io/number_format.hpp"
+#include "acuav/scenario/scenario.hpp"
 
 namespace acuav::io {
 
@@ -86,16 +92,11 @@ class TrajectoryCsvWriter {
   };
   void append(double v, const char* name, double t) {
     if (!std::isfinite(v)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "non-finite value in column '" << name << "' at t = " << t << " s: " << v;
-      throw std::runtime_error(os.str());
+      throw std::runtime_error("non-finite value in column '" + std::string(name) + "' at t = " + formatNumber(t) +
+                               " s: " + formatNumber(v));
     }
-    char b[40];
-    // Same text as printf("%.17g") (17 significant digits, round-trip exact), 3-4x faster.
-    const std::to_chars_result r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, 17);
     if (!line_.empty()) line_ += ',';
-    line_.append(b, static_cast<std::size_t>(r.ptr - b));
+    appendNumber(line_, v);  // the text of printf("%.17g"), 3-4x faster
   }
 
   std::ostream& os_;
@@ -115,6 +116,66 @@ inline void addReactionColumns(TrajectoryCsvWriter& w, const Model& model, const
     const DynamicsResult r = forwardDynamics(model, q, qd, Q, loads, *ws);
     for (int i = 0; i < kNR; ++i) out[i] = r.R[i];
   });
+}
+
+/// Adds the controller's columns (controlColumnNames()) to `w`: each row takes the values of
+/// `*current`, which the caller points at that row's ControlOutput before writeRow().
+inline void addControlColumns(TrajectoryCsvWriter& w, const ControlOutput* const& current) {
+  w.addColumns(controlColumnNames(), [&current](double, const VecX&, const VecTau<double>&, double* out) {
+    controlColumnValues(*current, out);
+  });
+}
+
+/// An observer of runScenario() that writes every row through one TrajectoryCsvWriter: in
+/// closed loop with the controller's columns. Add further groups with writer() before the
+/// first row; the header is written with the first row.
+class ScenarioCsvObserver {
+ public:
+  ScenarioCsvObserver(std::ostream& os, bool closed_loop) : w_(os) {
+    if (closed_loop) addControlColumns(w_, current_);
+  }
+  ScenarioCsvObserver(const ScenarioCsvObserver&) = delete;
+  ScenarioCsvObserver& operator=(const ScenarioCsvObserver&) = delete;
+  TrajectoryCsvWriter& writer() { return w_; }
+  /// Writes the header now (also when no row follows).
+  void writeHeader() {
+    if (!header_) w_.writeHeader(), header_ = true;
+  }
+  void operator()(const ScenarioRow& r) {
+    writeHeader();
+    current_ = r.control;
+    w_.writeRow(r.t, r.x, r.Q);
+  }
+
+ private:
+  TrajectoryCsvWriter w_;
+  const ControlOutput* current_ = nullptr;
+  bool header_ = false;
+};
+
+/// Writes the rows of a closed-loop log as CSV (the base columns and the controller's), through
+/// AtomicFile: to "<path>.tmp.<pid>", renamed over `path` at the end, so a failed write leaves a
+/// previous file intact.
+/// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
+///         directory, no permission); std::runtime_error naming the column and t for a value that
+///         is not finite, or when a write fails (nothing is renamed then).
+inline void writeClosedLoopCsv(const ClosedLoopLog& log, const std::string& path) {
+  AtomicFile file(path);
+  ScenarioCsvObserver csv(file.stream(), true);
+  csv.writeHeader();
+  try {
+    for (const ClosedLoopRow& r : log.rows) {
+      const VecX x = stackState(r.q, r.qd);
+      csv(ScenarioRow{r.t, x, r.u.Q, &r.u});
+    }
+  } catch (const NonFiniteStateError& e) {
+    throw std::runtime_error("closed-loop CSV '" + path + "': non-finite value in column '" +
+                             stateNames()[static_cast<std::size_t>(e.component())] + "' at t = " +
+                             formatNumber(e.time()) + " s; nothing written");
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("closed-loop CSV '" + path + "': " + e.what() + "; nothing written");
+  }
+  file.commit();
 }
 
 /// A CSV file read back: the header names and the rows of numbers.

@@ -1,0 +1,115 @@
+/// \file sweep.hpp
+/// \brief Parameter studies of a scenario: a grid plan (the Cartesian product of axes, run
+///        index -> point) and one run -> one summary (status, final state, metrics, targets).
+///        A plan only maps a run index to the values of its paths, so other plans (e.g.
+///        sampled ones) sit beside GridPlan. Writes no files.
+#pragma once
+
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "acuav/scenario/run.hpp"
+#include "acuav/scenario/scenario.hpp"
+
+namespace acuav {
+
+/// One axis of a grid: a path (io/json_path.hpp) and the values it takes.
+struct SweepAxis {
+  std::string path;            ///< canonical path
+  std::vector<double> values;  ///< in order
+  std::string spec;            ///< how it was given, canonical (the sweep file's first line)
+};
+
+/// The Cartesian product of the axes, the first axis varying slowest:
+/// run = i1 n2 n3 ... + i2 n3 ... + ... (0-based).
+struct GridPlan {
+  std::vector<SweepAxis> axes;
+
+  std::size_t runs() const {
+    std::size_t n = 1;
+    for (const SweepAxis& a : axes) n *= a.values.size();
+    return n;
+  }
+  /// The values of run `index`, one per axis.
+  std::vector<double> point(std::size_t index) const {
+    std::vector<double> p(axes.size());
+    for (std::size_t a = axes.size(), r = index; a-- > 0;) {
+      p[a] = axes[a].values[r % axes[a].values.size()];
+      r /= axes[a].values.size();
+    }
+    return p;
+  }
+};
+
+/// What one run of a sweep reports. A failed run keeps the last output time it reached.
+struct RunSummary {
+  enum class Status { kOk, kEvent, kFailed };
+  Status status = Status::kOk;
+  std::string reason;           ///< the event, or what failed (short, one line)
+  double t = 0;                 ///< the last output time
+  VecX x = VecX::Zero();        ///< the state there
+  double max_abs_roll = 0, max_abs_pitch = 0, max_abs_phi2 = 0;  ///< over the metrics samples [rad]
+  ClosedLoopMetrics metrics;    ///< of a run that finished (ok or event)
+  std::vector<TargetResult> targets;
+  long steps = 0, rhs_evals = 0;  ///< rhs_evals: every right-hand side (Jacobians included)
+
+  const char* statusName() const {
+    return status == Status::kOk ? "ok" : status == Status::kEvent ? "event" : "failed";
+  }
+};
+
+/// A short reason for a failed run, from the exception and the time the integrator reached.
+inline std::string failureReason(const std::exception_ptr& cause, const std::string& what, double t_reached) {
+  const std::string at = " at t = " + detail::shortNumber(t_reached) + " s";
+  try {
+    if (cause) std::rethrow_exception(cause);
+  }
+#if defined(ACUAV_HAVE_CVODE)
+  catch (const CvodeError& c) {
+    return "CVODE " + c.flagName() + at;
+  }
+#endif
+  catch (const NonFiniteStateError& n) {
+    return "non-finite " + stateNames()[static_cast<std::size_t>(n.component())] + " at t = " +
+           detail::shortNumber(n.time()) + " s";
+  } catch (const SingularConfigurationError& e) {
+    return std::string(std::strstr(e.what(), "gimbal lock") ? "gimbal lock" : "singular configuration") + at;
+  } catch (...) {
+  }
+  return what;
+}
+
+/// Runs `s` without output rows: a failure of the run becomes Status::kFailed, not an exception.
+/// \throws std::invalid_argument for a scenario validateScenario() rejects.
+inline RunSummary summarizeRun(const Scenario& s) {
+  RunSummary out;
+  validateScenario(s);
+  out.t = s.t0;
+  out.x = s.x0();
+  try {
+    const ScenarioResult r = runScenario(s, [&out](const ScenarioRow& row) {
+      out.t = row.t;  // a failed run keeps its last row
+      out.x = row.x;
+    });
+    out.t = r.integration.t_final;
+    out.x = r.integration.x_final;
+    if (r.integration.event) out.status = RunSummary::Status::kEvent, out.reason = r.integration.event->name;
+    out.max_abs_roll = r.samples.maxAbsAngle(kRoll);
+    out.max_abs_pitch = r.samples.maxAbsAngle(kPitch);
+    out.max_abs_phi2 = r.samples.maxAbsAngle(kPhi2);
+    out.metrics = r.metrics;
+    out.targets = r.targets;
+    out.steps = r.integration.stats.steps;
+    out.rhs_evals = r.integration.stats.totalRhsEvals();
+  } catch (const ScenarioRunError& e) {
+    out.status = RunSummary::Status::kFailed;
+    out.reason = failureReason(e.cause(), e.what(), e.stats().t_reached);
+    out.steps = e.stats().steps;
+    out.rhs_evals = e.stats().totalRhsEvals();
+  }
+  return out;
+}
+
+}  // namespace acuav
