@@ -55,7 +55,7 @@ struct BenchState {
 /// The dense baseline: kinematics, loads, the 30x30 assembly, PartialPivLU factor and solve
 /// (no condition estimate), i.e. forwardDynamics() as first shipped minus its rcond check.
 struct DenseLuPath {
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::DenseDynamicsWorkspaceTpl<double> ws;
   acuav::DynamicsResult operator()(const acuav::Model& m, const VecQ<double>& q,
                                    const VecQ<double>& qd, const VecTau<double>& Q,
                                    const acuav::LoadOptions& opt) {

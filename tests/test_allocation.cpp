@@ -18,6 +18,7 @@ inline void eigenAssertFailed() { ++eigen_violations; }
 #include <catch2/catch.hpp>
 
 #include "acuav/acuav.hpp"
+#include "acuav/control/computed_torque.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 #include "acuav/dynamics/structured_solve.hpp"
 #if __has_include("acuav/integration/rk4.hpp")
@@ -144,6 +145,25 @@ TEST_CASE("forwardDynamicsStructured with a workspace makes no heap allocation",
     CHECK(c.news == 0);
     CHECK(c.eigen == 0);
   }
+  CHECK(std::isfinite(sink));
+}
+
+TEST_CASE("one evaluation of the computed-torque controller makes no heap allocation (operator() "
+          "as the integrators call it, and evaluate() with the diagnostics)", "[allocation][control]") {
+  const acuav::Model model;
+  const State s;
+  acuav::FlightReference ref;
+  ref.z.moveTo(0, 3, 1.0);
+  ref.yaw.rotateTo(0.5, 4, 1.0);
+  ref.x.moveTo(0, 6, 2.0);
+  const acuav::ComputedTorqueController ctrl(model, ref);  // its workspace is allocated here
+  double sink = 0;
+  const Counts c = countAllocations([&] { sink += ctrl(1.5, s.q, s.qd)[0]; });
+  CHECK(c.news == 0);
+  CHECK(c.eigen == 0);
+  const Counts d = countAllocations([&] { sink += ctrl.evaluate(1.5, s.q, s.qd).condition; });
+  CHECK(d.news == 0);
+  CHECK(d.eigen == 0);
   CHECK(std::isfinite(sink));
 }
 

@@ -107,7 +107,7 @@ TEST_CASE("Extended system rows phi3'_dd, phi2_dd, phi3_dd equal differences in 
     } else {
       offHover(rng, q, qd);
     }
-    const acuav::ExtendedControlMatrices e = acuav::extendedControlMatrices(m, mad, q, qd);
+    const acuav::ExtendedControlMatrices e = acuav::extendedControlMatrices(mad, q, qd);
     CHECK(e.gz_qd_dependence == 0.0);  // [N -D] and A depend on q only
     const Tau Q(0.003, -0.004, -0.61, 0.615);
     // Rows 1..3: linear in Q with the affine split.
@@ -133,7 +133,7 @@ TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition
   Vq q, qd;
   hover(q, qd);
   const acuav::ExtendedControlMatrices e =
-      acuav::extendedControlMatrices(m, m.cast<acuav::ExtendedAD>(), q, qd);
+      acuav::extendedControlMatrices(m.cast<acuav::ExtendedAD>(), q, qd);
   // z''': only the rotor-torque difference, 2 pF2 |w| / m_tot * (G_33 - G_34) per rotor.
   CHECK(std::abs(e.M(0, acuav::kT1c3)) <= 1e-9);
   CHECK(std::abs(e.M(0, acuav::kTc22)) <= 1e-9);
@@ -198,7 +198,7 @@ TEST_CASE("Computed torque realises the commanded outputs exactly (identity: row
     offHover(rng, q, qd);
     const double t = 0.7 * k;
     const acuav::ControlOutput out = ctrl.evaluate(t, q, qd);
-    const acuav::ExtendedControlMatrices e = acuav::extendedControlMatrices(m, mad, q, qd);
+    const acuav::ExtendedControlMatrices e = acuav::extendedControlMatrices(mad, q, qd);
     const Eigen::Vector4d realised = e.L + e.M * out.Q;
     // Rows phi3'_dd, phi2_dd, phi3_dd: exact. Row 0: z''' + Kd (z'' - hz - Gz Q) bookkeeping.
     for (int r = 1; r < 4; ++r) CHECK(std::abs(realised[r] - out.v[r]) <= 1e-9 * std::max(1.0, std::abs(out.v[r])));

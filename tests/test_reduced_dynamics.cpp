@@ -60,7 +60,7 @@ TEST_CASE("reduced dynamics agrees with the 30x30 augmented system (independent 
   const acuav::Model model;
   std::mt19937 rng(20240611);
   acuav::ReducedWorkspace rws;
-  acuav::DynamicsWorkspaceTpl<double> dws;
+  acuav::DenseDynamicsWorkspaceTpl<double> dws;
   double worst = 0;
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);

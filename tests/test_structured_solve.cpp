@@ -29,7 +29,7 @@ TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on ra
   const acuav::Model model;
   std::mt19937 rng(424242);
   acuav::ReducedWorkspace ws;
-  acuav::DynamicsWorkspaceTpl<double> dws;
+  acuav::DenseDynamicsWorkspaceTpl<double> dws;
   double worst_qdd = 0, worst_R = 0;
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);

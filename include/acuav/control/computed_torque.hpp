@@ -5,7 +5,7 @@
 ///
 /// The printed scheme, T = B-hat^-1 (u - f-bar) with xi = (x, y, z, phi3'), cannot be applied:
 /// B-hat is singular at every state (its T233 and T243 columns are equal) and at hover its y and
-/// z rows vanish (erratum 13; analyseControlMatrix() below measures it). The altitude reaches
+/// z rows vanish (erratum 13; analyseControlMatrix() in control_matrix_analysis.hpp measures it). The altitude reaches
 /// the torques only through the rotor speeds, so it has relative degree 3 and the PID of (4.15)
 /// gives the third-order error equation of erratum 6. This controller keeps the thesis' gains
 /// and intent:
@@ -17,192 +17,32 @@
 ///   (phi2*, phi3*) <- the shaft direction that realises the horizontal acceleration
 ///                     a = r*'' + g [1.5 (r*' - r') + 0.1 (r* - r) + 0.2 (r*'' - r'')] (6.5)
 ///
-/// and solves the 4x4 system (ext) for Q at every call. z'' = h_z + G_z Q and z''' come from
-/// the core's affine split and its exact derivative along the motion (forward-mode autodiff
-/// through the Newton-Euler assembly, implicit differentiation of the solve); only the term
-/// G_z Q' (G_z = 0 at hover) is neglected.
+/// and solves the 4x4 system (ext) for Q at every call. L and M come from
+/// extended_control_matrices.hpp: the reduced (Kane) form's affine split qdd = G Q + h and its
+/// exact derivative along the motion (one forward-mode AutoDiff pass of the structured solve,
+/// no 30x30 matrix, no heap allocation; the dense 30x30 path is kept as evaluateDense() for the
+/// tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// The controller is a pure function of (t, q, qd), as the integrators require. See
 /// docs/control.md for the analysis, the torque split and every departure from the thesis.
 #pragma once
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 
-#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
-#include <vector>
 
-#include "acuav/dynamics/direct_dynamics.hpp"
+#include "acuav/control/control_matrix_analysis.hpp"
+#include "acuav/control/extended_control_matrices.hpp"
+#include "acuav/control/flight_reference.hpp"
 #include "acuav/control/pid.hpp"
 #include "acuav/control/trajectory.hpp"
 
-#include <unsupported/Eigen/AutoDiff>
-
 namespace acuav {
-
-// ---- analysis of the printed scheme (4.11)-(4.13) ---------------------------------------------
-
-/// Singular values, numerical rank and condition of B-hat of Eq. (4.11).
-struct ControlMatrixAnalysis {
-  Eigen::Matrix4d Bhat;           ///< rows x, y, z, phi3'; columns T1c3, Tc22, T233, T243
-  Eigen::Vector4d fbar;           ///< drift of (4.11)
-  Eigen::Vector4d singular_values;  ///< descending
-  int rank = 0;                   ///< number of singular values above rank_tolerance * sigma_max
-  double condition = 0;           ///< sigma_max / sigma_min (inf when sigma_min == 0)
-  double column_difference = 0;   ///< max |Bhat(:, T233) - Bhat(:, T243)| (0: erratum 13)
-};
-
-/// Relative tolerance that decides the numerical rank of B-hat.
-constexpr double kRankTolerance = 1e-9;
-
-/// Measures B-hat at (q, qd). It is singular at every state: the T233 and T243 columns are equal.
-inline ControlMatrixAnalysis analyseControlMatrix(const Model& model, const VecQ<double>& q,
-                                                  const VecQ<double>& qd,
-                                                  const LoadOptions& opt = {}) {
-  const ControlMatricesTpl<double> cm = controlMatrices(model, q, qd, opt);
-  ControlMatrixAnalysis a;
-  a.Bhat = cm.Bhat;
-  a.fbar = cm.fbar;
-  Eigen::JacobiSVD<Eigen::Matrix4d> svd(a.Bhat);
-  a.singular_values = svd.singularValues();
-  const double smax = a.singular_values[0];
-  a.rank = 0;
-  for (int i = 0; i < 4; ++i)
-    if (a.singular_values[i] > kRankTolerance * smax) ++a.rank;
-  a.condition = a.singular_values[3] > 0 ? smax / a.singular_values[3]
-                                         : std::numeric_limits<double>::infinity();
-  a.column_difference = (a.Bhat.col(kT233) - a.Bhat.col(kT243)).cwiseAbs().maxCoeff();
-  return a;
-}
-
-// ---- the extended control matrices -----------------------------------------------------------
-
-/// Rows of the controlled outputs in the extended system (ext).
-enum ControlledRow : int {
-  kRowJerkZ = 0,      ///< z''' (dynamic extension of the altitude)
-  kRowYawAcc = 1,     ///< phi3'_dd (base yaw)
-  kRowTiltAcc = 2,    ///< phi2_dd (platform tilt)
-  kRowAzimuthAcc = 3  ///< phi3_dd (platform azimuth)
-};
-
-/// Everything the controller needs from the dynamics at one (q, qd).
-struct ExtendedControlMatrices {
-  AffineSplitTpl<double> split;     ///< qdd = G Q + h (the core's affine split)
-  Eigen::Matrix<double, 1, 4> Gz;   ///< z'' = hz + Gz Q (row kZ of G; zero at hover)
-  double hz = 0;
-  Eigen::Matrix4d M;                ///< (ext): rows z''', phi3'_dd, phi2_dd, phi3_dd
-  Eigen::Vector4d L;                ///< (ext) drift; z''' = L[0] + M.row(0) Q + Gz Q'
-  /// d Gz / d qd . (G e_j): exactly zero because [N -D] and A depend on q only; kept as a check.
-  double gz_qd_dependence = 0;
-};
-
-/// Forward-mode scalar with five directions: d/dt along (qd, h) and along (0, G e_j), j = 0..3.
-using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 5, 1>>;
-
-/// Computes (ext) at (q, qd) with the exact derivative of z'' along the motion:
-///   z''' = dz''/dq qd + dz''/dqd qdd + Gz Q',  qdd = G Q + h,
-/// i.e. L = D0[hz], M(0, j) = D0[Gz_j] + Dj[hz] with D0 the derivative along (qd, h) and Dj
-/// along (0, G e_j). Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h.
-///
-/// Method (as in integration/jacobian.hpp): kinematics -> loads -> assembly run in AutoDiff, the
-/// solve does not. From K X = b, dX = K^-1 (db - dK X), and only the z row is needed, so
-/// D[hz] = w^T (df - dK x_f) and D[Gz] = w^T (dA - dK X_A) with w = K^-T e_z (one transposed
-/// solve with the double LU). Running Eigen's triangular solves in AutoDiff instead would drop
-/// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
-/// \param[in] model_ad the same model cast to ExtendedAD (cast once by the caller)
-inline ExtendedControlMatrices extendedControlMatrices(const Model& model,
-                                                       const ModelTpl<ExtendedAD>& model_ad,
-                                                       const VecQ<double>& q, const VecQ<double>& qd,
-                                                       const LoadOptions& opt = {}) {
-  using D5 = Eigen::Matrix<double, 5, 1>;
-  ExtendedControlMatrices e;
-  DynamicsWorkspaceTpl<double> ws;
-  prepareDynamics(model, q, qd, opt, ws);
-  const Mat30x4<double> XA = ws.lu.solve(ws.sys.A);
-  const Vec30<double> xf = ws.lu.solve(ws.sys.f);
-  e.split.G = XA.topRows<kNq>();
-  e.split.GR = XA.bottomRows<kNR>();
-  e.split.h = xf.head<kNq>();
-  e.split.hR = xf.tail<kNR>();
-  const auto& G = e.split.G;
-  const auto& h = e.split.h;
-
-  VecQ<ExtendedAD> qa, qda;
-  for (int i = 0; i < kNq; ++i) {
-    D5 dq = D5::Zero(), dqd = D5::Zero();
-    dq[0] = qd[i];
-    dqd[0] = h[i];
-    for (int j = 0; j < kNQ; ++j) dqd[1 + j] = G(i, j);
-    qa[i] = ExtendedAD(q[i], dq);
-    qda[i] = ExtendedAD(qd[i], dqd);
-  }
-  KinematicsTpl<ExtendedAD> kin;
-  LoadsTpl<ExtendedAD> loads;
-  auto sys = std::make_unique<AugmentedSystemTpl<ExtendedAD>>();  // 50 kB: keep it off the stack
-  computeKinematics(model_ad, qa, qda, kin);
-  computeLoads(model_ad, qda, kin, opt, loads);
-  assembleAugmentedMatrix(model_ad, kin, loads, *sys);
-
-  Vec30<double> ez = Vec30<double>::Zero();
-  ez[kZ] = 1;
-  const Vec30<double> w = ws.lu.transpose().solve(ez);  // row z of K^-1
-  D5 dhz = D5::Zero();
-  Eigen::Matrix<double, 5, kNQ> dgz = Eigen::Matrix<double, 5, kNQ>::Zero();
-  for (int i = 0; i < kNeq; ++i) {
-    if (w[i] == 0.0) continue;  // exact zeros of K^-T e_z contribute nothing
-    D5 rf = sys->f[i].derivatives();
-    Eigen::Matrix<double, 5, kNQ> rA;
-    for (int j = 0; j < kNQ; ++j) rA.col(j) = sys->A(i, j).derivatives();
-    for (int c = 0; c < kNeq; ++c) {
-      const D5& dK = sys->K(i, c).derivatives();
-      rf -= dK * xf[c];
-      rA -= dK * XA.row(c);
-    }
-    dhz += w[i] * rf;
-    dgz += w[i] * rA;
-  }
-  e.hz = h[kZ];
-  e.Gz = G.row(kZ);
-  e.L[0] = dhz[0];
-  for (int j = 0; j < kNQ; ++j) {
-    e.M(0, j) = dgz(0, j) + dhz[1 + j];
-    for (int k = 1; k < 5; ++k) e.gz_qd_dependence = std::max(e.gz_qd_dependence, std::abs(dgz(k, j)));
-  }
-  const int rows[3] = {kYaw, kPhi2, kPhi3};
-  for (int r = 0; r < 3; ++r) {
-    e.M.row(1 + r) = G.row(rows[r]);
-    e.L[1 + r] = h[rows[r]];
-  }
-  return e;
-}
-
-// ---- references ------------------------------------------------------------------------------
-
-/// The reference of the base platform (Section 6.3: "tracked by the frame of the base
-/// platform"): position of B and yaw phi3'. Each a schedule of rest-to-rest quintics with holds.
-struct FlightReference {
-  PiecewiseTrajectory x{0.0}, y{0.0}, z{0.0};
-  YawTrajectory yaw{0.0};
-
-  /// Every segment boundary (the jerk of the reference jumps there).
-  std::vector<double> breakpoints() const {
-    std::vector<double> b;
-    for (const auto* p : {&x, &y, &z}) {
-      const auto v = p->breakpoints();
-      b.insert(b.end(), v.begin(), v.end());
-    }
-    const auto v = yaw.breakpoints();
-    b.insert(b.end(), v.begin(), v.end());
-    std::sort(b.begin(), b.end());
-    b.erase(std::unique(b.begin(), b.end()), b.end());
-    return b;
-  }
-};
 
 // ---- the controller ---------------------------------------------------------------------------
 
@@ -292,11 +132,24 @@ class ComputedTorqueController {
   ComputedTorqueController(const Model& model, FlightReference reference,
                            const ComputedTorqueOptions& options = {})
       : model_(model), model_ad_(std::make_shared<ModelTpl<ExtendedAD>>(model.cast<ExtendedAD>())),
-        ref_(std::move(reference)), opt_(options) {}
+        ref_(std::move(reference)), opt_(options), ws_(std::make_unique<Scratch>()) {}
+  ComputedTorqueController(const ComputedTorqueController& o)
+      : model_(o.model_), model_ad_(o.model_ad_), ref_(o.ref_), opt_(o.opt_),
+        ws_(std::make_unique<Scratch>()) {}
+  ComputedTorqueController(ComputedTorqueController&&) noexcept = default;
+  ComputedTorqueController& operator=(const ComputedTorqueController& o) {
+    if (this != &o) *this = ComputedTorqueController(o);
+    return *this;
+  }
+  ComputedTorqueController& operator=(ComputedTorqueController&&) noexcept = default;
+  ~ComputedTorqueController() = default;
 
-  /// The actuation for the integrators.
+  /// The actuation for the integrators: evaluate() without the condition number (a diagnostic).
+  /// Allocation-free.
   VecTau<double> operator()(double t, const VecQ<double>& q, const VecQ<double>& qd) const {
-    return evaluate(t, q, qd).Q;
+    ControlOutput out;
+    evaluateStructured(t, q, qd, out, false);
+    return out.Q;
   }
   /// Not differentiable by AutoDiff (it solves with the values of the dynamics): it declares no
   /// kDifferentiable, so the exact CVODE Jacobian takes dQ/dx by central differences of the
@@ -309,14 +162,92 @@ class ComputedTorqueController {
   /// \throws SingularConfigurationError if the torques are not finite (singular 4x4 system or a
   ///         diverged state), and what the dynamics throw.
   ControlOutput evaluate(double t, const VecQ<double>& q, const VecQ<double>& qd) const {
-    using std::cos;
-    using std::sin;
     ControlOutput out;
+    evaluateStructured(t, q, qd, out, true);
+    return out;
+  }
+
+  /// evaluate() on the dense reference: extendedControlMatricesDense() (30x30 LU) and a separate
+  /// kinematics pass for horizontalAcceleration(), the controller's path until a24aa05. For
+  /// tests (tests/test_control_structured.cpp); allocates.
+  ControlOutput evaluateDense(double t, const VecQ<double>& q, const VecQ<double>& qd) const {
+    ControlOutput out;
+    const ExtendedControlMatrices e =
+        extendedControlMatricesDense(model_, model_.cast<ExtendedDenseAD>(), q, qd, opt_.loads);
+    Eigen::Vector3d f_other;
+    const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
+    controlLaw(t, q, qd, e, a_c, f_other, out, true);
+    return out;
+  }
+
+  /// Horizontal acceleration of the system's mass centre from the external loads (lift, fins,
+  /// drag; gravity is vertical): a pure function of the state, unlike z'' of the base, which
+  /// depends on the internal torques through G.
+  /// \param[out] other if given: the external force other than lift (translational drag and
+  ///             the fin loads), world frame, divided by the total mass [m/s^2]
+  Eigen::Vector2d horizontalAcceleration(const VecQ<double>& q, const VecQ<double>& qd,
+                                         Eigen::Vector3d* other = nullptr) const {
+    KinematicsTpl<double> k;
+    LoadsTpl<double> l;
+    computeKinematics(model_, q, qd, k);
+    computeLoads(model_, qd, k, opt_.loads, l);
+    return horizontalFromLoads(k.C01, k.C02, l.force, other);
+  }
+
+  const FlightReference& reference() const { return ref_; }
+  const ComputedTorqueOptions& options() const { return opt_; }
+  const Model& model() const { return model_; }
+
+ private:
+  /// The scratch of one evaluation (about 40 kB): each copy of the controller gets its own, so
+  /// copies may run in parallel threads; one object must not be evaluated from two threads.
+  struct Scratch {
+    ExtendedWorkspace ext;      ///< extendedControlMatrices()
+    ExtendedControlMatrices e;  ///< its result
+  };
+
+  /// horizontalAcceleration() from a kinematics and loads pass already done.
+  Eigen::Vector2d horizontalFromLoads(const Mat3<double>& C01, const Mat3<double>& C02,
+                                      const std::array<Vec3<double>, 4>& force,
+                                      Eigen::Vector3d* other) const {
+    const Eigen::Vector3d F1 = C01 * force[kB1];  // fins and drag act on B1 only
+    Eigen::Vector3d F = F1;
+    for (int b = 1; b < 4; ++b) F += C02 * force[b];
+    const double m = model_.totalMass();
+    if (other) *other = F1 / m;
+    return F.head<2>() / m;
+  }
+
+  /// evaluate() on the structured path: one AutoDiff pass of the reduced form, whose values
+  /// also give the horizontal acceleration. Allocation-free.
+  void evaluateStructured(double t, const VecQ<double>& q, const VecQ<double>& qd,
+                          ControlOutput& out, bool with_condition) const {
+    Scratch& s = *ws_;
+    extendedControlMatrices(*model_ad_, q, qd, opt_.loads, s.ext, s.e);
+    const KinematicsTpl<ExtendedAD>& k = s.ext.ad.kin;
+    Mat3<double> C01, C02;
+    std::array<Vec3<double>, 4> force;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        C01(i, j) = k.C01(i, j).value();
+        C02(i, j) = k.C02(i, j).value();
+      }
+      for (int b = 0; b < 4; ++b) force[b][i] = s.ext.ad.loads.force[b][i].value();
+    }
+    Eigen::Vector3d f_other;
+    const Eigen::Vector2d a_c = horizontalFromLoads(C01, C02, force, &f_other);
+    controlLaw(t, q, qd, s.e, a_c, f_other, out, with_condition);
+  }
+
+  /// The control law of the file comment from the extended system e and the horizontal
+  /// acceleration a_c (with f_other) at (t, q, qd).
+  void controlLaw(double t, const VecQ<double>& q, const VecQ<double>& qd,
+                  const ExtendedControlMatrices& e, const Eigen::Vector2d& a_c,
+                  const Eigen::Vector3d& f_other, ControlOutput& out, bool with_condition) const {
     out.x = ref_.x.evaluate(t);
     out.y = ref_.y.evaluate(t);
     out.z = ref_.z.evaluate(t);
     out.yaw = ref_.yaw.evaluate(t);
-    const ExtendedControlMatrices e = extendedControlMatrices(model_, *model_ad_, q, qd, opt_.loads);
     const double g = model_.g;
 
     // Yaw, Eq. (6.4): second-order error, PD with acceleration feedforward.
@@ -325,8 +256,8 @@ class ComputedTorqueController {
 
     // x-y cascade, Eq. (6.5): PID on the velocity error (its integral is the position error),
     // output a tilt [rad], times g an acceleration; the D part uses the mass-centre acceleration.
-    Eigen::Vector3d f_other;  // external force besides lift and gravity, per unit mass
-    const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
+    // a_c: the mass-centre acceleration; f_other: external force besides lift and gravity, per
+    // unit mass (horizontalAcceleration()).
     auto channel = [&](const TrajectorySample& r, double pos, double vel, double acc) {
       const double tilt = opt_.velocity.kp * (r.vel - vel) + opt_.velocity.ki * (r.pos - pos) +
                           opt_.velocity.kd * (r.acc - acc);
@@ -365,7 +296,7 @@ class ComputedTorqueController {
     if (opt_.tilt_mode == TiltServoMode::kAcceleration) {
       Eigen::PartialPivLU<Eigen::Matrix4d> lu(Msys);
       out.Q = lu.solve(rhs);
-      out.condition = conditionNumber(Msys);
+      if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(Msys);
     } else {
       // Tc22 from the literal torque PD; the other three rows solve for T1c3, T233, T243.
       const double tc22 = opt_.tilt.kp * (tr.phi2 - q[kPhi2]) - opt_.tilt.kd * qd[kPhi2];
@@ -380,7 +311,7 @@ class ComputedTorqueController {
       const Eigen::Vector3d s = M3.partialPivLu().solve(b3);
       out.Q << s[0], tc22, s[1], s[2];
       out.v[kRowTiltAcc] = e.L[kRowTiltAcc] + Msys.row(kRowTiltAcc) * out.Q;
-      out.condition = conditionNumber(M3);
+      if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(M3);
     }
     if (!out.Q.allFinite()) {
       std::ostringstream os;
@@ -390,33 +321,8 @@ class ComputedTorqueController {
          << "state has diverged (e.g. an explicit step too large for the stiff torque servo)";
       throw SingularConfigurationError(os.str());
     }
-    return out;
   }
 
-  /// Horizontal acceleration of the system's mass centre from the external loads (lift, fins,
-  /// drag; gravity is vertical): a pure function of the state, unlike z'' of the base, which
-  /// depends on the internal torques through G.
-  /// \param[out] other if given: the external force other than lift (translational drag and
-  ///             the fin loads), world frame, divided by the total mass [m/s^2]
-  Eigen::Vector2d horizontalAcceleration(const VecQ<double>& q, const VecQ<double>& qd,
-                                         Eigen::Vector3d* other = nullptr) const {
-    KinematicsTpl<double> k;
-    LoadsTpl<double> l;
-    computeKinematics(model_, q, qd, k);
-    computeLoads(model_, qd, k, opt_.loads, l);
-    const Eigen::Vector3d F1 = k.C01 * l.force[kB1];  // fins and drag act on B1 only
-    Eigen::Vector3d F = F1;
-    for (int b = 1; b < 4; ++b) F += k.C02 * l.force[b];
-    const double m = model_.totalMass();
-    if (other) *other = F1 / m;
-    return F.head<2>() / m;
-  }
-
-  const FlightReference& reference() const { return ref_; }
-  const ComputedTorqueOptions& options() const { return opt_; }
-  const Model& model() const { return model_; }
-
- private:
   /// 2-norm condition number sqrt(lambda_max / lambda_min) of m^T m (adequate for the values
   /// around 10 met here; reported, not used for the solve).
   template <typename Mat> static double conditionNumber(const Mat& m) {
@@ -429,6 +335,7 @@ class ComputedTorqueController {
   std::shared_ptr<const ModelTpl<ExtendedAD>> model_ad_;  ///< immutable, shared by copies
   FlightReference ref_;
   ComputedTorqueOptions opt_;
+  std::unique_ptr<Scratch> ws_;  ///< allocated once per object (never during an evaluation)
 };
 
 }  // namespace acuav

@@ -21,18 +21,25 @@
 
 namespace acuav {
 
-/// Scratch of one direct-dynamics evaluation: every stage's output, preallocated (fixed size).
+/// Data of the structured path (forwardDynamics()): the reduced workspace only, no 30x30
+/// matrices (kept as a wrapper so that existing callers of forwardDynamics(..., ws) compile).
 template <typename S>
 struct DynamicsWorkspaceTpl {
-  KinematicsTpl<S> kin;         ///< dense path: filled by computeKinematics()
-  LoadsTpl<S> loads;            ///< dense path: filled by computeLoads()
-  AugmentedSystemTpl<S> sys;    ///< dense path: filled by assembleAugmentedMatrix()
-  Eigen::PartialPivLU<Mat30<S>> lu;  ///< dense path: factorisation of [N -D]
-  ReducedWorkspaceTpl<S> reduced;    ///< structured path (forwardDynamics): kinematics, M, h
+  ReducedWorkspaceTpl<S> reduced;  ///< kinematics, loads, body loads, Cholesky factor of S_aa
+};
+
+/// Data of the dense path (forwardDynamicsDense(), prepareDynamics(), affineSplit()): every
+/// stage's output of the literal Eq. (3.86), preallocated (fixed size).
+template <typename S>
+struct DenseDynamicsWorkspaceTpl {
+  KinematicsTpl<S> kin;              ///< filled by computeKinematics()
+  LoadsTpl<S> loads;                 ///< filled by computeLoads()
+  AugmentedSystemTpl<S> sys;         ///< filled by assembleAugmentedMatrix()
+  Eigen::PartialPivLU<Mat30<S>> lu;  ///< factorisation of [N -D]; detail::factorise()
 };
 
 namespace detail {
-template <typename S> void factorise(DynamicsWorkspaceTpl<S>& ws, const VecQ<S>& q) {
+template <typename S> void factorise(DenseDynamicsWorkspaceTpl<S>& ws, const VecQ<S>& q) {
   ws.lu.compute(ws.sys.K);
   const double rc = value(ws.lu.rcond());
   if (!(rc >= kMinReciprocalCondition)) {
@@ -77,7 +84,7 @@ Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
 /// when [N -D] is ill-conditioned.
 template <typename S>
 void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                     const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
+                     const LoadOptions& opt, DenseDynamicsWorkspaceTpl<S>& ws) {
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
@@ -117,7 +124,7 @@ DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q,
 template <typename S>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
                                           const VecQ<S>& qd, const VecTau<S>& Q,
-                                          const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
+                                          const LoadOptions& opt, DenseDynamicsWorkspaceTpl<S>& ws) {
   detail::requireFinite(Q, "Q");
   prepareDynamics(model, q, qd, opt, ws);
   Vec30<S> rhs = ws.sys.f;
@@ -134,7 +141,7 @@ template <typename S>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
                                           const VecQ<S>& qd, const VecTau<S>& Q,
                                           const LoadOptions& opt = {}) {
-  DynamicsWorkspaceTpl<S> ws;
+  DenseDynamicsWorkspaceTpl<S> ws;
   return forwardDynamicsDense(model, q, qd, Q, opt, ws);
 }
 
@@ -151,7 +158,7 @@ struct AffineSplitTpl {
 template <typename S>
 AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                               const LoadOptions& opt = {}) {
-  DynamicsWorkspaceTpl<S> ws;
+  DenseDynamicsWorkspaceTpl<S> ws;
   prepareDynamics(model, q, qd, opt, ws);
   const Mat30x4<S> X = detail::luSolve(ws.lu, ws.sys.A);
   const Vec30<S> x = detail::luSolve(ws.lu, ws.sys.f);

@@ -58,6 +58,8 @@ struct ReducedWorkspaceTpl {
   std::array<Vec3<S>, 4> n_known;  ///< n_k = M_k - J_k alpha0_k - w_k x J_k w_k; computeBodyLoads()
   Eigen::Matrix<S, kNa, kNa> schur;  ///< Cholesky factor L (lower) of the 5x5 attitude Schur
                                      ///< complement of M; reducedDynamics()
+  Eigen::Matrix<S, 3, kNa> Vua;      ///< V_Ua: velocity coefficients of the upper assembly's mass
+                                     ///< centre (F2, attitude columns); reducedDynamics()
 };
 using ReducedWorkspace = ReducedWorkspaceTpl<double>;
 
@@ -315,7 +317,7 @@ void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
 /// \param[in,out] ws workspace; on return it holds the kinematics, loads and body loads of
-///                (q, qd) and the Cholesky factor of S_aa
+///                (q, qd), the Cholesky factor of S_aa and V_Ua (for reducedAffineSplit())
 /// \return qdd (dim 10)
 /// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when M is not positive definite, or on a non-finite result.
@@ -334,7 +336,7 @@ VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
       !(detail::value(model.J33) > 0.0) || !(detail::value(model.J43) > 0.0))
     detail::throwNotPositiveDefinite();
 
-  Eigen::Matrix<S, 3, kNa> Vua;
+  Eigen::Matrix<S, 3, kNa>& Vua = ws.Vua;
   computeAttitudeSchurComplement(model, k, U, ws.schur, Vua);
   if (!detail::choleskyInPlace(ws.schur)) detail::throwNotPositiveDefinite();
 

@@ -2,11 +2,11 @@
 /// \brief The exact 20x20 Jacobian d xd / d x of the first-order system xd = [qd; qdd], by
 ///        forward-mode automatic differentiation through ModelTpl<AutoDiffScalar> (Eigen only).
 ///
-/// Method: forwardDynamics() (the structured solve of the core) runs in
-/// Eigen::AutoDiffScalar with 10 derivative directions, twice: d/dq, then d/dqd. (One pass of
-/// 20 directions would make the workspace's fixed-size 30x30 AutoDiff matrices exceed Eigen's
-/// 128 kB limit; two passes of 10 cost the same.) This is the Jacobian of exactly the RHS
-/// the integrators evaluate. forwardDynamicsDense() is NOT usable this way: Eigen's
+/// Method: reducedDynamics() (the structured solve of the core, the very function of the
+/// integrators' RHS, integration/common.hpp) runs once in Eigen::AutoDiffScalar with 20
+/// derivative directions, d/dq and d/dqd together. Its workspace (ReducedWorkspaceTpl) holds no
+/// 30x30 matrix, so the 20 directions stay within Eigen's 128 kB fixed-size limit. This is the
+/// Jacobian of exactly the RHS the integrators evaluate. forwardDynamicsDense() is NOT usable this way: Eigen's
 /// triangular solves (inside PartialPivLU::solve) skip right-hand-side entries whose value is
 /// exactly zero and so drop their derivatives, which makes its AutoDiff derivatives wrong at
 /// symmetric states such as hover. tests/test_sim_cvode.cpp checks this Jacobian against
@@ -45,18 +45,17 @@ struct DeclaresDifferentiable<A, std::void_t<decltype(A::kDifferentiable)>>
 template <typename Actuation>
 class StateJacobian {
  public:
-  /// Ten directions per pass: q, then qd. (One pass with 20 would make the 30x30 AutoDiff
-  /// matrices exceed Eigen's fixed-size limit of 128 kB; two passes of 10 cost the same.)
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;
+  /// Twenty directions, one pass: d/dq (0..9) and d/dqd (10..19).
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNx, 1>>;
   /// True when Q is evaluated with AutoDiff arguments (exact dQ/dx).
   static constexpr bool kActuationDifferentiable =
       detail::DeclaresDifferentiable<Actuation>::value &&
       std::is_invocable_r_v<VecTau<AD>, Actuation&, double, const VecQ<AD>&, const VecQ<AD>&>;
 
   StateJacobian(const Model& model, const LoadOptions& loads)
-      : model_ad_(model.cast<AD>()), loads_(loads), ws_ad_(std::make_unique<DynamicsWorkspaceTpl<AD>>()) {}
+      : model_ad_(model.cast<AD>()), loads_(loads), ws_ad_(std::make_unique<ReducedWorkspaceTpl<AD>>()) {}
 
-  /// J = d xd / d x at (t, x). Allocation-free. Throws what forwardDynamics throws
+  /// J = d xd / d x at (t, x). Allocation-free. Throws what reducedDynamics throws
   /// (non-finite input, gimbal lock, a singular system).
   template <typename Derived>
   void compute(Actuation& actuation, double t, const VecX& x, Eigen::MatrixBase<Derived>& J) {
@@ -77,22 +76,19 @@ class StateJacobian {
     }
     J.template topLeftCorner<kNq, kNq>().setZero();
     J.template topRightCorner<kNq, kNq>().setIdentity();
-    for (int pass = 0; pass < 2; ++pass) {  // 0: d/dq, 1: d/dqd
-      VecQ<AD> q, qd;
-      for (int i = 0; i < kNq; ++i) {
-        q[i] = pass == 0 ? AD(x[i], kNq, i) : AD(x[i], VecQ<double>::Zero());
-        qd[i] = pass == 1 ? AD(x[kNq + i], kNq, i) : AD(x[kNq + i], VecQ<double>::Zero());
-      }
-      VecTau<AD> Q;
-      if constexpr (kActuationDifferentiable) {
-        Q = actuation(t, q, qd);
-      } else {
-        for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).segment(Eigen::Index(pass) * kNq, kNq).transpose());
-      }
-      const DynamicsResultTpl<AD> r = forwardDynamics(model_ad_, q, qd, Q, loads_, *ws_ad_);
-      for (int i = 0; i < kNq; ++i)
-        J.row(kNq + i).segment(pass * kNq, kNq) = r.qdd[i].derivatives().transpose();
+    VecQ<AD> q, qd;
+    for (int i = 0; i < kNq; ++i) {
+      q[i] = AD(x[i], kNx, i);
+      qd[i] = AD(x[kNq + i], kNx, kNq + i);
     }
+    VecTau<AD> Q;
+    if constexpr (kActuationDifferentiable) {
+      Q = actuation(t, q, qd);
+    } else {
+      for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).transpose());
+    }
+    const VecQ<AD> qdd = reducedDynamics(model_ad_, q, qd, Q, loads_, *ws_ad_);
+    for (int i = 0; i < kNq; ++i) J.row(kNq + i) = qdd[i].derivatives().transpose();
   }
 
   /// By value, for linearization and tests.
@@ -105,7 +101,7 @@ class StateJacobian {
  private:
   ModelTpl<AD> model_ad_;
   LoadOptions loads_;
-  std::unique_ptr<DynamicsWorkspaceTpl<AD>> ws_ad_;  ///< AutoDiff scratch (~0.4 MB), allocated once
+  std::unique_ptr<ReducedWorkspaceTpl<AD>> ws_ad_;  ///< AutoDiff scratch (~75 kB), allocated once
 };
 
 }  // namespace acuav

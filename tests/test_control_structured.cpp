@@ -1,0 +1,116 @@
+// The controller's structured path (extended_control_matrices.hpp: the reduced Kane form in one
+// AutoDiff pass) against its independent reference, the dense path (the 30x30 LU of Eq. 3.86 and
+// the implicit differentiation of its solve, extendedControlMatricesDense()), on 200 random
+// states; and the reduced affine split against the dense affineSplit().
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "acuav/control/computed_torque.hpp"
+#include "random_states.hpp"
+
+namespace {
+
+using acuav::test::randomState;
+using acuav::test::RandomState;
+
+constexpr int kStates = 200;
+constexpr double kRelTol = 1e-10;  ///< the structured and dense formulations agree to rounding
+
+/// max_i |a_i - b_i| / max(|b|_inf, 1): each output group relative to its own size.
+template <typename A, typename B> double relGroup(const A& a, const B& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1.0);
+}
+
+/// States near the flight envelope of the scenarios (what the controller sees): base tilt and
+/// platform tilt up to 0.3 rad, rates up to 2 rad/s, rotor speeds 500..750 rad/s.
+RandomState flightState(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  RandomState s = randomState(rng);
+  for (int i : {acuav::kRoll, acuav::kPitch, acuav::kPhi2, acuav::kPhi3}) s.q[i] = 0.3 * u(rng);
+  for (int i = 0; i < acuav::kTheta3; ++i) s.qd[i] = 2.0 * u(rng);
+  s.qd[acuav::kTheta3] = -625 - 125 * u(rng);
+  s.qd[acuav::kTheta4] = 625 + 125 * u(rng);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Reduced affine split qdd = G Q + h equals the dense affineSplit (30x30 LU) on random "
+          "states", "[control][structured]") {
+  const acuav::Model m;
+  std::mt19937 rng(1301);
+  acuav::ReducedWorkspace ws;
+  acuav::ReducedSplit rs;
+  double worst = 0;
+  for (int n = 0; n < kStates; ++n) {
+    const RandomState s = randomState(rng);
+    const acuav::LoadOptions opt = n % 2 ? acuav::LoadOptions::all() : acuav::LoadOptions::none();
+    acuav::reducedAffineSplit(m, s.q, s.qd, opt, ws, rs);
+    const acuav::AffineSplitTpl<double> ref = acuav::affineSplit(m, s.q, s.qd, opt);
+    const double e = std::max(relGroup(rs.G, ref.G), relGroup(rs.h, ref.h));
+    worst = std::max(worst, e);
+    INFO("state " << n << ": rel. error " << e);
+    REQUIRE(e <= kRelTol);
+  }
+  WARN("reduced vs dense affine split: worst rel. error " << worst);
+}
+
+TEST_CASE("Extended control matrices and the controller's torques: the structured path equals the "
+          "dense 30x30 path (independent formulation) to 1e-10 relative on 200 random states",
+          "[control][structured]") {
+  const acuav::Model m;
+  const acuav::ModelTpl<acuav::ExtendedAD> mad = m.cast<acuav::ExtendedAD>();
+  const acuav::ModelTpl<acuav::ExtendedDenseAD> mdense = m.cast<acuav::ExtendedDenseAD>();
+  acuav::FlightReference ref;
+  ref.z.moveTo(0, 3, 1.0);
+  ref.yaw.rotateTo(0.5, 4, 1.0);
+  ref.x.moveTo(0, 6, 2.0);
+  ref.y.moveTo(1, 5, -1.0);
+  const acuav::ComputedTorqueController ctrl(m, ref);
+  std::mt19937 rng(1302);
+  acuav::ExtendedWorkspace ws;
+  acuav::ExtendedControlMatrices e;
+  double worst_LM = 0, worst_Q = 0;
+  for (int n = 0; n < kStates; ++n) {
+    const RandomState s = n % 2 ? randomState(rng) : flightState(rng);
+    acuav::extendedControlMatrices(mad, s.q, s.qd, acuav::LoadOptions::all(), ws, e);
+    const acuav::ExtendedControlMatrices d =
+        acuav::extendedControlMatricesDense(m, mdense, s.q, s.qd, acuav::LoadOptions::all());
+    CHECK(e.gz_qd_dependence == 0.0);  // M, and so G, depends on q only
+    double err = std::max({relGroup(e.split.G, d.split.G), relGroup(e.split.h, d.split.h),
+                           relGroup(e.Gz, d.Gz), std::abs(e.hz - d.hz) / std::max(std::abs(d.hz), 1.0)});
+    for (int r = 0; r < 4; ++r) {  // each row of (ext) relative to its own size
+      const double scale = std::max({d.M.row(r).cwiseAbs().maxCoeff(), std::abs(d.L[r]), 1.0});
+      err = std::max(err, (e.M.row(r) - d.M.row(r)).cwiseAbs().maxCoeff() / scale);
+      err = std::max(err, std::abs(e.L[r] - d.L[r]) / scale);
+    }
+    worst_LM = std::max(worst_LM, err);
+    INFO("state " << n << ": rel. error of G, h, L, M " << err);
+    REQUIRE(err <= kRelTol);
+
+    // The controller: Q and every diagnostic.
+    const double t = 0.037 * n;
+    const acuav::ControlOutput a = ctrl.evaluate(t, s.q, s.qd);
+    const acuav::ControlOutput b = ctrl.evaluateDense(t, s.q, s.qd);
+    const double eQ = relGroup(a.Q, b.Q);
+    worst_Q = std::max(worst_Q, eQ);
+    INFO("state " << n << ": Q " << a.Q.transpose() << " vs dense " << b.Q.transpose());
+    REQUIRE(eQ <= kRelTol);
+    CHECK(relGroup(a.v, b.v) <= kRelTol);
+    CHECK(relGroup(a.a_horizontal, b.a_horizontal) <= kRelTol);
+    CHECK(std::abs(a.phi2_ref - b.phi2_ref) <= kRelTol);
+    CHECK(std::abs(a.phi3_ref - b.phi3_ref) <= kRelTol);
+    // The condition number (a diagnostic) comes from the eigenvalues of M^T M, which square the
+    // conditioning: a relative change eps of M moves it by up to about cond^2 eps.
+    const double tol_cond = std::max(kRelTol, 16 * std::numeric_limits<double>::epsilon() *
+                                                  b.condition * b.condition);
+    CHECK(std::abs(a.condition - b.condition) <= tol_cond * b.condition);
+    // operator() (the integrators' call, no condition number) gives the same torques.
+    CHECK((ctrl(t, s.q, s.qd) - a.Q).cwiseAbs().maxCoeff() == 0.0);
+  }
+  WARN("structured vs dense: worst rel. error of (G, h, L, M) " << worst_LM << ", of Q " << worst_Q);
+}
