@@ -12,6 +12,10 @@
 #include <cstdlib>
 
 #include "acuav/acuav.hpp"
+#include "acuav/control/computed_torque.hpp"
+#include "acuav/control/scenario.hpp"
+#include "acuav/dynamics/trim.hpp"
+#include "acuav/integration/common.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 #include "acuav/dynamics/structured_solve.hpp"
 
@@ -192,6 +196,45 @@ struct OpenLoopCvode {
   }
   acuav::IntegrationResult run() {
     return sim->integrate(s.t0, s.x0(), times, [](double, const acuav::VecX&) {});
+  }
+};
+#endif
+
+/// The computed-torque controller of the mission scenario (control/scenario.hpp), its own model
+/// exact: BM_ControllerEval and BM_ClosedLoopRhs call it at the benchmark state and t = 5 s
+/// (inside the x-y move).
+inline acuav::ComputedTorqueController missionController(const acuav::Model& model) {
+  const acuav::ControlScenario m = acuav::missionScenario();
+  return acuav::ComputedTorqueController(acuav::controllerModel(model, m), m.reference, m.options);
+}
+
+#ifdef ACUAV_BENCH_CVODE
+/// The 15 s mission (missionScenario(), the same as examples/scenarios/mission.json) through
+/// CVODE BDF at its own tolerances (rtol 1e-8, atol 1e-10, difference-quotient Jacobians), from
+/// the plant's hover trim (Table 6.1, all loads), on its output grid (dt 0.01 s) with an observer
+/// that stores nothing. Set up once; run() is one complete integrate().
+struct ClosedLoopMission {
+  acuav::ControlScenario s = acuav::missionScenario();
+  acuav::Model plant;
+  acuav::LoadOptions loads = acuav::LoadOptions::all();
+  std::vector<double> times = acuav::outputTimes(s.t0, s.t_end, s.dt_out);
+  acuav::VecX x0;
+  std::unique_ptr<acuav::CvodeIntegrator<acuav::ComputedTorqueController>> sim;
+
+  ClosedLoopMission() {
+    acuav::CvodeOptions o;
+    o.rtol = s.rtol;
+    o.atol = s.atol;
+    o.max_steps = s.max_steps;
+    sim = std::make_unique<acuav::CvodeIntegrator<acuav::ComputedTorqueController>>(
+        plant, missionController(plant), loads, o);
+    sim->setBreakpoints(s.reference.breakpoints());
+    VecQ<double> q, qd;
+    acuav::hoverState(acuav::hoverTrim(plant, loads), q, qd);
+    x0 = acuav::stackState(q, qd);
+  }
+  acuav::IntegrationResult run() {
+    return sim->integrate(s.t0, x0, times, [](double, const acuav::VecX&) {});
   }
 };
 #endif

@@ -4,9 +4,6 @@
 // aborts otherwise.
 #include <benchmark/benchmark.h>
 
-#include "acuav/control/computed_torque.hpp"
-#include "acuav/control/scenario.hpp"
-#include "acuav/dynamics/trim.hpp"
 #include "bench_common.hpp"
 
 namespace {
@@ -61,16 +58,9 @@ void BM_ReducedDynamics(benchmark::State& st) {  // qdd only
 }
 BENCHMARK(BM_ReducedDynamics);
 
-// The computed-torque controller of the mission scenario (control/scenario.hpp), its own model
-// exact, at the benchmark state and t = 5 s (inside the x-y move).
-acuav::ComputedTorqueController missionController() {
-  const acuav::ControlScenario m = acuav::missionScenario();
-  return acuav::ComputedTorqueController(kModel, m.reference, m.options);
-}
-
 void BM_ControllerEval(benchmark::State& st) {  // one Q(t, q, qd), as the integrators call it
   BenchState s;
-  const acuav::ComputedTorqueController ctrl = missionController();
+  const acuav::ComputedTorqueController ctrl = missionController(kModel);
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
     auto Q = ctrl(5.0, s.q, s.qd);
@@ -81,7 +71,7 @@ BENCHMARK(BM_ControllerEval);
 
 void BM_ClosedLoopRhs(benchmark::State& st) {  // controller + plant: one RHS of CVODE / RK4
   BenchState s;
-  acuav::ComputedTorqueController ctrl = missionController();
+  acuav::ComputedTorqueController ctrl = missionController(kModel);
   acuav::DynamicsWorkspaceTpl<double> ws;
   acuav::VecX x, xd;
   x << s.q, s.qd;
@@ -186,34 +176,19 @@ void BM_CvodeOpenLoop(benchmark::State& st, double t_end, const CvodeSetting* c)
   st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
 }
 
-// The 15 s mission (control/scenario.hpp: missionScenario(), the same as
-// examples/scenarios/mission.json) through CVODE BDF at its own tolerances (rtol 1e-8, atol
-// 1e-10, difference-quotient Jacobians), from the plant's hover trim, its output grid (dt 0.01 s)
-// with an observer that stores nothing. One complete integrate() per iteration.
+// The 15 s mission through CVODE (bench_common.hpp: ClosedLoopMission): one complete
+// integrate() per iteration, no output; CVODE's counters and the real-time factor (CPU).
 void BM_ClosedLoopMission(benchmark::State& st) {
-  const acuav::ControlScenario m = acuav::missionScenario();
-  const acuav::LoadOptions loads{};  // the scenario's "loads": "all" (LoadOptions' default)
-  const acuav::ComputedTorqueController ctrl(acuav::controllerModel(kModel, m), m.reference, m.options);
-  acuav::CvodeOptions o;
-  o.rtol = m.rtol;
-  o.atol = m.atol;
-  o.max_steps = m.max_steps;
-  acuav::CvodeIntegrator<acuav::ComputedTorqueController> sim(kModel, ctrl, loads, o);
-  sim.setBreakpoints(m.reference.breakpoints());
-  const acuav::HoverTrim trim = acuav::hoverTrim(kModel, loads);
-  VecQ<double> q, qd;
-  acuav::hoverState(trim, q, qd);
-  const acuav::VecX x0 = acuav::stackState(q, qd);
-  const std::vector<double> times = acuav::outputTimes(m.t0, m.t_end, m.dt_out);
+  ClosedLoopMission run;
   acuav::IntegrationResult r;
   for (auto _ : st) {
-    r = sim.integrate(m.t0, x0, times, [](double, const acuav::VecX&) {});
+    r = run.run();
     benchmark::DoNotOptimize(r.x_final.data());
   }
   st.counters["steps"] = static_cast<double>(r.stats.steps);
   st.counters["rhs"] = static_cast<double>(r.stats.totalRhsEvals());
   st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
-  st.counters["RTF"] = benchmark::Counter(m.t_end * static_cast<double>(st.iterations()),
+  st.counters["RTF"] = benchmark::Counter(run.s.t_end * static_cast<double>(st.iterations()),
                                           benchmark::Counter::kIsRate);
 }
 

@@ -2,6 +2,8 @@
 // instruction counts with valgrind --tool=callgrind (see run_callgrind.sh, which takes the
 // difference of two runs, N2 - N1 calls, so that start-up and the agreement check cancel).
 // PATH: forward | dense | structured | reduced | kinematics | loads | autodiff | rk4 | mujoco
+//       | controller (one computed-torque evaluation) | closed-loop-rhs (controller + plant)
+//       | mission: N complete runs of the 15 s closed-loop mission through CVODE
 //       | cvode5[:SETTING] | cvode10[:SETTING]: N complete runs of the open-loop scenario (5 s or
 //       10 s, rtol 1e-8) through CVODE, SETTING one of bench_common.hpp's cvodeSettings()
 //       (default bdf-dq; bdf-dq-stock etc. with SUNDIALS' own kernels); prints CVODE's counters.
@@ -65,7 +67,27 @@ int main(int argc, char** argv) {
       step(x, 1e-3);
       sink = sink + x[0];
     }
+  } else if (path == "controller") {
+    const acuav::ComputedTorqueController ctrl = missionController(model);
+    for (long i = 0; i < n; ++i) sink = sink + ctrl(5.0, s.q, s.qd)[0];
+  } else if (path == "closed-loop-rhs") {
+    acuav::ComputedTorqueController ctrl = missionController(model);
+    acuav::DynamicsWorkspaceTpl<double> ws;
+    acuav::VecX x, xd;
+    x << s.q, s.qd;
+    for (long i = 0; i < n; ++i) {
+      acuav::detail::evaluateRhs(model, opt, ctrl, 5.0, x, xd, ws);
+      sink = sink + xd[15];
+    }
 #ifdef ACUAV_BENCH_CVODE
+  } else if (path == "mission") {
+    ClosedLoopMission run;
+    acuav::IntegrationResult r;
+    for (long i = 0; i < n; ++i) {
+      r = run.run();
+      sink = sink + r.x_final[0];
+    }
+    std::printf("%s: %s\n", path.c_str(), acuav::formatStats(r.stats).c_str());
   } else if (path.rfind("cvode5", 0) == 0 || path.rfind("cvode10", 0) == 0) {
     const bool ten = path.rfind("cvode10", 0) == 0;
     const std::size_t colon = path.find(':');

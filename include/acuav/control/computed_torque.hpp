@@ -304,9 +304,9 @@ class ComputedTorqueController {
       const int cols[3] = {kT1c3, kT233, kT243};
       Eigen::Matrix3d M3;
       Eigen::Vector3d b3;
-      for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) M3(i, j) = Msys(rows[i], cols[j]);
-        b3[i] = rhs[rows[i]] - Msys(rows[i], kTc22) * tc22;
+      for (int i = 0; i < 3; ++i) {  // coeff(): constant in-range indices, no range assertion
+        for (int j = 0; j < 3; ++j) M3(i, j) = Msys.coeff(rows[i], cols[j]);
+        b3[i] = rhs.coeff(rows[i]) - Msys.coeff(rows[i], kTc22) * tc22;
       }
       const Eigen::Vector3d s = M3.partialPivLu().solve(b3);
       out.Q << s[0], tc22, s[1], s[2];
