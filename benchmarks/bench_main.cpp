@@ -59,6 +59,31 @@ void BM_ReducedDynamics(benchmark::State& st) {  // qdd only
 }
 BENCHMARK(BM_ReducedDynamics);
 
+void BM_ControllerEval(benchmark::State& st) {  // one Q(t, q, qd), as the integrators call it
+  BenchState s;
+  const acuav::ComputedTorqueController ctrl = missionController(kModel);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    auto Q = ctrl(5.0, s.q, s.qd);
+    benchmark::DoNotOptimize(Q);
+  }
+}
+BENCHMARK(BM_ControllerEval);
+
+void BM_ClosedLoopRhs(benchmark::State& st) {  // controller + plant: one RHS of CVODE / RK4
+  BenchState s;
+  acuav::ComputedTorqueController ctrl = missionController(kModel);
+  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::VecX x, xd;
+  x << s.q, s.qd;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x.data());
+    acuav::detail::evaluateRhs(kModel, kLoads, ctrl, 5.0, x, xd, ws);
+    benchmark::DoNotOptimize(xd.data());
+  }
+}
+BENCHMARK(BM_ClosedLoopRhs);
+
 void BM_Kinematics(benchmark::State& st) {
   BenchState s;
   acuav::KinematicsTpl<double> kin;
@@ -152,6 +177,22 @@ void BM_CvodeOpenLoop(benchmark::State& st, double t_end, const CvodeSetting* c)
   st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
 }
 
+// The 15 s mission through CVODE (bench_common.hpp: ClosedLoopMission): one complete
+// integrate() per iteration, no output; CVODE's counters and the real-time factor (CPU).
+void BM_ClosedLoopMission(benchmark::State& st) {
+  ClosedLoopMission run;
+  acuav::IntegrationResult r;
+  for (auto _ : st) {
+    r = run.run();
+    benchmark::DoNotOptimize(r.x_final.data());
+  }
+  st.counters["steps"] = static_cast<double>(r.stats.steps);
+  st.counters["rhs"] = static_cast<double>(r.stats.totalRhsEvals());
+  st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
+  st.counters["RTF"] = benchmark::Counter(run.s.t_end * static_cast<double>(st.iterations()),
+                                          benchmark::Counter::kIsRate);
+}
+
 void registerCvodeBenchmarks() {
   for (const double t_end : {5.0, 10.0})
     for (const CvodeSetting& c : cvodeSettings()) {
@@ -159,6 +200,8 @@ void registerCvodeBenchmarks() {
       benchmark::RegisterBenchmark(name.c_str(), BM_CvodeOpenLoop, t_end, &c)
           ->Unit(benchmark::kMillisecond);
     }
+  benchmark::RegisterBenchmark("BM_ClosedLoopMission", BM_ClosedLoopMission)
+      ->Unit(benchmark::kMillisecond);
 }
 #endif
 
