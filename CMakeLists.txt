@@ -12,6 +12,8 @@ option(ACUAV_BUILD_BENCHMARKS "Build the Google Benchmark suite (acuav_bench)" O
 option(ACUAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ACUAV_WERROR "Treat warnings as errors for the project's own code" OFF)
 option(ACUAV_TEST_PCH "Compile the tests with one shared precompiled header (tests/test_pch.hpp)" OFF)
+# ACUAV_BUILD_PYTHON (the pybind11 module, python/) is declared below, once it is known whether
+# Python 3, NumPy and pybind11 are present.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -63,6 +65,33 @@ endif()
 
 if(ACUAV_BUILD_CLI)
   add_subdirectory(src)
+endif()
+
+# ---- Python bindings (python/): on when Python 3 development files, NumPy and pybind11 are
+# found (Debian: python3-dev python3-numpy pybind11-dev). Debian's /usr/bin/python3 is the
+# default interpreter: the python3 first on PATH may be a build without NumPy. Never together
+# with the sanitizers (an instrumented module does not load into an uninstrumented python3).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 interpreter of the bindings")
+endif()
+set(_acuav_python_default OFF)
+if(NOT ACUAV_SANITIZE AND nlohmann_json_FOUND)
+  find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(_acuav_python_default ON)
+    endif()
+  endif()
+endif()
+option(ACUAV_BUILD_PYTHON "Build the Python package acuav (pybind11), target acuav_python"
+       ${_acuav_python_default})
+if(ACUAV_BUILD_PYTHON)
+  if(ACUAV_SANITIZE)
+    message(FATAL_ERROR "ACUAV_BUILD_PYTHON and ACUAV_SANITIZE exclude each other: a sanitized "
+                        "module does not import into python3")
+  endif()
+  add_subdirectory(python)
 endif()
 if(ACUAV_BUILD_EXAMPLES)
   add_subdirectory(examples)

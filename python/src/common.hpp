@@ -1,0 +1,54 @@
+// What the binding sources share: array conversion and checks, the load switches, and the
+// registration functions of each part (one source per concern, see python/CMakeLists.txt).
+// This layer converts and checks Python values and calls the library; it has no physics.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <utility>
+
+#include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/model.hpp"
+
+namespace py = pybind11;
+
+namespace acuav::python {
+
+/// A C-contiguous float64 array (pybind11 copies anything else into one).
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+/// `obj` as a C-contiguous float64 array. Accepts any array-like of real numbers (float, int,
+/// unsigned; any memory order or stride, copied when needed).
+/// \throws py::value_error naming `name` for anything else (bool, complex, object, str, ragged).
+Array asRealArray(const py::handle& obj, const char* name);
+
+/// The rows of a stack of length-`n` vectors: shape (n,) gives {1, false}, (N, n) gives
+/// {N, true}. \throws py::value_error naming `name` and the shape otherwise.
+std::pair<py::ssize_t, bool> vectorRows(const Array& a, py::ssize_t n, const char* name);
+
+/// "(3, 10)": a shape for messages.
+std::string shapeString(const py::array& a);
+
+/// The load switches of a `loads=` argument (None: every load on).
+LoadOptions loadsOf(const py::handle& loads);
+
+/// `obj` as a Model (\throws py::type_error naming `name` otherwise).
+const Model& modelOf(const py::handle& obj, const char* name = "model");
+
+/// Python's os.fspath(obj) as a string (str, bytes or os.PathLike).
+std::string fspath(const py::handle& obj);
+
+/// Re-throws the active exception with `prefix` in front of its message, keeping its type
+/// (so that the Python exception class stays the same). Call it in a catch block.
+[[noreturn]] void rethrowWithContext(const std::string& prefix);
+
+void registerErrors(py::module_& m);
+void registerModel(py::module_& m);
+void registerDynamics(py::module_& m);
+void registerStewart(py::module_& m);
+void registerRollout(py::module_& m);
+
+}  // namespace acuav::python
