@@ -36,6 +36,10 @@ from ._core import (
 )
 
 _sys.modules[__name__ + ".stewart"] = stewart  # `import acuav.stewart` works too
+for _cls in (DynamicsResult, ForwardKinematicsError, HoverTrim, IntegrationError,
+             InvalidParameterError, Loads, Model, SingularConfigurationError):
+    _cls.__module__ = __name__  # acuav.Model, not acuav._core.Model, in messages and help()
+del _cls
 
 #: Names of q (10), Eq. (2.5).
 COORDINATE_NAMES = ("x", "y", "z", "phi1p", "phi2p", "phi3p", "phi2", "phi3", "theta3", "theta4")

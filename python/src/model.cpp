@@ -55,20 +55,18 @@ bool sameModel(const Model& a, const Model& b) {
 }
 
 std::string modelRepr(const Model& m) {
+  // Python's repr of a float: the shortest string that reads back to the same double.
   const Model ref;
-  std::ostringstream os;
-  os.precision(17);
-  os << "acuav.Model(";
+  std::string out = "acuav.Model(";
   bool first = true;
-#define ACUAV_PY_REPR(name, def, kind)              \
-  if (m.name != ref.name) {                         \
-    os << (first ? "" : ", ") << #name "=" << m.name; \
-    first = false;                                  \
+#define ACUAV_PY_REPR(name, def, kind)                                               \
+  if (m.name != ref.name) {                                                          \
+    out += std::string(first ? "" : ", ") + #name "=" + std::string(py::repr(py::float_(m.name))); \
+    first = false;                                                                   \
   }
   ACUAV_MODEL_PARAMETERS(ACUAV_PY_REPR)
 #undef ACUAV_PY_REPR
-  os << ")";
-  return os.str();
+  return out + ")";
 }
 
 std::string loadsRepr(const LoadOptions& o) {
