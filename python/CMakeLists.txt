@@ -61,3 +61,10 @@ add_dependencies(acuav_python acuav_python_files)
 
 install(TARGETS acuav_python LIBRARY DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav)
 install(FILES ${ACUAV_PYTHON_FILES} DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav)
+
+# The C++ loops that benchmarks/bench_python.py compares the Python calls with (not built by
+# default: `cmake --build <build> --target acuav_python_reference`).
+add_executable(acuav_python_reference EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/benchmarks/python_reference.cpp)
+set_target_properties(acuav_python_reference PROPERTIES OUTPUT_NAME python_reference
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(acuav_python_reference PRIVATE acuav acuav_warnings)

@@ -1,0 +1,93 @@
+"""Type stub of the acuav package (the compiled part is acuav._core). See docs/python.md.
+
+Units SI (m, kg, s, N, N m), angles in rad. Order of q (10), Eq. (2.5):
+x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4; qd: their rates; tau (4), Eq. (3.84):
+T1c3 Tc22 T233 T243 [N m]; R (20), Eq. (3.85): F1c1 F1c2 F1c3 Fc21 Fc22 Fc23 F231 F232 F233
+F241 F242 F243 [N] M1c1 M1c2 Mc21 Mc23 M231 M232 M241 M242 [N m].
+"""
+from os import PathLike
+from typing import Iterator, Optional, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import stewart as stewart
+
+ArrayLike = npt.ArrayLike
+NDArray = npt.NDArray[np.float64]
+_Path = Union[str, bytes, PathLike]
+
+__version__: str
+PARAMETER_NAMES: Tuple[str, ...]
+COORDINATE_NAMES: Tuple[str, ...]
+TORQUE_NAMES: Tuple[str, ...]
+REACTION_NAMES: Tuple[str, ...]
+STATE_NAMES: Tuple[str, ...]
+
+class InvalidParameterError(ValueError): ...
+class SingularConfigurationError(ArithmeticError): ...
+class IntegrationError(RuntimeError): ...
+class ForwardKinematicsError(ValueError): ...
+
+class Model:
+    """Table 6.1; Model(**overrides) by the parameter-file names (docs/cli.md)."""
+    def __init__(self, **overrides: float) -> None: ...
+    @staticmethod
+    def from_json(path: _Path) -> Model: ...
+    def to_dict(self) -> dict[str, float]: ...
+    def validate(self) -> list[str]: ...
+    @property
+    def total_mass(self) -> float: ...
+    m1: float; m2: float; m3: float; m4: float
+    J11: float; J12: float; J13: float; J21: float; J22: float; J23: float
+    J31: float; J32: float; J33: float; J41: float; J42: float; J43: float
+    c1: float; c2: float; b0: float; l0: float; d0: float; h0: float; h1: float
+    h_hub: float; r_shaft: float; tp: float; hf: float; lf: float; CD: float; g: float
+    pF1: float; pF2: float; pM1: float; pM2: float; pM0h: float; pM1h: float; pM2h: float
+    Kd: float; cDrag: float; omega_switch: float; gamma: float; phi3pp: float
+
+class Loads:
+    lift: bool
+    drag_moment: bool
+    downwash: bool
+    damping: bool
+    translational_drag: bool
+    def __init__(self, *, lift: bool = True, drag_moment: bool = True, downwash: bool = True,
+                 damping: bool = True, translational_drag: bool = True) -> None: ...
+    @staticmethod
+    def none() -> Loads: ...
+
+class DynamicsResult:
+    """qdd: (10,) or (N, 10) [m/s^2, rad/s^2]; R: (20,) or (N, 20) [N, N m]."""
+    @property
+    def qdd(self) -> NDArray: ...
+    @property
+    def R(self) -> NDArray: ...
+    def __iter__(self) -> Iterator[NDArray]: ...
+
+def forward_dynamics(model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike,
+                     loads: Optional[Loads] = None) -> DynamicsResult:
+    """Direct dynamics, Eq. (3.86). q, qd: (10,) or (N, 10); tau: (4,) or (N, 4) [N m].
+    Returns .qdd (10,)/(N, 10) and .R (20,)/(N, 20). Batches run in C++ with the GIL released."""
+def reduced_dynamics(model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike,
+                     loads: Optional[Loads] = None) -> NDArray:
+    """qdd (10,) or (N, 10) from Kane's reduced form (the integrators' right-hand side)."""
+
+class HoverTrim:
+    omega3: float
+    omega4: float
+    T233: float
+    T243: float
+    residual: float
+    iterations: int
+    @property
+    def tau(self) -> NDArray: ...
+
+def hover_trim(model: Model, loads: Optional[Loads] = None) -> HoverTrim: ...
+def hover_state(trim: HoverTrim) -> Tuple[NDArray, NDArray]:
+    """(q, qd), each (10,): at rest at the origin with the trim's rotor speeds."""
+
+def rollout(model: Model, q0: ArrayLike, qd0: ArrayLike, tau: ArrayLike, dt: float, *,
+            integrator: str = "rk4", jobs: int = 1, loads: Optional[Loads] = None) -> NDArray:
+    """q0, qd0: (B, 10); tau: (B, T, 4) held over each step of dt [s]. Returns (B, T, 20):
+    x = [q, qd] after each step, in `jobs` C++ threads with the GIL released."""
