@@ -5,7 +5,8 @@
 #  2. the whole test suite under AddressSanitizer + UBSan: clang++ -O1, -Werror, in build-asan/
 #     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers; the
 #     test files share one precompiled header, -DACUAV_TEST_PCH=ON; Ninja; the CLI as one unity
-#     source), plus the example programs,
+#     source), plus the example programs; then the Python bindings (scripts/test_python.sh: a
+#     g++ Release build without sanitizers in build-python/, pytest, the Python examples),
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
@@ -62,6 +63,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 phase "whole suite passed under ASan + UBSan"
+bash scripts/test_python.sh; phase "Python bindings passed (g++ Release in build-python/, pytest, examples)"
 
 # 3. Install into a prefix; the find_package consumer against it.
 build-asan/acuav --version

@@ -5,7 +5,7 @@ the tilt phi2 at hover that prints how the reactions at the universal joint grow
 
     PYTHONPATH=build/python /usr/bin/python3 examples/python/batch_dynamics.py [--out DIR]
 
-With --out DIR it also writes DIR/batch_dynamics.csv (phi2, M1c1, M1c2, F1c3).
+With --out DIR it also writes DIR/batch_dynamics.csv (phi2, F1c1, F1c3, Mc21).
 """
 import argparse
 import pathlib
@@ -46,15 +46,15 @@ def main():
     qs = np.tile(q0, (len(phi2), 1))
     qs[:, acuav.COORDINATE_NAMES.index("phi2")] = phi2
     sweep = acuav.forward_dynamics(model, qs, np.tile(qd0, (len(phi2), 1)), np.tile(trim.tau, (len(phi2), 1)))
-    cols = [acuav.REACTION_NAMES.index(k) for k in ("M1c1", "M1c2", "F1c3")]
-    print("phi2 [rad]   M1c1 [N m]    M1c2 [N m]    F1c3 [N]")
+    cols = [acuav.REACTION_NAMES.index(k) for k in ("F1c1", "F1c3", "Mc21")]
+    print("phi2 [rad]   F1c1 [N]      F1c3 [N]      Mc21 [N m]")
     for p, row in zip(phi2, sweep.R[:, cols]):
         print(f"{p:9.3f} {row[0]:13.6f} {row[1]:13.6f} {row[2]:11.5f}")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
         path = args.out / "batch_dynamics.csv"
         np.savetxt(path, np.column_stack([phi2, sweep.R[:, cols]]), delimiter=",",
-                   header="phi2,M1c1,M1c2,F1c3", comments="", fmt="%.17g")
+                   header="phi2,F1c1,F1c3,Mc21", comments="", fmt="%.17g")
         print(f"wrote {path}")
 
 
