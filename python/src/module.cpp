@@ -123,6 +123,10 @@ PYBIND11_MODULE(_core, m) {
   using namespace acuav::python;
   m.doc() = "acuav._core: the compiled part of the acuav package (see acuav.__doc__).";
   m.attr("__version__") = ACUAV_VERSION;
+  // Every docstring starts with its own signature line (with the shapes), so pybind11's
+  // generated one (argument types "handle") is left out.
+  py::options options;
+  options.disable_function_signatures();
   registerErrors(m);
   registerModel(m);
   registerDynamics(m);

@@ -62,9 +62,10 @@ void registerStewart(py::module_& top) {
            }),
            py::kw_only(), py::arg("b0") = Geometry{}.b0, py::arg("d0") = Geometry{}.d0,
            py::arg("l0") = Geometry{}.l0, py::arg("gamma") = Geometry{}.gamma,
-           py::arg("phi3pp") = Geometry{}.phi3pp)
+           py::arg("phi3pp") = Geometry{}.phi3pp,
+           "Geometry(*, b0=0.11, d0=0.075, l0=0.12, gamma=2 pi/3, phi3pp=0.0)")
       .def_static("from_model", &Geometry::fromModel<Model>, py::arg("model"),
-                  "The geometry of a model (its b0, d0, l0, gamma, phi3pp).")
+                  "from_model(model) -> Geometry: the geometry of a model (its b0, d0, l0, gamma, phi3pp).")
       .def_readonly("b0", &Geometry::b0)
       .def_readonly("d0", &Geometry::d0)
       .def_readonly("l0", &Geometry::l0)
