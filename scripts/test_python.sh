@@ -8,6 +8,7 @@
 # instrumented module does not import into python3. Prints its wall time.
 #
 #   bash scripts/test_python.sh [BUILD_DIR]     (default build-python)
+#   ACUAV_CLI=build/acuav bash scripts/test_python.sh   (compare with an existing CLI)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-python}
@@ -25,10 +26,14 @@ if command -v ccache > /dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=c
 CXX=${ACUAV_PYTHON_CXX:-g++} cmake "${gen[@]}" -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DACUAV_WERROR=ON \
   -DACUAV_BUILD_PYTHON=ON -DACUAV_BUILD_TESTS=OFF -DACUAV_BUILD_EXAMPLES=OFF -DACUAV_BUILD_CLI=ON \
   -DPython3_EXECUTABLE="$py" "${launcher[@]}" > /dev/null
-cmake --build "$build" -j"$jobs" --target acuav_python acuav_cli
-echo "acuav: Python module and CLI built ($(( $(date +%s) - start )) s)"
+# ACUAV_CLI=/path/to/acuav: compare with that CLI instead of building one here (it must come from
+# the same sources; the comparisons are exact).
+targets=(acuav_python)
+[ -n "${ACUAV_CLI:-}" ] || targets+=(acuav_cli)
+cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+echo "acuav: built ${targets[*]} ($(( $(date +%s) - start )) s)"
 export PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}"
-export ACUAV_CLI="$PWD/$build/acuav"
+export ACUAV_CLI="${ACUAV_CLI:-$PWD/$build/acuav}"
 "$py" -m pytest tests/python -q -p no:cacheprovider
 out="$build/examples-out"
 for ex in examples/python/*.py; do
