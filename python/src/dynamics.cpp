@@ -38,7 +38,7 @@ StateBatch stateBatch(const py::handle& q, const py::handle& qd, const py::handl
 
 py::array outputArray(const StateBatch& b, py::ssize_t width) {
   if (b.batched) return Array({b.n, width});
-  return Array({width});
+  return Array(width);
 }
 
 /// Calls kernel(i, q, qd, Q) for every row with the GIL released; an exception of row i is
@@ -98,7 +98,7 @@ py::array reducedDynamicsPy(const py::handle& model_obj, const py::handle& q, co
 }
 
 template <typename V> py::array toArray(const V& v) {
-  Array a({static_cast<py::ssize_t>(v.size())});
+  Array a(static_cast<py::ssize_t>(v.size()));
   for (py::ssize_t i = 0; i < v.size(); ++i) a.mutable_at(i) = v[i];
   return a;
 }

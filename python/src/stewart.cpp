@@ -28,7 +28,7 @@ template <int N> Eigen::Matrix<double, N, 1> fixedVector(const py::handle& obj, 
 }
 
 py::array vec(const Eigen::Vector3d& v) {
-  Array a({3});
+  Array a(3);
   for (int i = 0; i < 3; ++i) a.mutable_at(i) = v[i];
   return a;
 }
