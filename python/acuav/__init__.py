@@ -35,9 +35,16 @@ from ._core import (
     stewart,
 )
 
+try:  # built when the library has acuav::Simulator (integration/simulator.hpp, with CVODE)
+    from ._core import Simulator
+except ImportError:  # pragma: no cover
+    pass
+
 _sys.modules[__name__ + ".stewart"] = stewart  # `import acuav.stewart` works too
-for _cls in (DynamicsResult, ForwardKinematicsError, HoverTrim, IntegrationError,
-             InvalidParameterError, Loads, Model, SingularConfigurationError):
+_HAVE_SIMULATOR = "Simulator" in globals()
+for _cls in (*([Simulator] if _HAVE_SIMULATOR else []), DynamicsResult, ForwardKinematicsError,
+             HoverTrim, IntegrationError, InvalidParameterError, Loads, Model,
+             SingularConfigurationError):
     _cls.__module__ = __name__  # acuav.Model, not acuav._core.Model, in messages and help()
 del _cls
 
@@ -58,3 +65,5 @@ __all__ = [
     "REACTION_NAMES", "STATE_NAMES", "SingularConfigurationError", "TORQUE_NAMES",
     "forward_dynamics", "hover_state", "hover_trim", "reduced_dynamics", "rollout", "stewart",
 ]
+if _HAVE_SIMULATOR:
+    __all__.append("Simulator")

@@ -50,5 +50,6 @@ void registerModel(py::module_& m);
 void registerDynamics(py::module_& m);
 void registerStewart(py::module_& m);
 void registerRollout(py::module_& m);
+void registerSimulator(py::module_& m);  // with ACUAV_PYTHON_SIMULATOR
 
 }  // namespace acuav::python

@@ -132,4 +132,7 @@ PYBIND11_MODULE(_core, m) {
   registerDynamics(m);
   registerStewart(m);
   registerRollout(m);
+#if defined(ACUAV_PYTHON_SIMULATOR)
+  registerSimulator(m);
+#endif
 }
