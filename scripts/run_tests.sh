@@ -6,7 +6,9 @@
 #     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers; the
 #     test files share one precompiled header, -DACUAV_TEST_PCH=ON; Ninja; the CLI as one unity
 #     source), plus the example programs; then the replay page (`acuav replay`) in headless
-#     chromium (scripts/test_browser.sh build-asan: npm packages of web/replay, puppeteer-core),
+#     chromium (scripts/test_browser.sh build-asan: npm packages of web/replay, puppeteer-core);
+#     then the Python bindings (scripts/test_python.sh: a g++ Release build without sanitizers
+#     in build-python/, pytest, the Python examples, compared with the sanitizer build's CLI),
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
@@ -65,6 +67,8 @@ UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 phase "whole suite passed under ASan + UBSan"
 bash scripts/test_browser.sh build-asan
 phase "replay page passed its browser tests (headless chromium)"
+ACUAV_CLI="$PWD/build-asan/acuav" bash scripts/test_python.sh
+phase "Python bindings passed (g++ Release in build-python/, pytest, examples)"
 
 # 3. Install into a prefix; the find_package consumer against it.
 build-asan/acuav --version
