@@ -10,3 +10,5 @@ if(TARGET acuav_cvode)
   target_compile_definitions(acuav_cli PRIVATE ACUAV_HAVE_CVODE=1)
 endif()
 install(TARGETS acuav_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `acuav sweep-report` runs this script (src/cli/cmd_sweep_report.cpp looks for it here).
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/sweep_report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/acuav)

@@ -78,3 +78,13 @@ if(TARGET example_closed_loop)
   add_test(NAME example_closed_loop COMMAND example_closed_loop
            ${PROJECT_SOURCE_DIR}/examples/scenarios/altitude_yaw.json --out ${_acuav_example_out} --check)
 endif()
+
+# scripts/sweep_report.py (`acuav sweep-report`): its statistics against closed forms and its
+# output, with Debian's Python (numpy, scipy, matplotlib); skipped without them.
+execute_process(COMMAND /usr/bin/python3 -c "import numpy, scipy, matplotlib"
+                RESULT_VARIABLE _acuav_py_modules OUTPUT_QUIET ERROR_QUIET)
+if(_acuav_py_modules EQUAL 0)
+  add_test(NAME sweep_report_py COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_report.py -v)
+else()
+  message(STATUS "sweep_report_py: /usr/bin/python3 lacks numpy, scipy or matplotlib; test skipped")
+endif()
