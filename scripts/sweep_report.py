@@ -13,8 +13,8 @@ writes into D:
 
 The columns, by their place in the header (docs/cli.md, "acuav sweep"):
   run, PARAMETERS..., status, reason, then the results. A result column whose values are all
-  true/false (or 1/0, pass/fail) and whose name is pass_X, X_pass, X_passed or all_passed is a
-  target; every other numeric result column is a metric. `status` = ok is a target of its own.
+  true/false (or 1/0, pass/fail) and whose name is pass:X (what acuav sweep writes for the
+  scenario's target on metric X), pass_X, X_pass, X_passed or all_passed is a target; every other numeric result column is a metric. `status` = ok is a target of its own.
 Runs whose metric is empty or not finite (a failed run) are left out of that metric's numbers
 and counted. The worst runs are those with the largest values of each metric of --worst-by
 (default: the metrics of the targets, else the first metric); larger is worse.
@@ -41,7 +41,7 @@ except ImportError as e:  # pragma: no cover
     sys.exit(2)
 
 QUANTILES = (5, 50, 95)
-TARGET_NAME = re.compile(r"^(pass_.+|.+_pass|.+_passed|all_passed)$")
+TARGET_NAME = re.compile(r"^(pass:.+|pass_.+|.+_pass|.+_passed|all_passed)$")
 TRUE_WORDS = {"1", "true", "pass", "passed", "yes"}
 FALSE_WORDS = {"0", "false", "fail", "failed", "no"}
 
@@ -163,8 +163,8 @@ def slug(name):
 
 
 def target_metric(target, metrics):
-    """The metric a target checks: pass_X / X_pass / X_passed -> X, when X is a metric."""
-    m = re.match(r"^pass_(.+)$", target) or re.match(r"^(.+?)_pass(ed)?$", target)
+    """The metric a target checks: pass:X / pass_X / X_pass / X_passed -> X, when X is a metric."""
+    m = re.match(r"^pass[:_](.+)$", target) or re.match(r"^(.+?)_pass(ed)?$", target)
     if m and m.group(1) in metrics:
         return m.group(1)
     return None

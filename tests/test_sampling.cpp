@@ -204,6 +204,24 @@ TEST_CASE("a draw depends only on (seed, index, stream)") {
   CHECK(acuav::sampling::uniform01(7, std::uint64_t{1} << 32, 0) != acuav::sampling::uniform01(7, 0, 0));
 }
 
+TEST_CASE("SamplePlan: parameter k of sample s is draw(dist_k, seed, s, k); appending one keeps the others") {
+  using acuav::sampling::SamplePlan;
+  SamplePlan plan{{{"params.m1", parseDistribution("uniform(0.9,1.1)")},
+                   {"controller.params.m1", parseDistribution("normal(1,0.05)")}},
+                  99, 50};
+  SamplePlan longer = plan;
+  longer.params.push_back({"params.Iz1", parseDistribution("lognormal(0,0.1)")});
+  for (std::size_t s = 0; s < plan.samples; ++s) {
+    const std::vector<double> v = plan.point(s), w = longer.point(s);
+    REQUIRE(v.size() == 2);
+    CHECK(v[0] == acuav::sampling::draw(plan.params[0].dist, 99, s, 0));
+    CHECK(v[1] == acuav::sampling::draw(plan.params[1].dist, 99, s, 1));
+    CHECK(w[0] == v[0]);
+    CHECK(w[1] == v[1]);
+    CHECK(w[2] == acuav::sampling::draw(longer.params[2].dist, 99, s, 2));
+  }
+}
+
 TEST_CASE("parseDistribution: canonical text; bad specs rejected with a message naming the spec") {
   CHECK(parseDistribution(" uniform( 0.9 , 1.1 ) ").text == "uniform(0.9,1.1)");
   CHECK(parseDistribution("normal(+1e-3,2E-4)").text == "normal(0.001,2e-04)");

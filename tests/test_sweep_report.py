@@ -68,7 +68,7 @@ class Statistics(unittest.TestCase):
 
 
 SWEEP = """# acuav-sweep/1 runs=6 scenario=mission digest=fnv1a64:0 t_end=scenario sample=plant.m1=uniform(0.9,1.1) runs=6 seed=1
-run,plant.m1,status,reason,point_final,z_max,pass_point_final,pass_z_max,steps
+run,plant.m1,status,reason,point_final,z_max,pass:point_final,pass_z_max,steps
 0,0.95,ok,,0.002,0.001,true,true,100
 1,1.05,ok,,0.012,0.002,false,true,110
 2,0.91,ok,,0.001,0.003,true,true,90
@@ -98,12 +98,12 @@ class Report(unittest.TestCase):
         with open(os.path.join(rep, "report.json")) as f:
             res = json.load(f)
         t = res["targets"]
-        self.assertEqual(t["pass_point_final"]["passed"], 4)
+        self.assertEqual(t["pass:point_final"]["passed"], 4)
         self.assertEqual(t["pass_z_max"]["passed"], 4)
         self.assertEqual(t["status ok (the run completed)"]["passed"], 5)
         lo, hi = wilson_closed_form(4, 6)
-        self.assertAlmostEqual(t["pass_point_final"]["wilson95"][0], lo, delta=1e-12)
-        self.assertAlmostEqual(t["pass_point_final"]["wilson95"][1], hi, delta=1e-12)
+        self.assertAlmostEqual(t["pass:point_final"]["wilson95"][0], lo, delta=1e-12)
+        self.assertAlmostEqual(t["pass:point_final"]["wilson95"][1], hi, delta=1e-12)
         # The failed run has no metrics: left out and counted.
         self.assertEqual(res["metrics"]["point_final"]["n"], 5)
         self.assertEqual(res["metrics"]["point_final"]["missing"], 1)
@@ -112,7 +112,7 @@ class Report(unittest.TestCase):
         self.assertEqual([w["run"] for w in res["worst"]["point_final"]], [3, 1, 4, 5, 0, 2])
         self.assertEqual([w["run"] for w in res["worst"]["z_max"]][:2], [3, 4])
         self.assertEqual(res["worst"]["point_final"][1]["parameters"], {"plant.m1": 1.05})
-        self.assertEqual(res["worst"]["point_final"][1]["failed_targets"], ["pass_point_final"])
+        self.assertEqual(res["worst"]["point_final"][1]["failed_targets"], ["pass:point_final"])
         self.assertEqual(res["sampled"], ["plant.m1"])
         # Ranks of point_final 2, 5, 1, 4, 3 against plant.m1 2, 5, 1, 3, 4 (run 3 left out):
         # sum d^2 = 2, rho = 1 - 6 * 2 / (5 * 24) = 0.9.

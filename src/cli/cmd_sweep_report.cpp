@@ -101,9 +101,9 @@ const CommandRegistrar kSweepReport{Command{
           ->check(CLI::IsMember({"all", "none"}));
       sub.footer(
           "Columns: run, the parameters (--vary and --sample paths), status, reason, then the\n"
-          "  results. A result column named pass_X (or X_pass, X_passed, all_passed) holding only\n"
-          "  true/false (1/0) is a target; every other numeric result is a metric. status = ok is a\n"
-          "  target too.\n"
+          "  results. A result column named pass:X (or pass_X, X_pass, X_passed, all_passed) holding\n"
+          "  only true/false (1/0) is a target; every other numeric result is a metric. status = ok is\n"
+          "  a target too.\n"
           "report.md has, in this order:\n"
           "  - targets: the pass rate with its Wilson 95 % score interval;\n"
           "  - metrics: the 5, 50 and 95 % quantiles and the maximum (failed runs left out, counted);\n"

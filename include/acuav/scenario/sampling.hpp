@@ -316,4 +316,28 @@ inline double draw(const Distribution& dist, std::uint64_t seed, std::uint64_t i
   return dist.quantile(uniform01(seed, index, stream));
 }
 
+/// One sampled parameter of a sweep (`--sample PATH=SPEC`): where it goes and how it is drawn.
+struct SampledParameter {
+  std::string path;   ///< canonical scenario path, as the sweep resolves it
+  Distribution dist;
+};
+
+/// A Monte-Carlo plan: `samples` draws of every parameter under one seed. Parameter k of
+/// sample s is draw(params[k].dist, seed, s, k): stream k is the parameter's place in the
+/// list, so a draw depends on (seed, s, k) only, and appending a parameter leaves the draws of
+/// the others unchanged. The sweep combines it with a grid: run r = g * samples + s.
+struct SamplePlan {
+  std::vector<SampledParameter> params;
+  std::uint64_t seed = 0;
+  std::size_t samples = 1;
+
+  /// The values of sample `s`, one per parameter, in the order of `params`.
+  std::vector<double> point(std::size_t s) const {
+    std::vector<double> v(params.size());
+    for (std::size_t k = 0; k < params.size(); ++k)
+      v[k] = draw(params[k].dist, seed, s, static_cast<std::uint32_t>(k));
+    return v;
+  }
+};
+
 }  // namespace acuav::sampling
