@@ -5,7 +5,8 @@
 #  2. the whole test suite under AddressSanitizer + UBSan: clang++ -O1, -Werror, in build-asan/
 #     (clang compiles this Eigen-heavy code about 3x faster than g++ with the sanitizers; the
 #     test files share one precompiled header, -DACUAV_TEST_PCH=ON; Ninja; the CLI as one unity
-#     source), plus the example programs,
+#     source), plus the example programs; then a Monte Carlo on a real single-node Slurm
+#     (scripts/test_slurm.sh: a 4-task job array + the merge job = the single-machine run),
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
@@ -41,7 +42,8 @@ if [ "$mode" = release ]; then
 fi
 
 # 1. Packages, with the compilers and analysers of the checks below.
-ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build" bash scripts/install_deps.sh
+ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build python3-scipy slurm-wlm munge" \
+  bash scripts/install_deps.sh
 phase "packages present"
 
 # 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
@@ -62,6 +64,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs"
 phase "whole suite passed under ASan + UBSan"
+bash scripts/test_slurm.sh build-asan  # a real single-node Slurm: 4-task array + merge = one process (docs/cluster.md)
+phase "Slurm job array + merge equal the single-machine sweep"
 
 # 3. Install into a prefix; the find_package consumer against it.
 build-asan/acuav --version
