@@ -224,7 +224,8 @@ TEST_CASE("SamplePlan: parameter k of sample s is draw(dist_k, seed, s, k); appe
 
 TEST_CASE("parseDistribution: canonical text; bad specs rejected with a message naming the spec") {
   CHECK(parseDistribution(" uniform( 0.9 , 1.1 ) ").text == "uniform(0.9,1.1)");
-  CHECK(parseDistribution("normal(+1e-3,2E-4)").text == "normal(0.001,2e-04)");
+  CHECK(parseDistribution("normal(+1e-3,2E-4)").text == "normal(0.001,2e-4)");
+  CHECK(parseDistribution("uniform(-1.5e-20,3e21)").text == "uniform(-1.5e-20,3e21)");
   CHECK(parseDistribution("truncnormal(0,1,-2,2)").text == "truncnormal(0,1,-2,2)");
   CHECK(parseDistribution("lognormal(0,0.25)").kind == acuav::sampling::DistributionKind::kLognormal);
 

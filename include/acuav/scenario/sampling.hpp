@@ -201,10 +201,19 @@ struct Distribution {
 
 namespace detail {
 
+/// The shortest text that reads back to v (std::to_chars), with the exponent as 1e-4, 2e20.
 inline std::string samplingShortest(double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
+  std::string t(buf, r.ptr);
+  const std::size_t e = t.find('e');
+  if (e != std::string::npos) {
+    std::size_t d = e + 1;
+    if (t[d] == '+') t.erase(d, 1);
+    else if (t[d] == '-') ++d;
+    while (d + 1 < t.size() && t[d] == '0') t.erase(d, 1);
+  }
+  return t;
 }
 
 inline std::string_view samplingTrim(std::string_view s) {

@@ -1,0 +1,32 @@
+#!/bin/bash
+# The robustness study of docs/robustness.md: the closed-loop mission with the PLANT's masses
+# and inertias within +-10 %, its aerodynamic coefficients within +-20 % and an initial offset of
+# up to 1 mm per axis and 1 deg per base angle (all uniform, independent), while the
+# controller keeps the nominal model (controller.params stays Table 6.1). Then the report.
+#
+#   bash scripts/robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]    (defaults: 1000 runs, 2 jobs)
+#
+# Writes OUT_DIR/sweep.csv and OUT_DIR/report/ (report.md, report.json, PNGs). Extra arguments
+# for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4").
+set -euo pipefail
+acuav=${1:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
+out=${2:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
+runs=${3:-1000}
+jobs=${4:-2}
+args=(--scenario mission --runs "$runs" --seed 2026)
+for p in m1 m2 m3 m4 J11 J12 J13 J21 J22 J23 J31 J32 J33 J41 J42 J43; do
+  args+=(--sample "params.$p*=uniform(0.9,1.1)")         # masses and inertias +-10 %
+done
+for p in CD pF1 pF2 pM1 pM2 pM0h pM1h pM2h Kd cDrag; do
+  args+=(--sample "params.$p*=uniform(0.8,1.2)")         # aerodynamic coefficients +-20 %
+done
+for c in x y z; do
+  args+=(--sample "initial.q.$c+=uniform(-0.001,0.001)") # +-1 mm
+done
+for c in phi1p phi2p phi3p; do
+  args+=(--sample "initial.q.$c+=uniform(-0.017453292519943295,0.017453292519943295)")  # +-1 deg
+done
+mkdir -p "$out"
+# shellcheck disable=SC2086
+"$acuav" sweep "${args[@]}" --jobs "$jobs" ${ACUAV_STUDY_ARGS:-} --out "$out/sweep.csv"
+"$acuav" sweep-report "$out/sweep.csv" --out-dir "$out/report"
