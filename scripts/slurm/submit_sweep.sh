@@ -15,7 +15,7 @@
 #
 # Prints "array JOBID" and "merge JOBID". Example (a 10000-run Monte Carlo on 8 tasks):
 #   scripts/slurm/submit_sweep.sh --cpus 2 --report 8 /scratch/mc --scenario mission \
-#     --sample 'plant.params.m1=normal(1.5,0.05)' --runs 10000 --seed 1
+#     --sample 'params.m1*=uniform(0.9,1.1)' --runs 10000 --seed 1
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 acuav=$(command -v acuav || true)

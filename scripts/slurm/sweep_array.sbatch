@@ -5,7 +5,7 @@
 # also queues the merge; by hand:
 #   ACUAV=/path/to/acuav ACUAV_SWEEP_DIR=/shared/out \
 #     sbatch --array=1-8 --cpus-per-task=2 --export=ALL sweep_array.sbatch --scenario mission \
-#       --sample 'plant.params.m1=normal(1.5,0.05)' --runs 10000 --seed 1
+#       --sample 'params.m1*=uniform(0.9,1.1)' --runs 10000 --seed 1
 #SBATCH --job-name=acuav-sweep
 #SBATCH --output=slurm-%A_%a.out
 set -euo pipefail
