@@ -10,7 +10,8 @@
 # munged, slurmctld, slurmd, sbatch, sinfo. The daemons listen on 127.0.0.1 only, on the ports
 # ACUAV_SLURM_PORT (default 16817: slurmctld) and +1 (slurmd), use their own munge socket, and
 # are stopped by their pid files however the script ends. No cgroups: proctrack/linuxproc and
-# task/none. Prints its wall time; exit 0 on success, 1 when a check fails, 2 for bad usage.
+# task/none. ACUAV_SLURM_LOGS=DIR keeps the daemons' logs, the job outputs and slurm.conf there.
+# Prints its wall time; exit 0 on success, 1 when a check fails, 2 for bad usage.
 set -euo pipefail
 start=$(date +%s%N)
 # Seconds since $1 (a date +%s%N), with one decimal.
@@ -61,6 +62,7 @@ finish() {
   local rc=$?
   [ "$ok" = 1 ] || dump_logs >&2
   stop_daemons
+  if [ -n "${ACUAV_SLURM_LOGS:-}" ]; then mkdir -p "$ACUAV_SLURM_LOGS" && cp -r "$tmp/log" "$tmp/out" "$tmp/slurm.conf" "$ACUAV_SLURM_LOGS/"; fi
   rm -rf "$tmp"
   echo "test_slurm.sh: $( [ "$ok" = 1 ] && echo passed || echo FAILED ) in $(since "$start") s wall"
   exit "$rc"
