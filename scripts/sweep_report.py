@@ -335,6 +335,8 @@ def main(argv=None):
     ap.add_argument("--worst", type=int, default=10, help="how many worst runs to list (default 10)")
     ap.add_argument("--worst-by", action="append", default=[], metavar="METRIC",
                     help="list the worst runs by this metric (repeatable; default: the targets' metrics)")
+    ap.add_argument("--metric", action="append", default=[], metavar="METRIC",
+                    help="report only these metrics (repeatable; default: every metric column)")
     ap.add_argument("--plots", choices=("all", "none"), default="all", help="write the PNGs (default all)")
     try:
         a = ap.parse_args(argv)
@@ -344,6 +346,11 @@ def main(argv=None):
         if a.worst < 0:
             raise BadInput(f"--worst: expected a whole number >= 0, got {a.worst}")
         sweep = Sweep(a.csv)
+        for m in a.metric:
+            if m not in sweep.metrics:
+                raise BadInput(f"--metric '{m}': no such metric (metrics: {', '.join(sweep.metrics)})")
+        if a.metric:
+            sweep.metrics = list(dict.fromkeys(a.metric))
         res = analyse(sweep, a.worst, a.worst_by)
         try:
             os.makedirs(a.out_dir, exist_ok=True)

@@ -125,6 +125,14 @@ class Report(unittest.TestCase):
             with open(os.path.join(rep, f), "rb") as png:
                 self.assertEqual(png.read(8), b"\x89PNG\r\n\x1a\n", f)
 
+    def test_metric_selection(self):
+        rc, d, _ = self.run_report(SWEEP, "--metric", "steps", "--plots", "none")
+        self.assertEqual(rc, 0)
+        with open(os.path.join(d, "rep", "report.json")) as f:
+            res = json.load(f)
+        self.assertEqual(list(res["metrics"]), ["steps"])
+        self.assertFalse(os.path.exists(os.path.join(d, "rep", "hist_steps.png")))
+
     def test_bad_input_exits_2_with_one_line(self):
         rc, _, err = self.run_report("run,status\n0,ok\n")
         self.assertEqual(rc, 2)
@@ -136,6 +144,9 @@ class Report(unittest.TestCase):
         rc, _, err = self.run_report(SWEEP, "--worst-by", "nope")
         self.assertEqual(rc, 2)
         self.assertIn("--worst-by 'nope': no such metric", err)
+        rc, _, err = self.run_report(SWEEP, "--metric", "z_rms")
+        self.assertEqual(rc, 2)
+        self.assertIn("--metric 'z_rms': no such metric", err)
         rc, _, err = self.run_report(SWEEP.rstrip("\n") + ",7\n")
         self.assertEqual(rc, 2)
         self.assertIn("line 8: 10 fields, the header has 9", err)

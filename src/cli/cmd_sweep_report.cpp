@@ -22,7 +22,7 @@ namespace {
 
 struct SweepReportArgs {
   std::string csv, out_dir, worst, plots = "all";
-  std::vector<std::string> worst_by;
+  std::vector<std::string> worst_by, metric;
 };
 
 /// sweep_report.py, looked up in order: $ACUAV_SWEEP_REPORT_PY; next to the executable
@@ -62,6 +62,7 @@ int runSweepReport(const SweepReportArgs& a) {
   std::vector<std::string> args{python, script, a.csv, "--out-dir", a.out_dir, "--plots", a.plots};
   if (!a.worst.empty()) args.insert(args.end(), {"--worst", a.worst});
   for (const std::string& m : a.worst_by) args.insert(args.end(), {"--worst-by", m});
+  for (const std::string& m : a.metric) args.insert(args.end(), {"--metric", m});
   std::vector<char*> argv;
   for (std::string& s : args) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -93,6 +94,10 @@ const CommandRegistrar kSweepReport{Command{
           ->type_name("D");
       sub.add_option("--worst", a->worst, "how many worst runs to list (default 10)")->type_name("N");
       sub.add_option("--worst-by", a->worst_by, "list the worst runs by this metric (repeatable; default: the targets' metrics)")
+          ->type_name("METRIC")
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      sub.add_option("--metric", a->metric, "report only this metric (repeatable; default: every metric column)")
           ->type_name("METRIC")
           ->expected(1)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
