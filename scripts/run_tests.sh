@@ -8,7 +8,8 @@
 #     source), plus the example programs; then the replay page (`acuav replay`) in headless
 #     chromium (scripts/test_browser.sh build-asan: npm packages of web/replay, puppeteer-core);
 #     then the Python bindings (scripts/test_python.sh: a g++ Release build without sanitizers
-#     in build-python/, pytest, the Python examples, compared with the sanitizer build's CLI),
+#     in build-python/, pytest, the Python examples, compared with the sanitizer build's CLI);
+#     then a Monte Carlo on a real single-node Slurm (scripts/test_slurm.sh: a 4-task job array + the merge job = the single-machine run),
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
 #  4. a bounded libFuzzer run of the parameter and scenario loaders (ACUAV_FUZZ_RUNS, default
@@ -44,7 +45,8 @@ if [ "$mode" = release ]; then
 fi
 
 # 1. Packages, with the compilers and analysers of the checks below.
-ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build chromium" bash scripts/install_deps.sh
+ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build chromium slurm-wlm munge" \
+  bash scripts/install_deps.sh
 phase "packages present"
 
 # 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
@@ -69,6 +71,8 @@ bash scripts/test_browser.sh build-asan
 phase "replay page passed its browser tests (headless chromium)"
 ACUAV_CLI="$PWD/build-asan/acuav" bash scripts/test_python.sh
 phase "Python bindings passed (g++ Release in build-python/, pytest, examples)"
+bash scripts/test_slurm.sh build-asan  # a real single-node Slurm: 4-task array + merge = one process (docs/cluster.md)
+phase "Slurm job array + merge equal the single-machine sweep"
 
 # 3. Install into a prefix; the find_package consumer against it.
 build-asan/acuav --version
