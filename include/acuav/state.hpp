@@ -1,5 +1,6 @@
 /// \file state.hpp
-/// \brief Named indices into q (10), Q (4) and R (20), and their external names (CSV, CLI).
+/// \brief Named indices into q (10), Q (4), R (20) and the integrators' stacked state
+///        x = [q; qd] (20), and their external names (CSV, CLI).
 #pragma once
 
 #include <array>
@@ -19,6 +20,21 @@ enum Coord : int {
   kTheta3 = 8, ///< lower propeller B3
   kTheta4 = 9  ///< upper propeller B4
 };
+
+/// Indices into the integrators' stacked state x = [q; qd] (dim 20, integration/common.hpp):
+/// the coordinates at their Coord index, then their rates at kNq + Coord. For instance
+/// x[kXPhi2] = q[kPhi2] and x[kXPhi2Dot] = qd[kPhi2]; xq(kPhi2) and xqd(kPhi2) give the same.
+enum StateIndex : int {
+  kXx = 0, kXy, kXz, kXRoll, kXPitch, kXYaw, kXPhi2, kXPhi3, kXTheta3, kXTheta4,
+  kXxDot, kXyDot, kXzDot, kXRollDot, kXPitchDot, kXYawDot, kXPhi2Dot, kXPhi3Dot, kXTheta3Dot,
+  kXTheta4Dot
+};
+/// The index of coordinate c in x = [q; qd].
+constexpr int xq(Coord c) { return static_cast<int>(c); }
+/// The index of the rate of coordinate c in x = [q; qd].
+constexpr int xqd(Coord c) { return kNq + static_cast<int>(c); }
+static_assert(kXTheta4Dot == 2 * kNq - 1 && xqd(kPhi2) == kXPhi2Dot && xq(kYaw) == kXYaw,
+              "StateIndex follows x = [q; qd]");
 
 /// Indices into Q, Eq. (3.84).
 enum Torque : int { kT1c3 = 0, kTc22 = 1, kT233 = 2, kT243 = 3 };

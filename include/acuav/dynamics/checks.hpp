@@ -2,12 +2,17 @@
 /// \brief Input checks shared by every direct-dynamics path, and the result type.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/model.hpp"
+#include "acuav/state.hpp"
 
 namespace acuav {
 
@@ -25,14 +30,113 @@ constexpr double kGimbalLockTolerance = 1e-6;
 constexpr double kMinReciprocalCondition = 1e-14;
 
 namespace detail {
-/// Throws std::invalid_argument if any entry is NaN or Inf, naming the vector and the index.
+/// Throws std::invalid_argument if any entry is NaN or Inf, naming the vector, the index and,
+/// for the vectors of state.hpp (dim 10: q, qd; dim 4: Q), the component:
+/// "q[6] (phi2): expected a finite number, got nan".
 template <typename Vec> void requireFinite(const Vec& v, const char* name) {
   for (int i = 0; i < v.size(); ++i)
     if (!std::isfinite(value(v[i]))) {
       std::ostringstream os;
-      os << name << "[" << i << "]: expected a finite number, got " << value(v[i]);
+      os << name << "[" << i << "]";
+      if (v.size() == kNq) os << " (" << kCoordNames[static_cast<std::size_t>(i)] << ")";
+      else if (v.size() == kNQ) os << " (" << kTorqueNames[static_cast<std::size_t>(i)] << ")";
+      os << ": expected a finite number, got " << value(v[i]);
       throw std::invalid_argument(os.str());
     }
+}
+
+/// The fast part of requireValidModel(): true when every parameter passes the test of its kind
+/// in ACUAV_MODEL_PARAMETERS (finite; mass, inertia, length, speed > 0; nonneg >= 0) and the
+/// rotors are axisymmetric. Branch-free over the fields: about 2 instructions per parameter.
+/// A massless platform (m2 = 0, J2* = 0) fails here and is accepted by the slow path.
+template <typename S> bool modelParametersPlausible(const ModelTpl<S>& m) noexcept {
+  double zero = 0.0;  // the sum of v * 0 over all parameters: NaN unless every one is finite
+  double positive = std::numeric_limits<double>::infinity();  // the smallest of those > 0
+  double nonneg = std::numeric_limits<double>::infinity();    // the smallest of those >= 0
+  const auto fin = [&](double v) { zero += v * 0.0; };
+  const auto pos = [&](double v) { zero += v * 0.0; positive = v < positive ? v : positive; };
+  const auto nn = [&](double v) { zero += v * 0.0; nonneg = v < nonneg ? v : nonneg; };
+#define ACUAV_KIND_mass pos
+#define ACUAV_KIND_inertia pos
+#define ACUAV_KIND_length pos
+#define ACUAV_KIND_speed pos
+#define ACUAV_KIND_nonneg nn
+#define ACUAV_KIND_offset fin
+#define ACUAV_KIND_coeff fin
+#define ACUAV_SCAN_FIELD(name, def, kind) ACUAV_KIND_##kind(value(m.name));
+  ACUAV_MODEL_PARAMETERS(ACUAV_SCAN_FIELD)
+#undef ACUAV_SCAN_FIELD
+#undef ACUAV_KIND_mass
+#undef ACUAV_KIND_inertia
+#undef ACUAV_KIND_length
+#undef ACUAV_KIND_speed
+#undef ACUAV_KIND_nonneg
+#undef ACUAV_KIND_offset
+#undef ACUAV_KIND_coeff
+  const auto axisymmetric = [](double a, double b) {
+    return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+  };
+  return zero == 0.0 && positive > 0.0 && nonneg >= 0.0 &&
+         axisymmetric(value(m.J31), value(m.J32)) && axisymmetric(value(m.J41), value(m.J42));
+}
+
+/// The slow path: validate() with the massless platform allowed; throws InvalidParameterError
+/// naming the parameter, or returns for a massless platform.
+template <typename S> [[gnu::cold, gnu::noinline]] void validateModelSlow(const ModelTpl<S>& m) {
+  typename ModelTpl<S>::ValidateOptions o;
+  o.allow_massless_platform = true;
+  (void)m.validate(o);
+}
+
+/// The model check of every entry point (forwardDynamics, reducedDynamics, the dense path,
+/// affineSplit, hoverTrim, the integrators, the Simulator): accepts what
+/// `validate({allow_massless_platform = true})` accepts, and otherwise throws
+/// InvalidParameterError naming the parameter ("parameter 'J22': expected a positive principal
+/// inertia (positive definite), got -0.1"). Costs about 1 % of forwardDynamics
+/// (docs/performance.md).
+template <typename S> void requireValidModel(const ModelTpl<S>& m) {
+  if (modelParametersPlausible(m)) return;
+  validateModelSlow(m);
+}
+
+/// An Eigen argument as the fixed-size vector of dimension N: a reference to it when it is one
+/// (no copy), else the evaluated expression. Pinocchio's way of taking Eigen::MatrixBase
+/// arguments: `q + 0.1 * qd`, `x.head<10>()` and VectorXd bind.
+/// \throws std::invalid_argument naming the argument if a dynamic size is not N x 1.
+template <int N, typename Derived>
+decltype(auto) fixedArgument(const Eigen::MatrixBase<Derived>& v, const char* name) {
+  using Scalar = typename Derived::Scalar;
+  static_assert(Derived::ColsAtCompileTime == 1 || Derived::ColsAtCompileTime == Eigen::Dynamic,
+                "acuav: expected a column vector");
+  static_assert(Derived::RowsAtCompileTime == N || Derived::RowsAtCompileTime == Eigen::Dynamic,
+                "acuav: a vector of the wrong dimension (q, qd: 10; Q: 4)");
+  if constexpr (std::is_same_v<Derived, Eigen::Matrix<Scalar, N, 1>>) {
+    return v.derived();
+  } else {
+    if (v.rows() != N || v.cols() != 1) {
+      std::ostringstream os;
+      os << name << ": expected a vector of dimension " << N << ", got " << v.rows() << " x "
+         << v.cols();
+      throw std::invalid_argument(os.str());
+    }
+    return Eigen::Matrix<Scalar, N, 1>(v);
+  }
+}
+
+/// Calls f(q, qd, Q) with the three Eigen arguments as VecQ<S>, VecQ<S>, VecTau<S> (see
+/// fixedArgument()): the body of the entry points that take Eigen::MatrixBase arguments.
+template <typename S, typename Dq, typename Dqd, typename DQ, typename F>
+decltype(auto) withFixedArguments(const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dqd>& qd,
+                                  const Eigen::MatrixBase<DQ>& Q, F&& f) {
+  static_assert(std::is_same_v<S, typename Dq::Scalar> && std::is_same_v<S, typename Dqd::Scalar> &&
+                    std::is_same_v<S, typename DQ::Scalar>,
+                "acuav: q, qd and Q need the scalar type of the model");
+  return f(fixedArgument<kNq>(q, "q"), fixedArgument<kNq>(qd, "qd"), fixedArgument<kNQ>(Q, "Q"));
+}
+
+/// static_assert of the entry points: the arguments have the model's scalar type.
+template <typename S, typename... Derived> constexpr bool sameScalar() {
+  return (std::is_same_v<S, typename Derived::Scalar> && ...);
 }
 
 template <typename S> void requireNoGimbalLock(const VecQ<S>& q) {

@@ -73,11 +73,13 @@ Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
 }  // namespace detail
 
 /// Runs kinematics -> loads -> assembly -> factorisation for (q, qd). Throws
-/// std::invalid_argument on non-finite input, SingularConfigurationError at gimbal lock or
-/// when [N -D] is ill-conditioned.
+/// InvalidParameterError on an invalid model (detail::requireValidModel), std::invalid_argument
+/// on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
+/// ill-conditioned.
 template <typename S>
 void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                      const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
+  detail::requireValidModel(model);
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
@@ -138,6 +140,52 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
   return forwardDynamicsDense(model, q, qd, Q, opt, ws);
 }
 
+// ---- the same entry points for any Eigen arguments ----------------------------------------
+// Expressions (`q + 0.1 * qd`, `VecTau<double>::Zero()`), blocks (`x.head<10>()`) and VectorXd
+// of the right size bind here, as in Pinocchio; they are evaluated once and passed on. A plain
+// VecQ / VecTau argument takes the overloads above (an exact match, no copy).
+
+/// forwardDynamics() for any Eigen arguments.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                                     const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
+                                     const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
+    return forwardDynamicsStructured(model, qv, qdv, Qv, opt, ws.reduced);
+  });
+}
+
+/// As above with an internal workspace.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                                     const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
+                                     const LoadOptions& opt = {}) {
+  ReducedWorkspaceTpl<S> ws;
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
+    return forwardDynamicsStructured(model, qv, qdv, Qv, opt, ws);
+  });
+}
+
+/// forwardDynamicsDense() for any Eigen arguments.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                                          const Eigen::MatrixBase<Dqd>& qd,
+                                          const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt,
+                                          DynamicsWorkspaceTpl<S>& ws) {
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
+    return forwardDynamicsDense(model, qv, qdv, Qv, opt, ws);
+  });
+}
+
+/// As above with an internal workspace.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                                          const Eigen::MatrixBase<Dqd>& qd,
+                                          const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt = {}) {
+  DynamicsWorkspaceTpl<S> ws;
+  return forwardDynamicsDense(model, q, qd, Q, opt, ws);
+}
+
 /// qdd = G(q) Q + h(q, qd) and R = GR Q + hR: the affine dependence on the torques.
 template <typename S>
 struct AffineSplitTpl {
@@ -148,11 +196,13 @@ struct AffineSplitTpl {
 };
 
 /// The affine split of the direct dynamics (one factorisation, five solves).
-template <typename S>
-AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                              const LoadOptions& opt = {}) {
+/// Takes any Eigen arguments (dim 10 each).
+template <typename S, typename Dq, typename Dqd>
+AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                              const Eigen::MatrixBase<Dqd>& qd, const LoadOptions& opt = {}) {
+  static_assert(detail::sameScalar<S, Dq, Dqd>(), "affineSplit: q, qd need the model's scalar");
   DynamicsWorkspaceTpl<S> ws;
-  prepareDynamics(model, q, qd, opt, ws);
+  prepareDynamics(model, detail::fixedArgument<kNq>(q, "q"), detail::fixedArgument<kNq>(qd, "qd"), opt, ws);
   const Mat30x4<S> X = detail::luSolve(ws.lu, ws.sys.A);
   const Vec30<S> x = detail::luSolve(ws.lu, ws.sys.f);
   AffineSplitTpl<S> out;
@@ -171,9 +221,10 @@ struct ControlMatricesTpl {
   Eigen::Matrix<S, 4, 1> fbar;
 };
 
-template <typename S>
-ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                                      const LoadOptions& opt = {}) {
+/// Takes any Eigen arguments (dim 10 each).
+template <typename S, typename Dq, typename Dqd>
+ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                                      const Eigen::MatrixBase<Dqd>& qd, const LoadOptions& opt = {}) {
   const AffineSplitTpl<S> a = affineSplit(model, q, qd, opt);
   ControlMatricesTpl<S> out;
   const int rows[4] = {kX, kY, kZ, kYaw};

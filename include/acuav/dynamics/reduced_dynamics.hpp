@@ -288,12 +288,13 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
     }
 }
 
-/// Runs the input checks of forwardDynamics(), then kinematics -> loads -> body loads for
+/// Runs the input checks of forwardDynamics() (the model, then q and qd), then kinematics -> loads -> body loads for
 /// (q, qd). Throws std::invalid_argument on non-finite input, SingularConfigurationError at
 /// gimbal lock of the base.
 template <typename S>
 void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                             const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
+  detail::requireValidModel(model);
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
@@ -383,6 +384,26 @@ VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
 template <typename S>
 VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                         const VecTau<S>& Q, const LoadOptions& opt = {}) {
+  ReducedWorkspaceTpl<S> ws;
+  return reducedDynamics(model, q, qd, Q, opt, ws);
+}
+
+/// reducedDynamics() for any Eigen arguments (expressions such as `q + 0.1 * qd`, blocks,
+/// VectorXd of the right size): evaluated once, then as above.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+VecQ<S> reducedDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                        const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
+                        const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
+    return reducedDynamics(model, qv, qdv, Qv, opt, ws);
+  });
+}
+
+/// As above with an internal workspace.
+template <typename S, typename Dq, typename Dqd, typename DQ>
+VecQ<S> reducedDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
+                        const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
+                        const LoadOptions& opt = {}) {
   ReducedWorkspaceTpl<S> ws;
   return reducedDynamics(model, q, qd, Q, opt, ws);
 }

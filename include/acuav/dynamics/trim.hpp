@@ -4,6 +4,9 @@
 
 #include <Eigen/LU>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "acuav/dynamics/direct_dynamics.hpp"
 
@@ -28,10 +31,21 @@ inline void hoverState(const HoverTrim& t, VecQ<double>& q, VecQ<double>& qd) {
 /// Solves z_dd = 0 and theta4_dd = 0 at rest for (omega, T) with omega3 = -omega, omega4 = omega,
 /// T233 = -T, T243 = T, by Newton's method on the direct dynamics (central differences). The
 /// symmetric ansatz makes every other qdd vanish at zero tilt; the residual reports max |qdd|.
-/// \throws std::runtime_error if it does not converge (e.g. the lift cannot carry the weight).
+/// \throws InvalidParameterError naming the parameter for an invalid model; std::invalid_argument
+///         when the lift fit gives no thrust (pF2 <= 0 with g > 0); std::runtime_error if it does
+///         not converge (e.g. the lift cannot carry the weight).
 inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
   using std::sqrt;
+  detail::requireValidModel(model);
   if (!opt.lift) throw std::invalid_argument("hoverTrim: lift is switched off; there is no hover");
+  const double omega2 = model.totalMass() * model.g / (2 * model.pF2);
+  if (!(omega2 >= 0) || !std::isfinite(omega2)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "hoverTrim: parameter 'pF2' = " << model.pF2 << " gives no lift that can carry the weight "
+       << "(expected pF2 > 0 with g = " << model.g << ")";
+    throw std::invalid_argument(os.str());
+  }
   auto residual = [&](const Eigen::Vector2d& x, VecQ<double>* qdd_out) {
     HoverTrim t{-x[0], x[0], -x[1], x[1], 0, 0};
     VecQ<double> q, qd;
@@ -42,7 +56,7 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
     return Eigen::Vector2d(res.qdd[kZ], res.qdd[kTheta4]);
   };
   // Initial guess: the weight shared by two rotors, and the drag at that speed.
-  Eigen::Vector2d x(sqrt(model.totalMass() * model.g / (2 * model.pF2)), 0.0);
+  Eigen::Vector2d x(sqrt(omega2), 0.0);
   x[1] = opt.drag_moment ? dragMagnitude(model, x[0]) : 0.0;
   HoverTrim out{};
   for (int it = 1; it <= 50; ++it) {
@@ -57,6 +71,9 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
     }
     const Eigen::Vector2d dx = Jac.fullPivLu().solve(-r);
     x += dx;
+    if (!x.allFinite())
+      throw std::runtime_error("hoverTrim: Newton's method diverged (non-finite rotor speed or "
+                               "torque at iteration " + std::to_string(it) + ")");
     if (std::abs(dx[0]) < 1e-12 * std::abs(x[0]) && std::abs(dx[1]) <= 1e-12 * std::max(1e-3, std::abs(x[1]))) {
       VecQ<double> qdd;
       residual(x, &qdd);

@@ -139,10 +139,12 @@ template <typename Actuation>
 class CvodeIntegrator {
  public:
   /// Sets up CVODE once; integrate() may then be called any number of times.
-  /// \throws std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
+  /// \throws InvalidParameterError naming the parameter for an invalid model;
+  ///         std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
   CvodeIntegrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                   const CvodeOptions& opts = {})
       : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
+    detail::requireValidModel(model_);
     detail::requireOption(opts.rtol, "rtol", true);
     detail::requireOption(opts.atol, "atol", true);
     detail::requireOption(opts.max_step, "max_step", false);
@@ -222,6 +224,7 @@ class CvodeIntegrator {
                               Observer&& observer) {
     wall0_ = std::chrono::steady_clock::now();
     detail::validateRequest(t0, x0, t_out);
+    stepping_ = false;  // integrate() reinitialises CVODE: a stepping run ends here
     const detail::ResetOnExit reset{segment_end_, kNoBreakpoint};  // also when a callback throws
     IntegrationResult res;
     totals_ = IntegratorStats{};
@@ -306,6 +309,77 @@ class CvodeIntegrator {
     return res;
   }
 
+  // ---- stepping (Simulator): one solver run over many calls ----------------------------------
+
+  /// Starts a stepping run at (t0, x0): CVODE is (re)initialised there and the counters are
+  /// reset. Then advance() moves the same solver run forward; integrate() starts its own run.
+  /// \throws std::invalid_argument if t0 or x0 is not finite.
+  void start(double t0, const VecX& x0) {
+    detail::requireOption(t0, "t0", false);
+    detail::requireFiniteState(t0, x0, "initial state");
+    totals_ = IntegratorStats{};
+    stats_ = IntegratorStats{};
+    stats_.t_reached = t0;
+    pending_ = nullptr;
+    last_message_.clear();
+    warnings_.clear();
+    segment_end_ = kNoBreakpoint;
+    t_cur_ = t0;
+    Eigen::Map<VecX>(N_VGetArrayPointer(y_.get())) = x0;
+    check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
+    check(CVodeRootInit(mem_.get(), 0, nullptr), "CVodeRootInit");
+    stepping_ = true;
+  }
+
+  /// Reinitialises CVODE at its current time and state (order 1, a new first step), e.g. after
+  /// the actuation jumped; counted in stats().restarts.
+  void restart() {
+    requireStepping("restart");
+    addCounters(totals_);
+    ++totals_.restarts;
+    check(CVodeReInit(mem_.get(), t_cur_, y_.get()), "CVodeReInit");
+    collect();
+  }
+
+  /// Advances the stepping run to t_target (> currentTime()) and returns the state there.
+  /// CVODE keeps its history (order, step size) between calls.
+  ///  - stop_at_target = true: a stop time (CVodeSetStopTime) makes CVODE land on t_target
+  ///    without evaluating the RHS beyond it (for an actuation that may jump there and
+  ///    continue without restart()); the shorter last steps cost steps.
+  ///  - false: CVODE steps past t_target and interpolates the state there (CV_NORMAL), so the
+  ///    RHS may be evaluated beyond t_target; call restart() before the next advance() if the
+  ///    actuation changes at t_target (the restart is then from the interpolated state).
+  /// stats() accumulates over the run since start().
+  /// \throws std::logic_error before start(); std::invalid_argument unless t_target is finite
+  ///         and later than currentTime(); what integrate() throws. After a throw, call start()
+  ///         again.
+  const Eigen::Map<const VecX> advance(double t_target, bool stop_at_target) {
+    requireStepping("advance");
+    wall0_ = std::chrono::steady_clock::now();
+    if (!std::isfinite(t_target) || !(t_target > t_cur_)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "advance: expected a finite time after t = " << t_cur_ << " s, got " << t_target;
+      throw std::invalid_argument(os.str());
+    }
+    pending_ = nullptr;
+    last_message_.clear();
+    stepping_ = false;  // until the step succeeded
+    // SUNDIALS 6.4 has no CVodeClearStopTime: "no stop time" is the largest double.
+    check(CVodeSetStopTime(mem_.get(), stop_at_target ? t_target : std::numeric_limits<double>::max()),
+          "CVodeSetStopTime");
+    double t = t_cur_;
+    const int flag = CVode(mem_.get(), t_target, y_.get(), &t, CV_NORMAL);
+    t_cur_ = t;
+    if (pending_) fail();
+    if (flag < 0) fail(flag, t_target);
+    const Eigen::Map<const VecX> x(N_VGetArrayPointer(y_.get()));
+    guard([&] { detail::requireFiniteState(t, x, "CVODE output"); });
+    collect();
+    stepping_ = true;
+    return x;
+  }
+
   /// Counters of the last integrate() call (also after it threw).
   const IntegratorStats& stats() const { return stats_; }
   /// CVODE's time when integrate() last returned or threw [s].
@@ -384,6 +458,12 @@ class CvodeIntegrator {
   }
 
   // ---- helpers ------------------------------------------------------------------------------
+  void requireStepping(const char* who) const {
+    if (!stepping_)
+      throw std::logic_error(std::string(who) +
+                             ": no stepping run (call start() first, and again after a failure)");
+  }
+
   void evaluate(double t, const VecX& x, VecX& xd) {
     detail::requireFiniteState(t, x, "RHS argument");
     detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
@@ -488,6 +568,7 @@ class CvodeIntegrator {
   std::string last_message_;            ///< CVODE's last error message
   std::vector<std::string> warnings_;   ///< CVODE's warnings (at most 20)
   double t_cur_ = 0;
+  bool stepping_ = false;  ///< a stepping run (start()/advance()) is active
   static constexpr double kNoBreakpoint = std::numeric_limits<double>::infinity();
   double segment_end_ = kNoBreakpoint;  ///< breakpoint ending the current segment (left limits of Q)
   std::chrono::steady_clock::time_point wall0_;  ///< start of the current integrate()

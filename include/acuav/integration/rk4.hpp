@@ -29,10 +29,12 @@ struct Rk4Options {
 template <typename Actuation>
 class Rk4Integrator {
  public:
-  /// \throws std::invalid_argument unless opts.step is positive and finite.
+  /// \throws InvalidParameterError naming the parameter for an invalid model;
+  ///         std::invalid_argument unless opts.step is positive and finite.
   Rk4Integrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                 const Rk4Options& opts = {})
       : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
+    detail::requireValidModel(model_);
     detail::requireOption(opts.step, "rk4 step", true);
   }
 
