@@ -29,6 +29,17 @@ target_compile_features(acuav INTERFACE cxx_std_17)
 target_link_libraries(acuav INTERFACE Eigen3::Eigen)
 target_compile_definitions(acuav INTERFACE ACUAV_VERSION="${PROJECT_VERSION}")
 
+# ---- acuav::compiled : the dynamics compiled once (explicit instantiations) ----------------
+# A static library with the instantiations for double and for the exact Jacobian's AutoDiff
+# scalar (src/compiled/instantiations.cpp). Linking it defines ACUAV_COMPILED, so that the
+# headers declare those instantiations `extern` and a program does not compile them again
+# (docs/performance.md: compile times). Header-only use (acuav::acuav) is unchanged.
+add_library(acuav_compiled STATIC src/compiled/instantiations.cpp)
+add_library(acuav::compiled ALIAS acuav_compiled)
+set_target_properties(acuav_compiled PROPERTIES EXPORT_NAME compiled POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(acuav_compiled PUBLIC acuav PRIVATE $<BUILD_INTERFACE:acuav_warnings>)
+target_compile_definitions(acuav_compiled INTERFACE ACUAV_COMPILED)
+
 # ---- acuav::cvode : the CVODE integrator (SUNDIALS 6.4) ------------------------------------
 find_package(SUNDIALS 6.4 QUIET COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 if(SUNDIALS_FOUND)
@@ -76,7 +87,7 @@ if(ACUAV_BUILD_BENCHMARKS)
 endif()
 
 # ---- install + acuavConfig.cmake -----------------------------------------------------------
-set(_acuav_targets acuav)
+set(_acuav_targets acuav acuav_compiled)
 if(TARGET acuav_cvode)
   list(APPEND _acuav_targets acuav_cvode)
 endif()

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "acuav/integration/cvode.hpp"
+#include "acuav/integration/cvode_jacobian.hpp"
 #include "acuav/io/scenario_json.hpp"
 #define ACUAV_BENCH_CVODE 1
 #endif
@@ -187,6 +188,7 @@ struct OpenLoopCvode {
     o.optimized_kernels = c.optimized_kernels;
     sim = std::make_unique<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>>(s.model, s.torques,
                                                                               s.loads, o);
+    if (c.jacobian == acuav::CvodeJacobian::kExact) acuav::useExactJacobian(*sim);
     sim->setBreakpoints(s.torques.breakpoints());
     sim->setEvents(s.events.build());
   }

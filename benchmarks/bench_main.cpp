@@ -25,6 +25,16 @@ void BM_ForwardDynamics(benchmark::State& st) {  // acuav::forwardDynamics as sh
 }
 BENCHMARK(BM_ForwardDynamics);
 
+void BM_ModelCheck(benchmark::State& st) {  // detail::requireValidModel alone: every entry point runs it
+  acuav::Model m = kModel;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(&m);
+    acuav::detail::requireValidModel(m);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_ModelCheck);
+
 void BM_ForwardDynamicsDenseLU(benchmark::State& st) {  // assemble 30x30 + PartialPivLU
   BenchState s;
   DenseLuPath path;

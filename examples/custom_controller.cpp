@@ -13,6 +13,8 @@
 #include <cstring>
 
 namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;  ///< one degree [rad]
+
 /// The controller: its state (the integral) lives here, between samples.
 struct TiltPid {
   double target = 0;  // phi2 [rad]
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
   const HoverTrim trim = hoverTrim(model);
   VecQ<double> q0, qd0;
   hoverState(trim, q0, qd0);
-  q0[kPhi2] = 3.0 * M_PI / 180.0;  // the platform starts tilted by 3 deg
+  q0[kPhi2] = 3.0 * kDeg;  // the platform starts tilted by 3 deg
 
   SimulatorOptions opt;
   opt.method = rk4 ? SimulatorMethod::kRk4 : SimulatorMethod::kCvode;  // RK4: 1 ms substeps
@@ -54,10 +56,10 @@ int main(int argc, char** argv) {
     sim.setTorques(pid(sim.q(), sim.qd()));
     sim.step(pid.dt);
     if ((k + 1) % 50 == 0)
-      std::printf("%8.2f %12.4f %10.5f %12.6f %14.4f\n", sim.t(), sim.q()[kPhi2] * 180 / M_PI,
-                  pid.integral, sim.torques()[kTc22], sim.x()[kXPitch] * 180 / M_PI);
+      std::printf("%8.2f %12.4f %10.5f %12.6f %14.4f\n", sim.t(), sim.q()[kPhi2] / kDeg,
+                  pid.integral, sim.torques()[kTc22], sim.x()[kXPitch] / kDeg);
   }
-  const double err_deg = std::abs(sim.q()[kPhi2] - pid.target) * 180 / M_PI;
+  const double err_deg = std::abs(sim.q()[kPhi2] - pid.target) / kDeg;
   const IntegratorStats& st = sim.stats();
   std::printf("%s: %ld steps, %ld RHS evaluations, %ld restarts; final tilt error %.3g deg\n",
               rk4 ? "RK4" : "CVODE", st.steps, st.totalRhsEvals(), st.restarts, err_deg);

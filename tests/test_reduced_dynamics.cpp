@@ -184,11 +184,12 @@ TEST_CASE("reduced dynamics has the input checks of forwardDynamics", "[reduced]
     q[kPitch] = 1.5707963267948966;
     REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), SingularConfigurationError);
   }
-  SECTION("a mass matrix that is not positive definite (unvalidated negative inertia)") {
+  SECTION("a negative inertia: refused by the model check at the entry point, naming it (issue #18)") {
     Model bad;
     bad.J23 = -1.0;
     q[kPhi2] = 0.3;
-    REQUIRE_THROWS_AS(reducedDynamics(bad, q, qd, Q, {}, ws), SingularConfigurationError);
+    REQUIRE_THROWS_AS(reducedDynamics(bad, q, qd, Q, {}, ws), InvalidParameterError);
+    REQUIRE_THROWS_WITH(reducedDynamics(bad, q, qd, Q, {}, ws), Catch::Contains("'J23'"));
   }
   SECTION("a non-finite result") {
     qd[kRoll] = 1e200;  // finite input whose squares overflow

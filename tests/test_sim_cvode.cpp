@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "acuav/integration/cvode.hpp"
+#include "acuav/integration/cvode_jacobian.hpp"
 #include "acuav/integration/rk4.hpp"
 #include "sim_helpers.hpp"
 
@@ -74,6 +75,7 @@ TEST_CASE("An exception of the actuation comes out of integrate() unchanged, and
     CvodeOptions opt;
     opt.jacobian = jac;
     CvodeIntegrator<ThrowingTorque> sim(m, Q, LoadOptions::all(), opt);
+    if (jac == CvodeJacobian::kExact) useExactJacobian(sim);
     long rows = 0;
     auto count = [&](double, const VecX&) { ++rows; };
     CHECK_THROWS_MATCHES(sim.integrate(0.0, stackState(q, qd), outputTimes(0, 2, 0.1), count),
@@ -252,6 +254,7 @@ TEST_CASE("CVODE with the exact Jacobian gives the run with difference quotients
   CvodeOptions ex = dq;
   ex.jacobian = CvodeJacobian::kExact;
   CvodeIntegrator<ConstantTorque> a(m, Q, {}, dq), b(m, Q, {}, ex);
+  useExactJacobian(b);
   Trajectory ta, tb;
   a.integrate(0, x0, outputTimes(0, 1, 0.5), ta);
   b.integrate(0, x0, outputTimes(0, 1, 0.5), tb);

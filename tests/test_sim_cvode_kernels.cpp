@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "acuav/integration/cvode.hpp"
+#include "acuav/integration/cvode_jacobian.hpp"
 #include "acuav/io/scenario_json.hpp"
 
 using namespace acuav;
@@ -192,6 +193,7 @@ struct OpenLoopRun {
     o.nonlinear_solver = nls;
     o.optimized_kernels = kernels;
     CvodeIntegrator<io::TorqueSchedule> sim(s.model, s.torques, s.loads, o);
+    if (jac == CvodeJacobian::kExact) useExactJacobian(sim);
     sim.setBreakpoints(s.torques.breakpoints());
     sim.setEvents(s.events.build());
     res = sim.integrate(s.t0, s.x0(), outputTimes(s.t0, 5.0, s.dt_out), traj);

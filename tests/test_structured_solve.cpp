@@ -103,13 +103,14 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
     q[kPitch] = -1.5707963267948966;
     REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), SingularConfigurationError);
   }
-  SECTION("the LLT fails (mass matrix not positive definite)") {
+  SECTION("a negative mass or inertia: refused by the model check, naming it (was: the LLT fails)") {
     Model bad;
-    bad.m1 = -2.0;  // unvalidated: the total mass becomes negative
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), SingularConfigurationError);
+    bad.m1 = -2.0;
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), InvalidParameterError);
+    REQUIRE_THROWS_WITH(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), Catch::Contains("'m1'"));
     Model bad2;
     bad2.J11 = -1.0;
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad2, q, qd, Q, {}, ws), SingularConfigurationError);
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad2, q, qd, Q, {}, ws), InvalidParameterError);
   }
   SECTION("a non-finite result") {
     qd[kPitch] = 1e200;

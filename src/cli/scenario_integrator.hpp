@@ -8,6 +8,7 @@
 
 #if defined(ACUAV_HAVE_CVODE)
 #include "acuav/integration/cvode.hpp"  // src/CMakeLists.txt defines ACUAV_HAVE_CVODE with acuav::cvode
+#include "acuav/integration/cvode_jacobian.hpp"
 #endif
 #include "acuav/integration/rk4.hpp"
 #include "acuav/io/scenario_json.hpp"
@@ -43,6 +44,7 @@ auto withScenarioIntegrator(const io::Scenario& s, Use&& use) {
   }
 #if defined(ACUAV_HAVE_CVODE)
   CvodeIntegrator<io::TorqueSchedule> sim(s.model, s.torques, s.loads, cvodeOptions(settings));
+  if (settings.exact_jacobian) useExactJacobian(sim);
   return use(sim);
 #else
   throw UsageError(std::string("integrator ") + io::integratorName(settings.kind) +

@@ -235,4 +235,32 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
   return out;
 }
 
+/// The explicit instantiations that the compiled target acuav::compiled ships
+/// (src/compiled/instantiations.cpp): for S = double the structured and reduced solves
+/// (ACUAV_SOLVE_INSTANTIATIONS), the dense path and its preparation, and the affine split; for
+/// the AutoDiff scalar of the exact Jacobian the two solves (integration/cvode_jacobian.hpp). With ACUAV_COMPILED defined (the
+/// target acuav::compiled defines it for its users) they are declared `extern` below, so that a
+/// program compiles none of them itself; without it nothing changes (header-only).
+#define ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                      \
+  EXTERN template VecQ<S> reducedDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,  \
+                                             const VecTau<S>&, const LoadOptions&,                \
+                                             ReducedWorkspaceTpl<S>&);                            \
+  EXTERN template DynamicsResultTpl<S> forwardDynamicsStructured<S>(                               \
+      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
+      ReducedWorkspaceTpl<S>&);
+#define ACUAV_DYNAMICS_INSTANTIATIONS(EXTERN, S)                                                   \
+  ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                           \
+  EXTERN template void prepareDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,     \
+                                          const LoadOptions&, DynamicsWorkspaceTpl<S>&);          \
+  EXTERN template DynamicsResultTpl<S> forwardDynamicsDense<S>(                                    \
+      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
+      DynamicsWorkspaceTpl<S>&);                                                                  \
+  EXTERN template AffineSplitTpl<S> affineSplit<S, VecQ<S>, VecQ<S>>(                              \
+      const ModelTpl<S>&, const Eigen::MatrixBase<VecQ<S>>&, const Eigen::MatrixBase<VecQ<S>>&,   \
+      const LoadOptions&);
+
+#if defined(ACUAV_COMPILED)
+ACUAV_DYNAMICS_INSTANTIATIONS(extern, double)
+#endif
+
 }  // namespace acuav

@@ -31,6 +31,7 @@ namespace acuav {
 
 constexpr int kNx = 2 * kNq;  ///< state x = [q; qd]
 using VecX = Eigen::Matrix<double, kNx, 1>;
+using MatX = Eigen::Matrix<double, kNx, kNx>;  ///< d xd / d x
 
 /// Names of the 20 state components: the coordinates of Eq. (2.5), then their rates "x_dot", ...
 inline const std::array<std::string, kNx>& stateNames() {

@@ -50,7 +50,6 @@
 #include <vector>
 
 #include "acuav/integration/common.hpp"
-#include "acuav/integration/jacobian.hpp"
 #include "acuav/integration/sundials_kernels.hpp"
 
 namespace acuav {
@@ -64,7 +63,10 @@ enum class CvodeMethod {
 /// The Newton iteration matrix I - gamma J.
 enum class CvodeJacobian {
   kDifferenceQuotient,  ///< CVODE's internal difference quotients (20 extra RHS calls per J)
-  kExact                ///< automatic differentiation through ModelTpl<AutoDiffScalar>
+  /// automatic differentiation through ModelTpl<AutoDiffScalar>: installed by
+  /// acuav::useExactJacobian(integrator) of integration/cvode_jacobian.hpp, so that only the
+  /// programs that ask for it compile the AutoDiff dynamics
+  kExact
 };
 
 /// The nonlinear solver of the implicit step.
@@ -130,6 +132,17 @@ struct SunNonlinSolDeleter {
 struct CvodeMemDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
+
+/// The exact Jacobian of a CvodeIntegrator, behind an interface so that cvode.hpp does not
+/// instantiate the AutoDiff dynamics: integration/cvode_jacobian.hpp implements it. Called once
+/// per Jacobian evaluation (not in the RHS), so the virtual call costs nothing measurable.
+template <typename Actuation>
+class CvodeJacobianBase {
+ public:
+  virtual ~CvodeJacobianBase() = default;
+  /// J = d xd / d x at (t, x).
+  virtual void compute(Actuation& actuation, double t, const VecX& x, MatX& J) = 0;
+};
 }  // namespace detail
 
 /// CVODE on xd = [qd; qdd(q, qd, Q(t, q, qd))].
@@ -189,10 +202,6 @@ class CvodeIntegrator {
         if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
       }
       check(CVodeSetLinearSolver(mem_.get(), ls_.get(), A_.get()), "CVodeSetLinearSolver");
-      if (opts.jacobian == CvodeJacobian::kExact) {
-        jacobian_ = std::make_unique<StateJacobian<Actuation>>(model_, loads_);
-        check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
-      }
     } else {
       nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
       if (!nls_) throw CvodeError("CVODE: SUNNonlinSol_FixedPoint failed", 0.0, -1, "SUNNonlinSol_FixedPoint");
@@ -204,6 +213,19 @@ class CvodeIntegrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
   CvodeIntegrator(CvodeIntegrator&&) = delete;
   CvodeIntegrator& operator=(CvodeIntegrator&&) = delete;
+
+  /// Installs an exact Jacobian for the Newton iteration (and sets options().jacobian to
+  /// kExact). Use acuav::useExactJacobian(integrator) (integration/cvode_jacobian.hpp), which
+  /// passes the AutoDiff one.
+  /// \throws std::invalid_argument with the fixed-point solver (it uses no Jacobian) or null.
+  void setExactJacobian(std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian) {
+    if (!jacobian) throw std::invalid_argument("setExactJacobian: null Jacobian");
+    if (!ls_)
+      throw std::invalid_argument("jacobian: the fixed-point nonlinear solver uses no Jacobian");
+    check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
+    jacobian_ = std::move(jacobian);
+    opts_.jacobian = CvodeJacobian::kExact;
+  }
 
   /// Terminal events (root functions); an empty set switches them off.
   void setEvents(Events events) { events_ = std::move(events); }
@@ -224,6 +246,7 @@ class CvodeIntegrator {
                               Observer&& observer) {
     wall0_ = std::chrono::steady_clock::now();
     detail::validateRequest(t0, x0, t_out);
+    requireJacobian();
     stepping_ = false;  // integrate() reinitialises CVODE: a stepping run ends here
     const detail::ResetOnExit reset{segment_end_, kNoBreakpoint};  // also when a callback throws
     IntegrationResult res;
@@ -317,6 +340,7 @@ class CvodeIntegrator {
   void start(double t0, const VecX& x0) {
     detail::requireOption(t0, "t0", false);
     detail::requireFiniteState(t0, x0, "initial state");
+    requireJacobian();
     totals_ = IntegratorStats{};
     stats_ = IntegratorStats{};
     stats_.t_reached = t0;
@@ -458,6 +482,14 @@ class CvodeIntegrator {
   }
 
   // ---- helpers ------------------------------------------------------------------------------
+  void requireJacobian() const {
+    if (opts_.jacobian == CvodeJacobian::kExact && !jacobian_ && ls_)
+      throw std::logic_error(
+          "jacobian: CvodeJacobian::kExact needs the AutoDiff Jacobian: include "
+          "acuav/integration/cvode_jacobian.hpp and call acuav::useExactJacobian(integrator) "
+          "before integrating");
+  }
+
   void requireStepping(const char* who) const {
     if (!stepping_)
       throw std::logic_error(std::string(who) +
@@ -561,7 +593,7 @@ class CvodeIntegrator {
   Events events_;
   std::vector<double> breakpoints_;
   DynamicsWorkspaceTpl<double> ws_;                      ///< RHS scratch (allocation-free RHS)
-  std::unique_ptr<StateJacobian<Actuation>> jacobian_;  ///< only with CvodeJacobian::kExact
+  std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian_;  ///< setExactJacobian()
   VecX x_ = VecX::Zero(), xd_ = VecX::Zero();           ///< RHS argument and result copies
   MatX jac_ = MatX::Zero();
   std::exception_ptr pending_;          ///< an exception caught in a C callback

@@ -32,8 +32,6 @@
 
 namespace acuav {
 
-using MatX = Eigen::Matrix<double, kNx, kNx>;  ///< d xd / d x
-
 namespace detail {
 template <typename A, typename = void>
 struct DeclaresDifferentiable : std::false_type {};

@@ -1,0 +1,53 @@
+/// \file cvode_jacobian.hpp
+/// \brief The exact (AutoDiff) Jacobian for CvodeIntegrator, on request: cvode.hpp alone never
+///        compiles the AutoDiff dynamics (issue #18: a program with CvodeIntegrator built in
+///        13 s / 1.3 GB because of it; docs/performance.md has the times).
+///
+/// \code
+///   acuav::CvodeOptions opt;
+///   opt.jacobian = acuav::CvodeJacobian::kExact;      // or leave the default and just call:
+///   acuav::CvodeIntegrator sim(model, actuation, loads, opt);
+///   acuav::useExactJacobian(sim);                      // StateJacobian, integration/jacobian.hpp
+/// \endcode
+#pragma once
+
+#include <memory>
+#include <type_traits>
+
+#include "acuav/integration/cvode.hpp"
+#include "acuav/integration/jacobian.hpp"
+
+namespace acuav {
+
+/// The scalar of StateJacobian (10 derivative directions per pass).
+using JacobianAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;
+static_assert(std::is_same_v<JacobianAD, StateJacobian<ConstantTorque>::AD>, "StateJacobian's scalar");
+#if defined(ACUAV_COMPILED)
+ACUAV_SOLVE_INSTANTIATIONS(extern, JacobianAD)  // compiled in acuav::compiled
+#endif
+
+namespace detail {
+/// StateJacobian behind CvodeIntegrator's Jacobian interface.
+template <typename Actuation>
+class AutoDiffCvodeJacobian final : public CvodeJacobianBase<Actuation> {
+ public:
+  AutoDiffCvodeJacobian(const Model& model, const LoadOptions& loads) : jacobian_(model, loads) {}
+  void compute(Actuation& actuation, double t, const VecX& x, MatX& J) override {
+    jacobian_.compute(actuation, t, x, J);
+  }
+
+ private:
+  StateJacobian<Actuation> jacobian_;
+};
+}  // namespace detail
+
+/// Gives `integrator` the exact Jacobian d xd / d x (StateJacobian: forward-mode AutoDiff
+/// through the dynamics) for its Newton iteration; options().jacobian becomes kExact.
+/// \throws std::invalid_argument with the fixed-point nonlinear solver.
+template <typename Actuation>
+void useExactJacobian(CvodeIntegrator<Actuation>& integrator) {
+  integrator.setExactJacobian(
+      std::make_unique<detail::AutoDiffCvodeJacobian<Actuation>>(integrator.model(), integrator.loads()));
+}
+
+}  // namespace acuav
