@@ -45,25 +45,27 @@ template <typename Vec> void requireFinite(const Vec& v, const char* name) {
     }
 }
 
-/// The fast part of requireValidModel(): true when every parameter passes the test of its kind
-/// in ACUAV_MODEL_PARAMETERS (finite; mass, inertia, length, speed > 0; nonneg >= 0) and the
-/// rotors are axisymmetric. Branch-free over the fields: about 2 instructions per parameter.
-/// A massless platform (m2 = 0, J2* = 0) fails here and is accepted by the slow path.
+/// The fast part of requireValidModel(): true only if every parameter is finite, those of kind
+/// mass, inertia, length and speed in ACUAV_MODEL_PARAMETERS are > 0, those of kind nonneg
+/// >= 0, and the rotors are axisymmetric. Two instructions per parameter: a sum (NaN or Inf
+/// unless all are finite) and a minimum per kind. It may refuse a valid model (a massless
+/// platform, m2 = 0 and J2* = 0; a sum that overflows), never accept an invalid one: a refusal
+/// only sends the model to the slow, exact check.
 template <typename S> bool modelParametersPlausible(const ModelTpl<S>& m) noexcept {
-  double zero = 0.0;  // the sum of v * 0 over all parameters: NaN unless every one is finite
+  double sum = 0.0;
+  // std::min(v, acc) (not (acc, v)) compiles to one minsd into the accumulator.
   double positive = std::numeric_limits<double>::infinity();  // the smallest of those > 0
   double nonneg = std::numeric_limits<double>::infinity();    // the smallest of those >= 0
-  const auto fin = [&](double v) { zero += v * 0.0; };
-  const auto pos = [&](double v) { zero += v * 0.0; positive = v < positive ? v : positive; };
-  const auto nn = [&](double v) { zero += v * 0.0; nonneg = v < nonneg ? v : nonneg; };
-#define ACUAV_KIND_mass pos
-#define ACUAV_KIND_inertia pos
-#define ACUAV_KIND_length pos
-#define ACUAV_KIND_speed pos
-#define ACUAV_KIND_nonneg nn
-#define ACUAV_KIND_offset fin
-#define ACUAV_KIND_coeff fin
-#define ACUAV_SCAN_FIELD(name, def, kind) ACUAV_KIND_##kind(value(m.name));
+#define ACUAV_KIND_mass(v) positive = std::min(v, positive);
+#define ACUAV_KIND_inertia(v) positive = std::min(v, positive);
+#define ACUAV_KIND_length(v) positive = std::min(v, positive);
+#define ACUAV_KIND_speed(v) positive = std::min(v, positive);
+#define ACUAV_KIND_nonneg(v) nonneg = std::min(v, nonneg);
+#define ACUAV_KIND_offset(v)
+#define ACUAV_KIND_coeff(v)
+#define ACUAV_SCAN_FIELD(name, def, kind) \
+  sum += value(m.name);                   \
+  ACUAV_KIND_##kind(value(m.name))
   ACUAV_MODEL_PARAMETERS(ACUAV_SCAN_FIELD)
 #undef ACUAV_SCAN_FIELD
 #undef ACUAV_KIND_mass
@@ -73,11 +75,12 @@ template <typename S> bool modelParametersPlausible(const ModelTpl<S>& m) noexce
 #undef ACUAV_KIND_nonneg
 #undef ACUAV_KIND_offset
 #undef ACUAV_KIND_coeff
-  const auto axisymmetric = [](double a, double b) {
-    return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
-  };
-  return zero == 0.0 && positive > 0.0 && nonneg >= 0.0 &&
-         axisymmetric(value(m.J31), value(m.J32)) && axisymmetric(value(m.J41), value(m.J42));
+  // |J31 - J32| <= 1e-12 max(|J31|, |J32|): both are positive once `positive > 0` holds.
+  const double d3 = value(m.J31) - value(m.J32), d4 = value(m.J41) - value(m.J42);
+  const double tol3 = 1e-12 * std::max(value(m.J31), value(m.J32));
+  const double tol4 = 1e-12 * std::max(value(m.J41), value(m.J42));
+  return (sum - sum) == 0.0 && positive > 0.0 && nonneg >= 0.0 && std::abs(d3) <= tol3 &&
+         std::abs(d4) <= tol4;
 }
 
 /// The slow path: validate() with the massless platform allowed; throws InvalidParameterError
@@ -92,8 +95,8 @@ template <typename S> [[gnu::cold, gnu::noinline]] void validateModelSlow(const 
 /// affineSplit, hoverTrim, the integrators, the Simulator): accepts what
 /// `validate({allow_massless_platform = true})` accepts, and otherwise throws
 /// InvalidParameterError naming the parameter ("parameter 'J22': expected a positive principal
-/// inertia (positive definite), got -0.1"). Costs about 1 % of forwardDynamics
-/// (docs/performance.md).
+/// inertia (positive definite), got -0.1"). Costs 132 instructions, 2.2 % of forwardDynamics
+/// (docs/performance.md, "The model check at the entry points").
 template <typename S> void requireValidModel(const ModelTpl<S>& m) {
   if (modelParametersPlausible(m)) return;
   validateModelSlow(m);
