@@ -50,7 +50,6 @@
 #include <vector>
 
 #include "acuav/integration/common.hpp"
-#include "acuav/integration/jacobian.hpp"
 #include "acuav/integration/sundials_kernels.hpp"
 
 namespace acuav {
@@ -64,7 +63,10 @@ enum class CvodeMethod {
 /// The Newton iteration matrix I - gamma J.
 enum class CvodeJacobian {
   kDifferenceQuotient,  ///< CVODE's internal difference quotients (20 extra RHS calls per J)
-  kExact                ///< automatic differentiation through ModelTpl<AutoDiffScalar>
+  /// automatic differentiation through ModelTpl<AutoDiffScalar>: installed by
+  /// acuav::useExactJacobian(integrator) of integration/cvode_jacobian.hpp, so that only the
+  /// programs that ask for it compile the AutoDiff dynamics
+  kExact
 };
 
 /// The nonlinear solver of the implicit step.
@@ -130,6 +132,17 @@ struct SunNonlinSolDeleter {
 struct CvodeMemDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
+
+/// The exact Jacobian of a CvodeIntegrator, behind an interface so that cvode.hpp does not
+/// instantiate the AutoDiff dynamics: integration/cvode_jacobian.hpp implements it. Called once
+/// per Jacobian evaluation (not in the RHS), so the virtual call costs nothing measurable.
+template <typename Actuation>
+class CvodeJacobianBase {
+ public:
+  virtual ~CvodeJacobianBase() = default;
+  /// J = d xd / d x at (t, x).
+  virtual void compute(Actuation& actuation, double t, const VecX& x, MatX& J) = 0;
+};
 }  // namespace detail
 
 /// CVODE on xd = [qd; qdd(q, qd, Q(t, q, qd))].
@@ -139,10 +152,12 @@ template <typename Actuation>
 class CvodeIntegrator {
  public:
   /// Sets up CVODE once; integrate() may then be called any number of times.
-  /// \throws std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
+  /// \throws InvalidParameterError naming the parameter for an invalid model;
+  ///         std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
   CvodeIntegrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                   const CvodeOptions& opts = {})
       : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
+    detail::requireValidModel(model_);
     detail::requireOption(opts.rtol, "rtol", true);
     detail::requireOption(opts.atol, "atol", true);
     detail::requireOption(opts.max_step, "max_step", false);
@@ -187,10 +202,6 @@ class CvodeIntegrator {
         if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
       }
       check(CVodeSetLinearSolver(mem_.get(), ls_.get(), A_.get()), "CVodeSetLinearSolver");
-      if (opts.jacobian == CvodeJacobian::kExact) {
-        jacobian_ = std::make_unique<StateJacobian<Actuation>>(model_, loads_);
-        check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
-      }
     } else {
       nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
       if (!nls_) throw CvodeError("CVODE: SUNNonlinSol_FixedPoint failed", 0.0, -1, "SUNNonlinSol_FixedPoint");
@@ -202,6 +213,19 @@ class CvodeIntegrator {
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
   CvodeIntegrator(CvodeIntegrator&&) = delete;
   CvodeIntegrator& operator=(CvodeIntegrator&&) = delete;
+
+  /// Installs an exact Jacobian for the Newton iteration (and sets options().jacobian to
+  /// kExact). Use acuav::useExactJacobian(integrator) (integration/cvode_jacobian.hpp), which
+  /// passes the AutoDiff one.
+  /// \throws std::invalid_argument with the fixed-point solver (it uses no Jacobian) or null.
+  void setExactJacobian(std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian) {
+    if (!jacobian) throw std::invalid_argument("setExactJacobian: null Jacobian");
+    if (!ls_)
+      throw std::invalid_argument("jacobian: the fixed-point nonlinear solver uses no Jacobian");
+    check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
+    jacobian_ = std::move(jacobian);
+    opts_.jacobian = CvodeJacobian::kExact;
+  }
 
   /// Terminal events (root functions); an empty set switches them off.
   void setEvents(Events events) { events_ = std::move(events); }
@@ -222,6 +246,8 @@ class CvodeIntegrator {
                               Observer&& observer) {
     wall0_ = std::chrono::steady_clock::now();
     detail::validateRequest(t0, x0, t_out);
+    requireJacobian();
+    stepping_ = false;  // integrate() reinitialises CVODE: a stepping run ends here
     const detail::ResetOnExit reset{segment_end_, kNoBreakpoint};  // also when a callback throws
     IntegrationResult res;
     totals_ = IntegratorStats{};
@@ -306,6 +332,78 @@ class CvodeIntegrator {
     return res;
   }
 
+  // ---- stepping (Simulator): one solver run over many calls ----------------------------------
+
+  /// Starts a stepping run at (t0, x0): CVODE is (re)initialised there and the counters are
+  /// reset. Then advance() moves the same solver run forward; integrate() starts its own run.
+  /// \throws std::invalid_argument if t0 or x0 is not finite.
+  void start(double t0, const VecX& x0) {
+    detail::requireOption(t0, "t0", false);
+    detail::requireFiniteState(t0, x0, "initial state");
+    requireJacobian();
+    totals_ = IntegratorStats{};
+    stats_ = IntegratorStats{};
+    stats_.t_reached = t0;
+    pending_ = nullptr;
+    last_message_.clear();
+    warnings_.clear();
+    segment_end_ = kNoBreakpoint;
+    t_cur_ = t0;
+    Eigen::Map<VecX>(N_VGetArrayPointer(y_.get())) = x0;
+    check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
+    check(CVodeRootInit(mem_.get(), 0, nullptr), "CVodeRootInit");
+    stepping_ = true;
+  }
+
+  /// Reinitialises CVODE at its current time and state (order 1, a new first step), e.g. after
+  /// the actuation jumped; counted in stats().restarts.
+  void restart() {
+    requireStepping("restart");
+    addCounters(totals_);
+    ++totals_.restarts;
+    check(CVodeReInit(mem_.get(), t_cur_, y_.get()), "CVodeReInit");
+    collect();
+  }
+
+  /// Advances the stepping run to t_target (> currentTime()) and returns the state there.
+  /// CVODE keeps its history (order, step size) between calls.
+  ///  - stop_at_target = true: a stop time (CVodeSetStopTime) makes CVODE land on t_target
+  ///    without evaluating the RHS beyond it (for an actuation that may jump there and
+  ///    continue without restart()); the shorter last steps cost steps.
+  ///  - false: CVODE steps past t_target and interpolates the state there (CV_NORMAL), so the
+  ///    RHS may be evaluated beyond t_target; call restart() before the next advance() if the
+  ///    actuation changes at t_target (the restart is then from the interpolated state).
+  /// stats() accumulates over the run since start().
+  /// \throws std::logic_error before start(); std::invalid_argument unless t_target is finite
+  ///         and later than currentTime(); what integrate() throws. After a throw, call start()
+  ///         again.
+  const Eigen::Map<const VecX> advance(double t_target, bool stop_at_target) {
+    requireStepping("advance");
+    wall0_ = std::chrono::steady_clock::now();
+    if (!std::isfinite(t_target) || !(t_target > t_cur_)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "advance: expected a finite time after t = " << t_cur_ << " s, got " << t_target;
+      throw std::invalid_argument(os.str());
+    }
+    pending_ = nullptr;
+    last_message_.clear();
+    stepping_ = false;  // until the step succeeded
+    // SUNDIALS 6.4 has no CVodeClearStopTime: "no stop time" is the largest double.
+    check(CVodeSetStopTime(mem_.get(), stop_at_target ? t_target : std::numeric_limits<double>::max()),
+          "CVodeSetStopTime");
+    double t = t_cur_;
+    const int flag = CVode(mem_.get(), t_target, y_.get(), &t, CV_NORMAL);
+    t_cur_ = t;
+    if (pending_) fail();
+    if (flag < 0) fail(flag, t_target);
+    const Eigen::Map<const VecX> x(N_VGetArrayPointer(y_.get()));
+    guard([&] { detail::requireFiniteState(t, x, "CVODE output"); });
+    collect();
+    stepping_ = true;
+    return x;
+  }
+
   /// Counters of the last integrate() call (also after it threw).
   const IntegratorStats& stats() const { return stats_; }
   /// CVODE's time when integrate() last returned or threw [s].
@@ -384,6 +482,20 @@ class CvodeIntegrator {
   }
 
   // ---- helpers ------------------------------------------------------------------------------
+  void requireJacobian() const {
+    if (opts_.jacobian == CvodeJacobian::kExact && !jacobian_ && ls_)
+      throw std::logic_error(
+          "jacobian: CvodeJacobian::kExact needs the AutoDiff Jacobian: include "
+          "acuav/integration/cvode_jacobian.hpp and call acuav::useExactJacobian(integrator) "
+          "before integrating");
+  }
+
+  void requireStepping(const char* who) const {
+    if (!stepping_)
+      throw std::logic_error(std::string(who) +
+                             ": no stepping run (call start() first, and again after a failure)");
+  }
+
   void evaluate(double t, const VecX& x, VecX& xd) {
     detail::requireFiniteState(t, x, "RHS argument");
     detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
@@ -481,13 +593,14 @@ class CvodeIntegrator {
   Events events_;
   std::vector<double> breakpoints_;
   DynamicsWorkspaceTpl<double> ws_;                      ///< RHS scratch (allocation-free RHS)
-  std::unique_ptr<StateJacobian<Actuation>> jacobian_;  ///< only with CvodeJacobian::kExact
+  std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian_;  ///< setExactJacobian()
   VecX x_ = VecX::Zero(), xd_ = VecX::Zero();           ///< RHS argument and result copies
   MatX jac_ = MatX::Zero();
   std::exception_ptr pending_;          ///< an exception caught in a C callback
   std::string last_message_;            ///< CVODE's last error message
   std::vector<std::string> warnings_;   ///< CVODE's warnings (at most 20)
   double t_cur_ = 0;
+  bool stepping_ = false;  ///< a stepping run (start()/advance()) is active
   static constexpr double kNoBreakpoint = std::numeric_limits<double>::infinity();
   double segment_end_ = kNoBreakpoint;  ///< breakpoint ending the current segment (left limits of Q)
   std::chrono::steady_clock::time_point wall0_;  ///< start of the current integrate()

@@ -27,6 +27,7 @@
 
 #if defined(ACUAV_HAVE_CVODE)
 #include "acuav/integration/cvode.hpp"
+#include "acuav/integration/cvode_jacobian.hpp"
 #endif
 #include "acuav/control/closed_loop.hpp"
 #include "acuav/control/computed_torque.hpp"
@@ -157,6 +158,11 @@ auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
   }
 #if defined(ACUAV_HAVE_CVODE)
   CvodeIntegrator<Actuation> sim(s.model, actuation, s.loads, cvodeOptions(s.integrator));
+  // The exact Jacobian is installed on request only (integration/cvode_jacobian.hpp); a closed
+  // loop never asks for it (validateScenario refuses "exact" there).
+  if constexpr (std::is_same_v<Actuation, std::decay_t<decltype(s.torques)>>) {
+    if (s.integrator.exact_jacobian) useExactJacobian(sim);
+  }
   return run(sim);
 #else
   throw std::invalid_argument(std::string("integrator.method ") + integratorName(s.integrator.kind) +
