@@ -4,6 +4,7 @@
 // aborts otherwise.
 #include <benchmark/benchmark.h>
 
+#include "acuav/analysis/linearize.hpp"
 #include "bench_common.hpp"
 
 namespace {
@@ -97,6 +98,22 @@ void BM_AutodiffJacobian(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_AutodiffJacobian);
+
+// One A (20x20), B (20x4), dR/dx and dR/du at the state (analysis/linearize.hpp): 15 AutoDiff
+// directions through forwardDynamicsStructured, G and dR/du from the double solve. Target of
+// issue #14: <= 50 x BM_ReducedDynamics in the same run.
+void BM_Linearize(benchmark::State& st) {
+  BenchState s;
+  acuav::PlantLinearizer lin(kModel, kLoads);
+  acuav::PlantJacobians J;
+  const acuav::VecX x = acuav::stackState(s.q, s.qd);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.q.data());
+    lin.compute(x, s.Q, J);
+    benchmark::DoNotOptimize(J);
+  }
+}
+BENCHMARK(BM_Linearize);
 
 void BM_Rk4Step(benchmark::State& st) {  // one RK4 step (4 x forwardDynamics), h = 1 ms
   const BenchState s0;

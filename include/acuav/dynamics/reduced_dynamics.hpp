@@ -387,4 +387,40 @@ VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
   return reducedDynamics(model, q, qd, Q, opt, ws);
 }
 
+/// G = d qdd / d Q (10x4), the torque part of the affine split qdd = G(q) Q + h(q, qd), from the
+/// factor that reducedDynamics() left in `ws`: four solves with the 5x5 Cholesky factor, no new
+/// kinematics. The same elimination as reducedDynamics() with every known load set to zero
+/// (a_bar = 0; Q enters the attitude rows directly and through the rotor rows h3, h4).
+/// tests/test_linearize.cpp checks it against affineSplit() (dense LU of Eq. 3.86).
+/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has just run (any Q).
+template <typename S>
+Eigen::Matrix<S, kNq, kNQ> reducedActuationMap(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws) {
+  using Vec5 = Eigen::Matrix<S, kNa, 1>;
+  const KinematicsTpl<S>& k = ws.kin;
+  const UpperAssemblyTpl<S> U = upperAssembly(model);
+  const S mt = model.m1 + U.mass;
+  const Eigen::Matrix<S, 3, kNa> W2a = k.Omega[kB2].template middleCols<kNa>(kRoll);
+  Eigen::Matrix<S, 3, kNa> Vua = k.V[kB2].template middleCols<kNa>(kRoll);  // as in
+  const S e = U.d_com - model.c2;  // computeAttitudeSchurComplement()
+  Vua.row(0) += e * W2a.row(1);
+  Vua.row(1) -= e * W2a.row(0);
+  const Vec5 w = W2a.row(2).transpose();
+  Eigen::Matrix<S, kNq, kNQ> G;
+  for (int j = 0; j < kNQ; ++j) {
+    const S h3 = j == kT233 ? S(1) : S(0), h4 = j == kT243 ? S(1) : S(0);
+    Vec5 ba = -(h3 + h4) * w;  // Omega_2a^T (0, 0, -(h3 + h4))
+    if (j == kT1c3) ba[kPhi3 - kRoll] += S(1);
+    if (j == kTc22) ba[kPhi2 - kRoll] += S(1);
+    detail::choleskySolveInPlace(ws.schur, ba);
+    G.col(j).template segment<kNa>(kRoll) = ba;
+    const Vec3<S> v1 = k.V[kB1].template middleCols<3>(kRoll) * ba.template head<3>();
+    const Vec3<S> vu = Vua * ba;
+    G.col(j).template head<3>() = -(model.m1 / mt) * (k.C01 * v1) - (U.mass / mt) * (k.C02 * vu);
+    const S wx = w.dot(ba);
+    G(kTheta3, j) = h3 / model.J33 - wx;
+    G(kTheta4, j) = h4 / model.J43 - wx;
+  }
+  return G;
+}
+
 }  // namespace acuav

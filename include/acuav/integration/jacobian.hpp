@@ -25,6 +25,8 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>  // after Eigen/Core (it does not include it itself)
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <type_traits>
 
@@ -41,6 +43,31 @@ template <typename A>
 struct DeclaresDifferentiable<A, std::void_t<decltype(A::kDifferentiable)>>
     : std::bool_constant<A::kDifferentiable> {};
 }  // namespace detail
+
+/// dQ/dx (4x20) of a double actuation Q(t, q, qd) at (t, x) by central differences, step
+/// h_j = 6e-6 max(1, |x_j|) (2 x 20 calls of Q). For a schedule that ignores the state these are
+/// exactly zero. Used by StateJacobian for actuations that are not differentiable by AutoDiff
+/// and by the closed-loop linearization (control/linearize_closed_loop.hpp).
+/// \param[out] Q0 if given: Q(t, x) itself
+template <typename Actuation>
+Eigen::Matrix<double, kNQ, kNx> actuationJacobianCentral(Actuation& actuation, double t, const VecX& x,
+                                                         VecTau<double>* Q0 = nullptr) {
+  Eigen::Matrix<double, kNQ, kNx> dQ;
+  if (Q0) {
+    const VecQ<double> q0 = x.head<kNq>(), qd0 = x.tail<kNq>();
+    *Q0 = actuation(t, q0, qd0);
+  }
+  for (int j = 0; j < kNx; ++j) {
+    const double h = 6e-6 * std::max(1.0, std::abs(x[j]));
+    VecX xp = x, xm = x;
+    xp[j] += h;
+    xm[j] -= h;
+    const VecQ<double> qp = xp.head<kNq>(), qdp = xp.tail<kNq>();
+    const VecQ<double> qm = xm.head<kNq>(), qdm = xm.tail<kNq>();
+    dQ.col(j) = (actuation(t, qp, qdp) - actuation(t, qm, qdm)) / (2 * h);
+  }
+  return dQ;
+}
 
 template <typename Actuation>
 class StateJacobian {
@@ -62,19 +89,7 @@ class StateJacobian {
   void compute(Actuation& actuation, double t, const VecX& x, Eigen::MatrixBase<Derived>& J) {
     Eigen::Matrix<double, kNQ, kNx> dQ = Eigen::Matrix<double, kNQ, kNx>::Zero();
     VecTau<double> Q0 = VecTau<double>::Zero();
-    if constexpr (!kActuationDifferentiable) {
-      const VecQ<double> q0 = x.head<kNq>(), qd0 = x.tail<kNq>();
-      Q0 = actuation(t, q0, qd0);
-      for (int j = 0; j < kNx; ++j) {
-        const double h = 6e-6 * std::max(1.0, std::abs(x[j]));
-        VecX xp = x, xm = x;
-        xp[j] += h;
-        xm[j] -= h;
-        const VecQ<double> qp = xp.head<kNq>(), qdp = xp.tail<kNq>();
-        const VecQ<double> qm = xm.head<kNq>(), qdm = xm.tail<kNq>();
-        dQ.col(j) = (actuation(t, qp, qdp) - actuation(t, qm, qdm)) / (2 * h);
-      }
-    }
+    if constexpr (!kActuationDifferentiable) dQ = actuationJacobianCentral(actuation, t, x, &Q0);
     J.template topLeftCorner<kNq, kNq>().setZero();
     J.template topRightCorner<kNq, kNq>().setIdentity();
     for (int pass = 0; pass < 2; ++pass) {  // 0: d/dq, 1: d/dqd
