@@ -99,21 +99,25 @@ void BM_AutodiffJacobian(benchmark::State& st) {
 }
 BENCHMARK(BM_AutodiffJacobian);
 
-// One A (20x20), B (20x4), dR/dx and dR/du at the state (analysis/linearize.hpp): 15 AutoDiff
-// directions through forwardDynamicsStructured, G and dR/du from the double solve. Target of
-// issue #14: <= 50 x BM_ReducedDynamics in the same run.
-void BM_Linearize(benchmark::State& st) {
+// One A (20x20) and B (20x4) at the state (analysis/linearize.hpp): 14 AutoDiff directions
+// through reducedDynamics (the yaw column by symmetry), G from the double solve. Target of issue
+// #14: <= 50 x BM_ReducedDynamics in the same run. With dR/dx and dR/du as well (the AutoDiff
+// reactions of recoverReactions and four linear solves): BM_LinearizeWithReactions.
+void linearizeLoop(benchmark::State& st, bool reactions) {
   BenchState s;
   acuav::PlantLinearizer lin(kModel, kLoads);
   acuav::PlantJacobians J;
   const acuav::VecX x = acuav::stackState(s.q, s.qd);
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    lin.compute(x, s.Q, J);
+    lin.compute(x, s.Q, J, reactions);
     benchmark::DoNotOptimize(J);
   }
 }
+void BM_Linearize(benchmark::State& st) { linearizeLoop(st, false); }
 BENCHMARK(BM_Linearize);
+void BM_LinearizeWithReactions(benchmark::State& st) { linearizeLoop(st, true); }
+BENCHMARK(BM_LinearizeWithReactions);
 
 void BM_Rk4Step(benchmark::State& st) {  // one RK4 step (4 x forwardDynamics), h = 1 ms
   const BenchState s0;

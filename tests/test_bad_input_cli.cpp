@@ -1,5 +1,5 @@
 // The bad-input battery of issue #7 at the command line: `acuav` (trim, stewart, dynamics,
-// simulate) and `examples/closed_loop`, run as child processes under `timeout 60`, without a
+// simulate, linearize) and `examples/closed_loop`, run as child processes under `timeout 60`, without a
 // shell. One table; for every case:
 //   - no crash or abort (the child is not killed by a signal) and no hang (no timeout);
 //   - the documented exit status: 2 for bad input, with exactly one line on stderr that starts
@@ -221,6 +221,25 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"stewart: negative length", stewart({"--lengths", "0.15,-0.15,0.15"}), kBadInput, "s2"});
   c.push_back({"stewart: singular forward kinematics (neutral, phi3'' = 0)",
                stewart({"--lengths", "0.125,0.125,0.125"}), kBadInput, "Stewart"});
+
+  // linearize (issue #14): a singular state, non-finite numbers, unknown state names, bad gains.
+  const std::string hover20 = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,-627.79,627.79";
+  auto linearize = [&](std::vector<std::string> args) {
+    std::vector<std::string> a = {kCli, "linearize"};
+    a.insert(a.end(), args.begin(), args.end());
+    return a;
+  };
+  c.push_back({"linearize: gimbal lock", linearize({"--state", "0,0,0,0,1.5707963267948966,0,0,0,0,0,0,0,0,0,0,0,0,0,-627.79,627.79"}),
+               kBadInput, "gimbal lock"});
+  c.push_back({"linearize: NaN in --state", linearize({"--state", "0,0,nan,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,-627.79,627.79"}),
+               kBadInput, "--state: element 2 (z)"});
+  c.push_back({"linearize: 19 numbers in --state", linearize({"--state", hover20.substr(2)}), kBadInput, "--state: expected 20"});
+  c.push_back({"linearize: Inf torque", linearize({"--torques", "0,inf,0,0"}), kBadInput, "--torques: element 1 (Tc22)"});
+  c.push_back({"linearize: unknown state name", linearize({"--remove", "x,psi"}), kBadInput, "--remove: unknown state name 'psi'"});
+  c.push_back({"linearize: --tilt-servo of length 1", linearize({"--tilt-servo", "2"}), kBadInput, "--tilt-servo: expected 2"});
+  c.push_back({"linearize: --format bogus", linearize({"--format", "bogus"}), kBadInput, "--format"});
+  c.push_back({"linearize: --trim with --state", linearize({"--trim", "--state", hover20}), kBadInput, "--trim"});
+  c.push_back({"linearize: open-loop scenario", linearize({"--scenario", "hover"}), kBadInput, "controller"});
   return c;
 }
 

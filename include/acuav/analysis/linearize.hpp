@@ -8,8 +8,15 @@
 ///  - the upper half of f is qd: A = [0 I; A_qq A_qqd], B = [0; G];
 ///  - q enters f only through the angles roll, pitch, yaw, phi2, phi3 (computeKinematics() reads
 ///    no other coordinate; the position of B and the rotor angles do not appear in any load), so
-///    the columns x, y, z, theta3, theta4 of A and of dR/dx are exact zeros: one AutoDiff pass
-///    carries 5 + 10 = 15 derivative directions (fixed size, on the stack);
+///    the columns x, y, z, theta3, theta4 of A and of dR/dx are exact zeros;
+///  - the heading (yaw) column follows from the others by symmetry: every load is invariant
+///    under a rotation of the whole vehicle about the vertical (gravity is vertical, the drag
+///    (4.24) is isotropic, the other loads live in the body frames), so f(g x) = g f(x) for the
+///    rotation g that adds to the yaw and turns (x, y), (x', y') and (x'', y''). Differentiating
+///    at g = id: df/dyaw = J f + y' df/dx' - x' df/dy', with J (x'', y'') = (-y'', x''), and
+///    dR/dyaw = y' dR/dx' - x' dR/dy' (R is resolved in body frames). So one AutoDiff pass
+///    carries 4 + 10 = 14 derivative directions (roll, pitch, phi2, phi3 and the ten rates;
+///    fixed size, on the stack); the tests compare the yaw column with central differences;
 ///  - qdd is affine in Q: B's lower block is G = d qdd / d Q, from the 5x5 Cholesky factor of
 ///    the double solve (reducedActuationMap(), four solves), and dR/du from the reactions'
 ///    linear part (recoverReactions() with the known loads set to zero), without AutoDiff.
@@ -44,8 +51,9 @@ using MatRX = Eigen::Matrix<double, kNR, kNx>;  ///< dR/dx
 using MatRU = Eigen::Matrix<double, kNR, kNQ>;  ///< dR/du
 using MatUX = Eigen::Matrix<double, kNQ, kNx>;  ///< a state feedback u = K x
 
-/// The coordinates of q that enter f (and R); the other five columns of A are zero.
-inline constexpr std::array<int, 5> kCoordsEnteringDynamics = {kRoll, kPitch, kYaw, kPhi2, kPhi3};
+/// The coordinates of q differentiated by AutoDiff: those that enter f (and R) but the yaw,
+/// whose column follows by symmetry (file comment); the other five columns of A are zero.
+inline constexpr std::array<int, 4> kCoordsEnteringDynamics = {kRoll, kPitch, kPhi2, kPhi3};
 
 /// The full-size Jacobians at one (x, u).
 struct PlantJacobians {
@@ -61,7 +69,7 @@ struct PlantJacobians {
 /// call allocates nothing).
 class PlantLinearizer {
  public:
-  static constexpr int kDirections = static_cast<int>(kCoordsEnteringDynamics.size()) + kNq;  ///< 15
+  static constexpr int kDirections = static_cast<int>(kCoordsEnteringDynamics.size()) + kNq;  ///< 14
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kDirections, 1>>;
 
   PlantLinearizer(const Model& model, const LoadOptions& loads)
@@ -69,18 +77,35 @@ class PlantLinearizer {
         ws_ad_(std::make_unique<ReducedWorkspaceTpl<AD>>()) {}
 
   /// The Jacobians at (x, u). Allocation-free.
+  /// \param[in] reactions false: only xdot, A and B (R, dR/dx, dR/du are left untouched)
   /// \throws std::invalid_argument on non-finite x or u; SingularConfigurationError at gimbal
   ///         lock, a mass matrix that is not positive definite, or a non-finite result.
-  void compute(const VecX& x, const VecTau<double>& u, PlantJacobians& out) {
+  void compute(const VecX& x, const VecTau<double>& u, PlantJacobians& out, bool reactions = true) {
     const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
     // Values, G and dR/du from the double solve.
     out.xdot.head<kNq>() = qd;
-    const DynamicsResultTpl<double> r = forwardDynamicsStructured(model_, q, qd, u, loads_, ws_);
-    out.xdot.tail<kNq>() = r.qdd;
-    out.R = r.R;
+    if (reactions) {
+      const DynamicsResultTpl<double> r = forwardDynamicsStructured(model_, q, qd, u, loads_, ws_);
+      out.xdot.tail<kNq>() = r.qdd;
+      out.R = r.R;
+    } else {
+      out.xdot.tail<kNq>() = reducedDynamics(model_, q, qd, u, loads_, ws_);
+    }
     const Eigen::Matrix<double, kNq, kNQ> G = reducedActuationMap(model_, ws_);
     out.B.topRows<kNq>().setZero();
     out.B.bottomRows<kNq>() = G;
+    if (reactions) reactionInputJacobian(G, out);
+    computeStateJacobians(x, u, out, reactions);
+  }
+
+  const Model& model() const { return model_; }
+  const LoadOptions& loads() const { return loads_; }
+
+ private:
+  using DerVec = Eigen::Matrix<double, kDirections, 1>;
+
+  /// dR/du = dR/dqdd G + dR/dQ: the reactions' linear part (known loads zero) at G's columns.
+  void reactionInputJacobian(const Eigen::Matrix<double, kNq, kNQ>& G, PlantJacobians& out) {
     ws_lin_.kin = ws_.kin;  // the reactions' linear part: R(qdd, Q) with f_k = n_k = 0
     for (int b = 0; b < 4; ++b) {
       ws_lin_.f_known[static_cast<std::size_t>(b)].setZero();
@@ -90,7 +115,11 @@ class PlantLinearizer {
       const VecQ<double> g = G.col(j);
       out.dRdu.col(j) = recoverReactions(model_, ws_lin_, g, VecTau<double>(VecTau<double>::Unit(j)));
     }
-    // A and dR/dx: one AutoDiff pass along the 15 directions that enter f.
+  }
+
+  /// A and dR/dx: one AutoDiff pass along the 14 directions, the yaw column by symmetry.
+  void computeStateJacobians(const VecX& x, const VecTau<double>& u, PlantJacobians& out, bool reactions) {
+    const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
     VecQ<AD> qa, qda;
     for (int i = 0; i < kNq; ++i) {
       qa[i] = AD(q[i], DerVec::Zero());
@@ -100,30 +129,35 @@ class PlantLinearizer {
       qa[kCoordsEnteringDynamics[d]].derivatives()[static_cast<Eigen::Index>(d)] = 1.0;
     VecTau<AD> Qa;
     for (int i = 0; i < kNQ; ++i) Qa[i] = AD(u[i], DerVec::Zero());
-    const DynamicsResultTpl<AD> ra = forwardDynamicsStructured(model_ad_, qa, qda, Qa, loads_, *ws_ad_);
+    const VecQ<AD> qdd = reducedDynamics(model_ad_, qa, qda, Qa, loads_, *ws_ad_);
     out.A.topLeftCorner<kNq, kNq>().setZero();
     out.A.topRightCorner<kNq, kNq>().setIdentity();
     out.A.bottomLeftCorner<kNq, kNq>().setZero();
-    out.dRdx.leftCols<kNq>().setZero();
     for (int i = 0; i < kNq; ++i) {
-      const DerVec& dq = ra.qdd[i].derivatives();
+      const DerVec& dq = qdd[i].derivatives();
       for (std::size_t d = 0; d < kCoordsEnteringDynamics.size(); ++d)
         out.A(kNq + i, kCoordsEnteringDynamics[d]) = dq[static_cast<Eigen::Index>(d)];
       out.A.block<1, kNq>(kNq + i, kNq) = dq.tail<kNq>().transpose();
     }
+    // Yaw by symmetry: df/dyaw = J f + y' df/dx' - x' df/dy'.
+    const double xd = qd[kX], yd = qd[kY];
+    out.A.col(kYaw) = yd * out.A.col(kNq + kX) - xd * out.A.col(kNq + kY);
+    out.A(kNq + kX, kYaw) -= out.xdot[kNq + kY];
+    out.A(kNq + kY, kYaw) += out.xdot[kNq + kX];
+    out.A.topRows<kNq>().col(kYaw).setZero();  // the J qd term cancels y' e_x - x' e_y exactly
+    if (!reactions) return;
+    const VecR<AD> R = recoverReactions(model_ad_, *ws_ad_, qdd, Qa);
+    out.dRdx.leftCols<kNq>().setZero();
     for (int i = 0; i < kNR; ++i) {
-      const DerVec& dr = ra.R[i].derivatives();
+      const DerVec& dr = R[i].derivatives();
+      if (!std::isfinite(dr.sum()) || !std::isfinite(R[i].value()))
+        throw SingularConfigurationError("PlantLinearizer: non-finite reaction derivative (R[" + std::to_string(i) + "])");
       for (std::size_t d = 0; d < kCoordsEnteringDynamics.size(); ++d)
         out.dRdx(i, kCoordsEnteringDynamics[d]) = dr[static_cast<Eigen::Index>(d)];
       out.dRdx.block<1, kNq>(i, kNq) = dr.tail<kNq>().transpose();
     }
+    out.dRdx.col(kYaw) = yd * out.dRdx.col(kNq + kX) - xd * out.dRdx.col(kNq + kY);
   }
-
-  const Model& model() const { return model_; }
-  const LoadOptions& loads() const { return loads_; }
-
- private:
-  using DerVec = Eigen::Matrix<double, kDirections, 1>;
   Model model_;
   ModelTpl<AD> model_ad_;
   LoadOptions loads_;
