@@ -11,6 +11,7 @@ option(ACUAV_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(ACUAV_BUILD_BENCHMARKS "Build the Google Benchmark suite (acuav_bench)" OFF)
 option(ACUAV_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(ACUAV_WERROR "Treat warnings as errors for the project's own code" OFF)
+option(ACUAV_BUILD_REPLAY "Build the page template of `acuav replay` from web/replay (needs node and npm)" ${PROJECT_IS_TOP_LEVEL})
 option(ACUAV_TEST_PCH "Compile the tests with one shared precompiled header (tests/test_pch.hpp)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -37,6 +38,8 @@ if(SUNDIALS_FOUND)
   set_target_properties(acuav_cvode PROPERTIES EXPORT_NAME cvode)
   target_link_libraries(acuav_cvode INTERFACE acuav SUNDIALS::cvode SUNDIALS::nvecserial
                         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  # scenario/run.hpp runs CVODE scenarios only where this target is linked.
+  target_compile_definitions(acuav_cvode INTERFACE ACUAV_HAVE_CVODE=1)
 endif()
 
 # ---- acuav::io : JSON parameter and scenario files (nlohmann-json) -------------------------
@@ -63,6 +66,9 @@ endif()
 
 if(ACUAV_BUILD_CLI)
   add_subdirectory(src)
+  if(ACUAV_BUILD_REPLAY)
+    add_subdirectory(web)
+  endif()
 endif()
 if(ACUAV_BUILD_EXAMPLES)
   add_subdirectory(examples)

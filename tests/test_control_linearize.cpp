@@ -6,7 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "acuav/control/linearize_closed_loop.hpp"
-#include "acuav/control/scenario.hpp"
+#include "acuav/scenario/builtin.hpp"
 #include "acuav/dynamics/trim.hpp"
 
 namespace {
@@ -17,11 +17,10 @@ TEST_CASE("closed-loop linearization: A + B dQ/dx equals StateJacobian of the lo
           "[linearize][control]") {
   const Model plant;
   const LoadOptions L = LoadOptions::all();
-  const ControlScenario s = xyScenario();
-  ComputedTorqueController ctrl(controllerModel(plant, s), s.reference, s.options);
-  VecQ<double> q, qd;
-  hoverState(hoverTrim(plant, L), q, qd);
-  const VecX x0 = stackState(q, qd);
+  const Scenario s = xyScenario(plant);
+  ComputedTorqueController ctrl(controllerModel(s), s.controller->reference, s.controller->options);
+  const VecX x0 = s.x0();
+  const VecQ<double> q = x0.head<kNq>(), qd = x0.tail<kNq>();
   LinearizeOptions opt;
   opt.loads = L;
   const LinearModel lm = linearizeClosedLoop(plant, ctrl, s.t0, x0, opt);

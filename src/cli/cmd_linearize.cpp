@@ -4,6 +4,7 @@
 // (include/acuav/analysis/, docs/linearization.md).
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -12,7 +13,8 @@
 #include "acuav/analysis/linearize.hpp"
 #include "acuav/control/linearize_closed_loop.hpp"
 #include "acuav/dynamics/trim.hpp"
-#include "acuav/io/control_scenario_json.hpp"
+#include "acuav/io/scenario_json.hpp"
+#include "acuav/scenario/scenario.hpp"
 #include "common.hpp"
 #include "scenario_lookup.hpp"
 
@@ -166,21 +168,14 @@ int runLinearize(const LinearizeArgs& a) {
     io::ScenarioOverrides ov;
     if (!a.model.path.empty()) ov.model = a.model.load();
     if (loads_given) ov.loads = lf.options();
-    const io::ClosedLoopScenarioFile f = io::loadClosedLoopScenario(path, ov);
-    const Model& plant = f.plant.model;
-    const ControlScenario& c = f.control;
-    VecX x0;
-    if (c.x0) {
-      x0 = *c.x0;
-    } else {
-      VecQ<double> q, qd;
-      hoverState(hoverTrim(plant, f.plant.loads), q, qd);
-      x0 = stackState(q, qd);
-    }
-    ComputedTorqueController controller(controllerModel(plant, c), c.reference, c.options);
-    opt.loads = f.plant.loads;
-    lm = linearizeClosedLoop(plant, controller, c.t0, x0, opt);
-    title = "closed loop '" + c.name + "' (computed torque) about its initial state at t = " + fixed(c.t0) + " s";
+    const Scenario sc = io::loadClosedLoopScenario(path, ov);
+    for (const auto& w : sc.warnings) std::cerr << "acuav: warning: " << path << ": " << w << "\n";
+    const Model& plant = sc.model;
+    const VecX x0 = sc.x0();
+    ComputedTorqueController controller(controllerModel(sc), sc.controller->reference, sc.controller->options);
+    opt.loads = sc.loads;
+    lm = linearizeClosedLoop(plant, controller, sc.t0, x0, opt);
+    title = "closed loop '" + sc.name + "' (computed torque) about its initial state at t = " + fixed(sc.t0) + " s";
   } else {
     const Model model = a.model.load();
     opt.loads = lf.options();
