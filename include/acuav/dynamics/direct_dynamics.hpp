@@ -179,7 +179,7 @@ template <typename S, typename Dq, typename Dqd, typename DQ>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
                                           const Eigen::MatrixBase<Dqd>& qd,
                                           const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt,
-                                          DynamicsWorkspaceTpl<S>& ws) {
+                                          DenseDynamicsWorkspaceTpl<S>& ws) {
   return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
     return forwardDynamicsDense(model, qv, qdv, Qv, opt, ws);
   });
@@ -190,7 +190,7 @@ template <typename S, typename Dq, typename Dqd, typename DQ>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
                                           const Eigen::MatrixBase<Dqd>& qd,
                                           const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt = {}) {
-  DynamicsWorkspaceTpl<S> ws;
+  DenseDynamicsWorkspaceTpl<S> ws;
   return forwardDynamicsDense(model, q, qd, Q, opt, ws);
 }
 
@@ -259,10 +259,10 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
 #define ACUAV_DYNAMICS_INSTANTIATIONS(EXTERN, S)                                                   \
   ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                           \
   EXTERN template void prepareDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,     \
-                                          const LoadOptions&, DynamicsWorkspaceTpl<S>&);          \
+                                          const LoadOptions&, DenseDynamicsWorkspaceTpl<S>&);     \
   EXTERN template DynamicsResultTpl<S> forwardDynamicsDense<S>(                                    \
       const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
-      DynamicsWorkspaceTpl<S>&);                                                                  \
+      DenseDynamicsWorkspaceTpl<S>&);                                                             \
   EXTERN template AffineSplitTpl<S> affineSplit<S, VecQ<S>, VecQ<S>>(                              \
       const ModelTpl<S>&, const Eigen::MatrixBase<VecQ<S>>&, const Eigen::MatrixBase<VecQ<S>>&,   \
       const LoadOptions&);
