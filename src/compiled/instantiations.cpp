@@ -10,7 +10,7 @@
 
 namespace acuav {
 namespace compiled_detail {
-using AD10 = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;  // = JacobianAD, cvode_jacobian.hpp
+using AD10 = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNx, 1>>;  // = JacobianAD (kNx directions), cvode_jacobian.hpp
 }  // namespace compiled_detail
 ACUAV_DYNAMICS_INSTANTIATIONS(, double)
 ACUAV_SOLVE_INSTANTIATIONS(, compiled_detail::AD10)

@@ -19,8 +19,8 @@
 
 namespace acuav {
 
-/// The scalar of StateJacobian (10 derivative directions per pass).
-using JacobianAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;
+/// The scalar of StateJacobian (one pass of kNx = 20 derivative directions).
+using JacobianAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNx, 1>>;
 static_assert(std::is_same_v<JacobianAD, StateJacobian<ConstantTorque>::AD>, "StateJacobian's scalar");
 #if defined(ACUAV_COMPILED)
 ACUAV_SOLVE_INSTANTIATIONS(extern, JacobianAD)  // compiled in acuav::compiled
