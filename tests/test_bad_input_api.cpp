@@ -185,9 +185,10 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                  [=] { dynamicsAt(qWith(kPitch, pitch), hoverQd(), Q0); }, kSingular, {"gimbal lock", "phi2'"}});
   c.push_back({"forwardDynamicsDense: gimbal lock", [=] { forwardDynamicsDense(Model(), qWith(kPitch, -kHalfPi), z, Q0); },
                kSingular, {"gimbal lock"}});
+  // Every entry point checks the model (issue #18 item 6): the parameter is named.
   c.push_back({"forwardDynamics: a NaN parameter the caller did not validate",
-               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, kNaN)); }, kSingular,
-               {"singular configuration"}});
+               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, kNaN)); }, kParam,
+               {"'m1'", "finite"}});
   c.push_back({"hoverTrim: no lift", [] { hoverTrim(Model(), LoadOptions::none()); }, kArgument, {"lift"}});
   // pF2 < 0: the lift pF2 w^2 + pF1 w peaks at pF1^2 / (4 |pF2|) = 0.25 N per rotor, far below
   // m g / 2 = 4.05 N, so z_dd = 0 has no root; hoverTrim refuses the fit up front, naming pF2.

@@ -16,6 +16,11 @@ namespace {
 using namespace acuav;
 
 /// ||A v - lambda v|| / (||A|| ||v||) of every mode.
+// The hover A is defective: the positions that do not enter f give repeated zero eigenvalues
+// with Jordan chains (x with x', ...), whose computed eigenpairs are accurate only to about
+// sqrt(eps) relative, not eps. Measured: 1e-10 relative at the free-tilt hover.
+constexpr double kHoverEigenResidual = 1e-9;
+
 double worstEigenResidual(const Eigen::MatrixXd& A, const ModalAnalysis& ma) {
   double worst = 0;
   const double scale = A.norm();
@@ -88,7 +93,7 @@ TEST_CASE("modal: hover with zero tilt torques has one real unstable mode near +
           "[modal][hover]") {
   for (const auto& remove : {std::vector<std::string>{}, kFree}) {
     const LinearModel lm = hoverModel(std::nullopt, remove);
-    CHECK(worstEigenResidual(lm.A, lm.modal) <= 1e-12);
+    CHECK(worstEigenResidual(lm.A, lm.modal) <= kHoverEigenResidual);
     int unstable = 0;
     for (const Mode& m : lm.modal.modes)
       if (m.re > 1e-9) {
@@ -107,7 +112,7 @@ TEST_CASE("modal: hover with the tilt-servo PD is stable; the lateral/roll block
           "[modal][hover]") {
   for (const TiltServoGains g : {TiltServoGains{2, 0.5}, TiltServoGains{200, 50}}) {
     const LinearModel lm = hoverModel(g, kFree);
-    CHECK(worstEigenResidual(lm.A, lm.modal) <= 1e-12);
+    CHECK(worstEigenResidual(lm.A, lm.modal) <= kHoverEigenResidual);
     for (const Mode& m : lm.modal.modes) {
       INFO("lambda = " << m.re << " + " << m.im << "i, KP = " << g.kp);
       CHECK((m.zero || m.re < 0));

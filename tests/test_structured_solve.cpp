@@ -127,14 +127,23 @@ TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a n
           "[dynamics][errors]") {
   const acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
   SECTION("no mass and no inertia anywhere: the qdd columns of [N -D] vanish, rcond = 0") {
-    acuav::Model m;  // not validated: forwardDynamicsDense must still refuse it
+    acuav::Model m;
     m.m1 = m.m2 = m.m3 = m.m4 = 0;
     m.J11 = m.J12 = m.J13 = m.J21 = m.J22 = m.J23 = 0;
     m.J31 = m.J32 = m.J33 = m.J41 = m.J42 = m.J43 = 0;
+    // The entry point refuses such a model by name (issue #18 item 6) ...
     CHECK_THROWS_AS(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
-                    acuav::SingularConfigurationError);
+                    acuav::InvalidParameterError);
     CHECK_THROWS_WITH(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
-                      Catch::Contains("ill-conditioned (rcond = 0"));
+                      Catch::Contains("'m1'"));
+    // ... and the factorisation stage behind it still refuses the singular matrix: the stages
+    // run by hand, without the model check, as prepareDynamics() runs them.
+    acuav::DenseDynamicsWorkspaceTpl<double> ws;
+    acuav::computeKinematics(m, q, qd, ws.kin);
+    acuav::computeLoads(m, qd, ws.kin, acuav::LoadOptions{}, ws.loads);
+    acuav::assembleAugmentedMatrix(m, ws.kin, ws.loads, ws.sys);
+    CHECK_THROWS_AS(acuav::detail::factorise(ws, q), acuav::SingularConfigurationError);
+    CHECK_THROWS_WITH(acuav::detail::factorise(ws, q), Catch::Contains("ill-conditioned (rcond = 0"));
   }
   SECTION("finite torques of 1e308 N m: the rotor accelerations 1e308 / J33 overflow") {
     const acuav::Model m;
