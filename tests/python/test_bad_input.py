@@ -35,14 +35,14 @@ def test_non_finite_input_names_the_element(model, name, index, bad):
     args = {"q": np.zeros(10), "qd": np.zeros(10), "tau": np.zeros(4)}
     args[name][index] = bad
     lib = {"q": "q", "qd": "qd", "tau": "Q"}[name]  # the library calls the torques Q
-    with pytest.raises(ValueError, match=rf"{lib}\[{index}\]: expected a finite number"):
+    with pytest.raises(ValueError, match=rf"{lib}\[{index}\] \(\w+\): expected a finite number"):
         acuav.forward_dynamics(model, args["q"], args["qd"], args["tau"])
 
 
 def test_nan_in_a_batch_names_the_row(model):
     q = np.zeros((5, 10))
     q[3, 4] = np.nan
-    with pytest.raises(ValueError, match=r"row 3: q\[4\]: expected a finite number, got nan"):
+    with pytest.raises(ValueError, match=r"row 3: q\[4\] \(phi2p\): expected a finite number, got nan"):
         acuav.forward_dynamics(model, q, np.zeros((5, 10)), np.zeros((5, 4)))
     with pytest.raises(ValueError, match=r"row 3: q\[4\]"):
         acuav.reduced_dynamics(model, q, np.zeros((5, 10)), np.zeros((5, 4)))

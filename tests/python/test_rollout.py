@@ -72,7 +72,7 @@ def test_rollout_bad_input(model):
     with pytest.raises(ValueError, match="jobs"):
         acuav.rollout(model, q, qd, tau, 1e-3, jobs=-1)
     bad = tau.copy(); bad[1, 3, 2] = np.nan
-    with pytest.raises(ValueError, match=r"rollout trajectory 1: Q\[2\]: expected a finite number.*at t = 0.003"):
+    with pytest.raises(ValueError, match=r"rollout trajectory 1: Q\[2\] \(T233\): expected a finite number.*at t = 0.003"):
         acuav.rollout(model, q, qd, bad, 1e-3, jobs=2)
     q_nan = q.copy(); q_nan[0, 0] = np.nan
     with pytest.raises(acuav.IntegrationError, match="rollout trajectory 0: non-finite state"):
