@@ -63,8 +63,8 @@ endforeach()
 add_custom_target(acuav_python_files DEPENDS ${_acuav_copied})
 add_dependencies(acuav_python acuav_python_files)
 
-install(TARGETS acuav_python LIBRARY DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav)
-install(FILES ${ACUAV_PYTHON_FILES} DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav)
+install(TARGETS acuav_python LIBRARY DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav COMPONENT python)
+install(FILES ${ACUAV_PYTHON_FILES} DESTINATION ${ACUAV_PYTHON_INSTALL_DIR}/acuav COMPONENT python)
 
 # The C++ loops that benchmarks/bench_python.py compares the Python calls with (not built by
 # default: `cmake --build <build> --target acuav_python_reference`).

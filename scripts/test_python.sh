@@ -43,7 +43,7 @@ done
 # `cmake --install` puts an importable package into the prefix's site directory.
 prefix=$(mktemp -d)
 trap 'rm -rf "$prefix"' EXIT
-cmake --install "$build" --prefix "$prefix" > /dev/null
+cmake --install "$build" --prefix "$prefix" --component python > /dev/null  # the package only (the CLI may not be built here)
 site=$(sed -n 's/^ACUAV_PYTHON_INSTALL_DIR:STRING=//p' "$build/CMakeCache.txt")
 (cd / && PYTHONPATH="$prefix/$site" "$py" -c "import acuav, sys; assert acuav.__file__.startswith(sys.argv[1]), acuav.__file__" "$prefix")
 echo "acuav: installed package imports from $prefix/$site"
