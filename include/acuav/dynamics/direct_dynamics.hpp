@@ -249,6 +249,8 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
 /// the AutoDiff scalar of the exact Jacobian the two solves (integration/cvode_jacobian.hpp). With ACUAV_COMPILED defined (the
 /// target acuav::compiled defines it for its users) they are declared `extern` below, so that a
 /// program compiles none of them itself; without it nothing changes (header-only).
+// S is a template argument here, which cannot be parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                      \
   EXTERN template VecQ<S> reducedDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,  \
                                              const VecTau<S>&, const LoadOptions&,                \
@@ -266,6 +268,7 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
   EXTERN template AffineSplitTpl<S> affineSplit<S, VecQ<S>, VecQ<S>>(                              \
       const ModelTpl<S>&, const Eigen::MatrixBase<VecQ<S>>&, const Eigen::MatrixBase<VecQ<S>>&,   \
       const LoadOptions&);
+// NOLINTEND(bugprone-macro-parentheses)
 
 #if defined(ACUAV_COMPILED)
 ACUAV_DYNAMICS_INSTANTIATIONS(extern, double)
