@@ -64,7 +64,7 @@ int runSweepReport(const SweepReportArgs& a) {
   for (const std::string& m : a.worst_by) args.insert(args.end(), {"--worst-by", m});
   for (const std::string& m : a.metric) args.insert(args.end(), {"--metric", m});
   std::vector<char*> argv;
-  for (std::string& s : args) argv.push_back(s.data());
+  for (std::string& s : args) argv.push_back(s.data());  // NOLINT(performance-inefficient-vector-operation): error-message / setup path, not the hot loop
   argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error(std::string("sweep-report: fork: ") + std::strerror(errno));

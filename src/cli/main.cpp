@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-' &&
       std::none_of(cmds.begin(), cmds.end(), [&](const Command& c) { return c.name == argv[1]; })) {
     std::vector<std::string> names;
-    for (const Command& c : cmds) names.push_back(c.name);
+    for (const Command& c : cmds) names.push_back(c.name);  // NOLINT(performance-inefficient-vector-operation): error-message / setup path, not the hot loop
     std::cerr << "acuav: unknown subcommand '" << argv[1] << "'" << didYouMean(argv[1], names) << " (see --help)\n";
     return kExitBadInput;
   }
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
       const std::string word = extra.substr(0, extra.find('='));
       if (!word.empty() && word[0] == '-' && hint.empty()) {
         hint = didYouMean(word, optionNames(*sub));
-        if (!hint.empty()) hint = " ('" + word + "'" + hint.substr(1) + ")";
+        if (!hint.empty()) hint = " ('" + word + "'" + hint.substr(1) + ")";  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
       }
     }
     std::cerr << "acuav: " << e.what() << hint << " (see " << (sub == &app ? "" : sub->get_name() + " ") << "--help)\n";

@@ -221,7 +221,7 @@ inline std::vector<int> keptStates(const std::vector<std::string>& remove) {
     if (it == names.end()) {
       std::string all;
       for (const auto& n : names) all += (all.empty() ? "" : " ") + n;
-      throw std::invalid_argument("unknown state name '" + r + "' (expected one of: " + all + ")");
+      throw std::invalid_argument("unknown state name '" + r + "' (expected one of: " + all + ")");  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
     }
     const auto i = static_cast<std::size_t>(it - names.begin());
     if (drop[i]) throw std::invalid_argument("state name '" + r + "' removed twice");

@@ -149,7 +149,7 @@ inline ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::Matrix
   const double ab_scale = std::max(a_scale, B.size() ? B.cwiseAbs().maxCoeff() : 0.0);
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   if (es.info() != Eigen::Success) throw std::runtime_error("modalAnalysis: the eigenvalue iteration failed");
-  const Eigen::VectorXcd lambda = es.eigenvalues();
+  const Eigen::VectorXcd lambda = es.eigenvalues();  // NOLINT(performance-unnecessary-copy-initialization): error-message / setup path, not the hot loop
   const Eigen::MatrixXcd V = es.eigenvectors();
   const double two_pi = 6.28318530717958647692;
   for (Eigen::Index k = 0; k < n; ++k) {

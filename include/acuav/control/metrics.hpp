@@ -132,9 +132,9 @@ class MetricsAccumulator {
       for (int k = 0; k < 4; ++k) {
         const double s = k == 3 ? deg : 1.0;
         const std::string p = std::string(names[k]) + "_", u = k == 3 ? "_deg" : "";
-        m.set(p + "rms" + u, std::sqrt(se_[k] / static_cast<double>(n_)) * s);
-        m.set(p + "max" + u, mx_[k] * s);
-        m.set(p + "final" + u, std::abs(ef_[k]) * s);
+        m.set(p + "rms" + u, std::sqrt(se_[k] / static_cast<double>(n_)) * s);  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
+        m.set(p + "max" + u, mx_[k] * s);  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
+        m.set(p + "final" + u, std::abs(ef_[k]) * s);  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
       }
       m.set("point_final", std::hypot(ef_[0], ef_[1]));
       // Overshoot of each moving axis beyond its final reference, relative to the net move.

@@ -83,7 +83,7 @@ inline std::string formatSummary(const std::string& scenario, const ClosedLoopMe
                                  const std::vector<TargetResult>& targets, const IntegratorStats& stats) {
   auto get = [&](const std::string& k) { return m.has(k) ? m.at(k) : std::numeric_limits<double>::quiet_NaN(); };
   auto num = [](double v, int digits = 4) { return formatShort(v, digits); };
-  auto pad = [](std::string s, std::size_t w) { return s.size() < w ? std::string(w - s.size(), ' ') + s : s; };
+  auto pad = [](std::string s, std::size_t w) { return s.size() < w ? std::string(w - s.size(), ' ') + s : s; };  // NOLINT(performance-unnecessary-value-param): error-message / setup path, not the hot loop
   std::string o = "closed loop: " + scenario + "\n";
   o += "  error        rms          max          final        reached\n";
   for (const char* a : {"x", "y", "z"}) {

@@ -122,7 +122,7 @@ inline Model readParams(const ScenarioReader& r, const nlohmann::json& p, const 
   } catch (const InvalidParameterError& e) {
     r.fail(field, e.what());
   }
-  for (const std::string& msg : w) warnings.push_back(field == "params" ? msg : field + ": " + msg);
+  for (const std::string& msg : w) warnings.push_back(field == "params" ? msg : field + ": " + msg);  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
   return m;
 }
 
