@@ -54,7 +54,7 @@ struct ScenarioResult {
 /// observer) or whose integrator could not be set up. what() is the cause's message.
 class ScenarioRunError : public std::runtime_error {
  public:
-  ScenarioRunError(std::exception_ptr cause, const std::string& what, IntegratorStats stats)
+  ScenarioRunError(std::exception_ptr cause, const std::string& what, const IntegratorStats& stats)
       : std::runtime_error(what), cause_(std::move(cause)), stats_(stats) {}
   /// The original exception (CvodeError, NonFiniteStateError, SingularConfigurationError, ...).
   const std::exception_ptr& cause() const { return cause_; }
