@@ -13,7 +13,8 @@
 
 #include "acuav/acuav.hpp"
 #include "acuav/control/computed_torque.hpp"
-#include "acuav/control/scenario.hpp"
+#include "acuav/scenario/builtin.hpp"
+#include "acuav/scenario/scenario.hpp"
 #include "acuav/dynamics/trim.hpp"
 #include "acuav/integration/common.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
@@ -32,6 +33,7 @@
 #include "acuav/integration/cvode.hpp"
 #include "acuav/integration/cvode_jacobian.hpp"
 #include "acuav/io/scenario_json.hpp"
+#include "acuav/scenario/run.hpp"
 #define ACUAV_BENCH_CVODE 1
 #endif
 
@@ -174,9 +176,9 @@ constexpr double kOpenLoopRtol = 1e-8;  ///< the tolerance of the issue's target
 /// events); run() is one complete integrate() from t0 with the file's output grid (dt_out
 /// 0.01 s) and an observer that keeps nothing.
 struct OpenLoopCvode {
-  acuav::io::Scenario s;
+  acuav::Scenario s;
   std::vector<double> times;
-  std::unique_ptr<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>> sim;
+  std::unique_ptr<acuav::CvodeIntegrator<acuav::TorqueSchedule>> sim;
 
   OpenLoopCvode(double t_end, const CvodeSetting& c)
       : s(acuav::io::loadScenario(std::string(ACUAV_BENCH_SCENARIO_DIR) + "/open_loop.json")) {
@@ -190,8 +192,7 @@ struct OpenLoopCvode {
     o.jacobian = c.jacobian;
     o.nonlinear_solver = c.nonlinear_solver;
     o.optimized_kernels = c.optimized_kernels;
-    sim = std::make_unique<acuav::CvodeIntegrator<acuav::io::TorqueSchedule>>(s.model, s.torques,
-                                                                              s.loads, o);
+    sim = std::make_unique<acuav::CvodeIntegrator<acuav::TorqueSchedule>>(s.model, s.torques, s.loads, o);
     if (c.jacobian == acuav::CvodeJacobian::kExact) acuav::useExactJacobian(*sim);
     sim->setBreakpoints(s.torques.breakpoints());
     sim->setEvents(s.events.build());
@@ -202,42 +203,24 @@ struct OpenLoopCvode {
 };
 #endif
 
-/// The computed-torque controller of the mission scenario (control/scenario.hpp), its own model
-/// exact: BM_ControllerEval and BM_ClosedLoopRhs call it at the benchmark state and t = 5 s
-/// (inside the x-y move).
+/// The computed-torque controller of the built-in mission scenario (scenario/builtin.hpp), its
+/// own model exact: BM_ControllerEval and BM_ClosedLoopRhs call it at the benchmark state and
+/// t = 5 s (inside the x-y move).
 inline acuav::ComputedTorqueController missionController(const acuav::Model& model) {
-  const acuav::ControlScenario m = acuav::missionScenario();
-  return acuav::ComputedTorqueController(acuav::controllerModel(model, m), m.reference, m.options);
+  const acuav::Scenario m = acuav::missionScenario(model);
+  return acuav::ComputedTorqueController(acuav::controllerModel(m), m.controller->reference,
+                                         m.controller->options);
 }
 
 #ifdef ACUAV_BENCH_CVODE
-/// The 15 s mission (missionScenario(), the same as examples/scenarios/mission.json) through
-/// CVODE BDF at its own tolerances (rtol 1e-8, atol 1e-10, difference-quotient Jacobians), from
-/// the plant's hover trim (Table 6.1, all loads), on its output grid (dt 0.01 s) with an observer
-/// that stores nothing. Set up once; run() is one complete integrate().
-struct ClosedLoopMission {
-  acuav::ControlScenario s = acuav::missionScenario();
-  acuav::Model plant;
-  acuav::LoadOptions loads = acuav::LoadOptions::all();
-  std::vector<double> times = acuav::outputTimes(s.t0, s.t_end, s.dt_out);
-  acuav::VecX x0;
-  std::unique_ptr<acuav::CvodeIntegrator<acuav::ComputedTorqueController>> sim;
-
-  ClosedLoopMission() {
-    acuav::CvodeOptions o;
-    o.rtol = s.rtol;
-    o.atol = s.atol;
-    o.max_steps = s.max_steps;
-    sim = std::make_unique<acuav::CvodeIntegrator<acuav::ComputedTorqueController>>(
-        plant, missionController(plant), loads, o);
-    sim->setBreakpoints(s.reference.breakpoints());
-    VecQ<double> q, qd;
-    acuav::hoverState(acuav::hoverTrim(plant, loads), q, qd);
-    x0 = acuav::stackState(q, qd);
-  }
-  acuav::IntegrationResult run() {
-    return sim->integrate(s.t0, x0, times, [](double, const acuav::VecX&) {});
-  }
+/// A built-in closed-loop scenario (the mission, 15 s, or altitude-yaw, 10 s: the same as
+/// examples/scenarios/*.json) through runScenario(), the path of `acuav simulate`: CVODE BDF at
+/// the scenario's own tolerances, from the plant's hover trim (Table 6.1, all loads), the
+/// metrics sampled every 10 ms, an observer that stores nothing. run() is one complete run.
+struct ClosedLoopRun {
+  acuav::Scenario s;
+  explicit ClosedLoopRun(acuav::Scenario scenario) : s(std::move(scenario)) {}
+  acuav::IntegrationResult run() const { return acuav::runScenario(s).integration; }
 };
 #endif
 

@@ -191,6 +191,13 @@ BENCHMARK(BM_MujocoForward);
 #endif
 
 #ifdef ACUAV_BENCH_CVODE
+/// CVODE's counters of the last run, on a benchmark.
+void setCvodeCounters(benchmark::State& st, const acuav::IntegratorStats& stats) {
+  st.counters["steps"] = static_cast<double>(stats.steps);
+  st.counters["rhs"] = static_cast<double>(stats.totalRhsEvals());
+  st.counters["jac"] = static_cast<double>(stats.jacobian_evals);
+}
+
 // The open-loop scenario through CVODE at rtol 1e-8 (bench_common.hpp: OpenLoopCvode): one
 // complete integrate() per iteration, the integrator set up once outside the loop. The counters
 // are CVODE's own: steps, RHS evaluations (integrator + difference-quotient Jacobians) and
@@ -203,24 +210,21 @@ void BM_CvodeOpenLoop(benchmark::State& st, double t_end, const CvodeSetting* c)
     r = run.run();
     benchmark::DoNotOptimize(r.x_final.data());
   }
-  st.counters["steps"] = static_cast<double>(r.stats.steps);
-  st.counters["rhs"] = static_cast<double>(r.stats.totalRhsEvals());
-  st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
+  setCvodeCounters(st, r.stats);
 }
 
-// The 15 s mission through CVODE (bench_common.hpp: ClosedLoopMission): one complete
-// integrate() per iteration, no output; CVODE's counters and the real-time factor (CPU).
-void BM_ClosedLoopMission(benchmark::State& st) {
-  ClosedLoopMission run;
+// A closed-loop scenario through runScenario() (bench_common.hpp: ClosedLoopRun), as
+// `acuav simulate` runs it: one complete run per iteration, no output; CVODE's counters and the
+// real-time factor RTF (simulated seconds per CPU second).
+void BM_ClosedLoopScenario(benchmark::State& st, const acuav::Scenario* scenario) {
+  const ClosedLoopRun run(*scenario);
   acuav::IntegrationResult r;
   for (auto _ : st) {
     r = run.run();
     benchmark::DoNotOptimize(r.x_final.data());
   }
-  st.counters["steps"] = static_cast<double>(r.stats.steps);
-  st.counters["rhs"] = static_cast<double>(r.stats.totalRhsEvals());
-  st.counters["jac"] = static_cast<double>(r.stats.jacobian_evals);
-  st.counters["RTF"] = benchmark::Counter(run.s.t_end * static_cast<double>(st.iterations()),
+  setCvodeCounters(st, r.stats);
+  st.counters["RTF"] = benchmark::Counter((run.s.t_end - run.s.t0) * static_cast<double>(st.iterations()),
                                           benchmark::Counter::kIsRate);
 }
 
@@ -231,7 +235,10 @@ void registerCvodeBenchmarks() {
       benchmark::RegisterBenchmark(name.c_str(), BM_CvodeOpenLoop, t_end, &c)
           ->Unit(benchmark::kMillisecond);
     }
-  benchmark::RegisterBenchmark("BM_ClosedLoopMission", BM_ClosedLoopMission)
+  static const acuav::Scenario mission = acuav::missionScenario(), altitude_yaw = acuav::altitudeYawScenario();
+  benchmark::RegisterBenchmark("BM_ClosedLoopMission", BM_ClosedLoopScenario, &mission)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("BM_ClosedLoopAltitudeYaw", BM_ClosedLoopScenario, &altitude_yaw)
       ->Unit(benchmark::kMillisecond);
 }
 #endif

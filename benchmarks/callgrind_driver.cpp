@@ -1,9 +1,10 @@
 // acuav_callgrind_driver PATH N: calls one path N times on the benchmark state, for
 // instruction counts with valgrind --tool=callgrind (see run_callgrind.sh, which takes the
 // difference of two runs, N2 - N1 calls, so that start-up and the agreement check cancel).
-// PATH: forward | dense | structured | reduced | kinematics | loads | autodiff | rk4 | mujoco
+// PATH: forward | dense | structured | reduced | model-check | kinematics | loads | autodiff | rk4 | mujoco
 //       | controller (one computed-torque evaluation) | closed-loop-rhs (controller + plant)
-//       | mission: N complete runs of the 15 s closed-loop mission through CVODE
+//       | mission | altitude-yaw: N complete runs of the 15 s closed-loop mission (10 s
+//         altitude-yaw) through runScenario(), CVODE
 //       | cvode5[:SETTING] | cvode10[:SETTING]: N complete runs of the open-loop scenario (5 s or
 //       10 s, rtol 1e-8) through CVODE, SETTING one of bench_common.hpp's cvodeSettings()
 //       (default bdf-dq; bdf-dq-stock etc. with SUNDIALS' own kernels); prints CVODE's counters.
@@ -39,6 +40,14 @@ int main(int argc, char** argv) {
   } else if (path == "reduced") {
     acuav::ReducedWorkspace ws;
     for (long i = 0; i < n; ++i) sink = sink + acuav::reducedDynamics(model, s.q, s.qd, s.Q, opt, ws)[0];
+  } else if (path == "model-check") {  // detail::requireValidModel alone (every solve runs it)
+    volatile double m1 = model.m1;  // a fresh load each time: the check cannot be hoisted
+    acuav::Model m = model;
+    for (long i = 0; i < n; ++i) {
+      m.m1 = m1;
+      acuav::detail::requireValidModel(m);
+      sink = sink + m.m1;
+    }
   } else if (path == "kinematics") {
     acuav::KinematicsTpl<double> k;
     for (long i = 0; i < n; ++i) {
@@ -80,8 +89,8 @@ int main(int argc, char** argv) {
       sink = sink + xd[15];
     }
 #ifdef ACUAV_BENCH_CVODE
-  } else if (path == "mission") {
-    ClosedLoopMission run;
+  } else if (path == "mission" || path == "altitude-yaw") {
+    const ClosedLoopRun run(path == "mission" ? acuav::missionScenario() : acuav::altitudeYawScenario());
     acuav::IntegrationResult r;
     for (long i = 0; i < n; ++i) {
       r = run.run();

@@ -17,6 +17,12 @@ function(acuav_test_setup target)
   if(TARGET acuav_cvode)
     target_link_libraries(${target} PRIVATE acuav_cvode)
   endif()
+  # The dynamics compiled once (explicit instantiations, ACUAV_COMPILED), except for
+  # test_allocation, which configures Eigen with macros before its includes: its solves must be
+  # compiled under those macros.
+  if(NOT target STREQUAL "test_allocation")
+    target_link_libraries(${target} PRIVATE acuav_compiled)
+  endif()
   target_compile_definitions(${target} PRIVATE
     ACUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ACUAV_CLI_PATH="$<$<TARGET_EXISTS:acuav_cli>:$<TARGET_FILE:acuav_cli>>"
@@ -24,8 +30,8 @@ function(acuav_test_setup target)
 endfunction()
 
 # -DACUAV_TEST_PCH=ON (the CI's sanitizer build): Catch2, Eigen, nlohmann-json and the acuav
-# headers are parsed once into one precompiled header that every test file reuses, and the
-# dynamics every file uses are compiled once (explicit instantiations in test_pch.cpp); on
+# headers are parsed once into one precompiled header that every test file reuses (the dynamics
+# are compiled once, in acuav::compiled, for every build); on
 # test_control_scenarios.cpp that took 88 s -> 71 s, and the whole sanitizer build 895 s ->
 # 624 s together with Ninja and the unity CLI (scripts/run_tests.sh). Off by default, so that the normal build
 # still proves that every test file includes what it uses. test_allocation.cpp configures Eigen
@@ -45,7 +51,7 @@ foreach(src IN LISTS ACUAV_TEST_SOURCES)
   acuav_test_setup(${name})
   if(ACUAV_TEST_PCH AND NOT name STREQUAL "test_allocation")
     target_precompile_headers(${name} REUSE_FROM acuav_test_pch)
-    target_link_libraries(${name} PRIVATE acuav_test_pch)  # the explicit instantiations
+    target_link_libraries(${name} PRIVATE acuav_test_pch)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()

@@ -116,6 +116,36 @@ TEST_CASE("Every entry point refuses a negative J22, l0 or m1 with InvalidParame
   CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
 }
 
+TEST_CASE("A workspace checks its model once, and again after any parameter changes: every parameter set "
+          "to -1, NaN and +Inf after a valid call is refused exactly when validate() refuses it "
+          "(independent formulation)",
+          "[api][model]") {
+  VecQ<double> q, qd;
+  genericState(q, qd);
+  const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
+  int refused = 0;
+  for (const Field& f : fields())
+    for (const double v : {-1.0, kNaN, kInf}) {
+      Model m;
+      DynamicsWorkspaceTpl<double> ws;
+      ReducedWorkspace rws;
+      const DynamicsResult ref = forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws);  // checked, memoised
+      (void)reducedDynamics(m, q, qd, Q, LoadOptions::all(), rws);
+      m.*f.member = v;
+      INFO(f.name << " = " << v);
+      if (validateThrows(m)) {
+        ++refused;
+        CHECK_THROWS_WITH(forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws),
+                          Contains("parameter '") && Contains(f.name));
+        CHECK_THROWS_AS(reducedDynamics(m, q, qd, Q, LoadOptions::all(), rws), InvalidParameterError);
+      }
+      m.*f.member = Model().*f.member;  // back to Table 6.1: accepted, and the same result bit for bit
+      const DynamicsResult again = forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws);
+      CHECK((again.qdd.array() == ref.qdd.array()).all());
+    }
+  CHECK(refused >= 2 * static_cast<int>(fields().size()));  // NaN and Inf at least, for every key
+}
+
 TEST_CASE("A massless platform (m2 = 0, J2 = 0; Section 5.1) stays usable at the entry points", "[api][model]") {
   Model m;
   m.m2 = 0;

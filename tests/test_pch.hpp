@@ -26,21 +26,7 @@
 #include "acuav/io/scenario_json.hpp"
 #endif
 
-// The dynamics that nearly every test file instantiates, in double and in the AutoDiff scalar
-// of the integrators' exact Jacobian (integration/jacobian.hpp), are compiled once, in
-// tests/test_pch.cpp; here they are only declared (explicit instantiation declarations), so
-// that no test file instantiates and optimises them again.
-namespace acuav::test_pch {
-using AD10 = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNq, 1>>;
-}  // namespace acuav::test_pch
-
-#define ACUAV_TEST_PCH_INSTANTIATE(EXTERN, S)                                                      \
-  EXTERN template ::acuav::VecQ<S> acuav::reducedDynamics<S>(                                     \
-      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
-      ReducedWorkspaceTpl<S>&);                                                                   \
-  EXTERN template ::acuav::DynamicsResultTpl<S> acuav::forwardDynamicsStructured<S>(              \
-      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
-      ReducedWorkspaceTpl<S>&);
-
-ACUAV_TEST_PCH_INSTANTIATE(extern, double)
-ACUAV_TEST_PCH_INSTANTIATE(extern, ::acuav::test_pch::AD10)
+// The dynamics that the test files instantiate (double; the AutoDiff scalars of the exact
+// Jacobian, the controller and linearize()) are compiled once, in acuav::compiled, which every
+// test file but test_allocation links (tests/CMakeLists.txt): with ACUAV_COMPILED the headers
+// declare them `extern`, so that no test file instantiates and optimises them again.

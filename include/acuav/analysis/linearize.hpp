@@ -65,12 +65,29 @@ struct PlantJacobians {
   MatRU dRdu = MatRU::Zero();         ///< dR/du
 };
 
+/// The scalar of PlantLinearizer: 4 + 10 = 14 derivative directions (the angles that enter f
+/// and the ten rates).
+using LinearizeAD =
+    Eigen::AutoDiffScalar<Eigen::Matrix<double, static_cast<int>(kCoordsEnteringDynamics.size()) + kNq, 1>>;
+/// The linearizer's AutoDiff solves, compiled once in acuav::compiled (src/compiled/
+/// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
+// NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
+#define ACUAV_LINEARIZE_INSTANTIATIONS(EXTERN)                                                     \
+  ACUAV_SOLVE_INSTANTIATIONS(EXTERN, LinearizeAD)                                                 \
+  EXTERN template VecR<LinearizeAD> recoverReactions<LinearizeAD>(                                 \
+      const ModelTpl<LinearizeAD>&, const ReducedWorkspaceTpl<LinearizeAD>&, const VecQ<LinearizeAD>&, \
+      const VecTau<LinearizeAD>&);
+// NOLINTEND(bugprone-macro-parentheses)
+#if defined(ACUAV_COMPILED)
+ACUAV_LINEARIZE_INSTANTIATIONS(extern)
+#endif
+
 /// Computes PlantJacobians; holds the AutoDiff model and workspaces (built once, so that a
 /// call allocates nothing).
 class PlantLinearizer {
  public:
   static constexpr int kDirections = static_cast<int>(kCoordsEnteringDynamics.size()) + kNq;  ///< 14
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kDirections, 1>>;
+  using AD = LinearizeAD;
 
   PlantLinearizer(const Model& model, const LoadOptions& loads)
       : model_(model), model_ad_(model.cast<AD>()), loads_(loads),

@@ -66,6 +66,18 @@ inline void fillAccelerationRows(ExtendedControlMatrices& e) {
 constexpr int kExtendedDirections = 1 + kNq;
 using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
+/// The controller's AutoDiff pass, compiled once in acuav::compiled (src/compiled/
+/// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
+// NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
+#define ACUAV_CONTROLLER_INSTANTIATIONS(EXTERN)                                                    \
+  EXTERN template void reducedAffineSplit<ExtendedAD>(                                             \
+      const ModelTpl<ExtendedAD>&, const VecQ<ExtendedAD>&, const VecQ<ExtendedAD>&,               \
+      const LoadOptions&, ReducedWorkspaceTpl<ExtendedAD>&, ReducedSplitTpl<ExtendedAD>&);
+// NOLINTEND(bugprone-macro-parentheses)
+#if defined(ACUAV_COMPILED)
+ACUAV_CONTROLLER_INSTANTIATIONS(extern)
+#endif
+
 /// Scratch of extendedControlMatrices() (about 40 kB, fixed size): hold one per controller.
 struct ExtendedWorkspace {
   ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the AutoDiff pass: kinematics, loads (their values

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -100,6 +101,31 @@ template <typename S> [[gnu::cold, gnu::noinline]] void validateModelSlow(const 
 template <typename S> void requireValidModel(const ModelTpl<S>& m) {
   if (modelParametersPlausible(m)) return;
   validateModelSlow(m);
+}
+
+/// The model that requireValidModel(m, memo) accepted last, kept in a solve's workspace (S =
+/// double; other scalars keep nothing): a model is checked once per workspace, then compared
+/// byte for byte, about 40 instructions against about 150 for the check (docs/performance.md).
+/// Any change of any parameter, or another model, is a mismatch and is checked again.
+template <typename S> struct ModelCheckMemo {};
+template <> struct ModelCheckMemo<double> {
+  static_assert(std::is_trivially_copyable_v<ModelTpl<double>>, "the memo copies the model's bytes");
+  alignas(ModelTpl<double>) unsigned char bytes[sizeof(ModelTpl<double>)] = {};
+  bool valid = false;
+};
+
+/// requireValidModel(m), skipped when `m` is byte for byte the model this memo accepted last.
+template <typename S> void requireValidModel(const ModelTpl<S>& m, ModelCheckMemo<S>& memo) {
+  if constexpr (std::is_same_v<S, double>) {
+    if (memo.valid && std::memcmp(memo.bytes, &m, sizeof(m)) == 0) return;
+    memo.valid = false;
+    requireValidModel(m);
+    std::memcpy(memo.bytes, &m, sizeof(m));
+    memo.valid = true;
+  } else {
+    (void)memo;
+    requireValidModel(m);
+  }
 }
 
 /// An Eigen argument as the fixed-size vector of dimension N: a reference to it when it is one

@@ -252,6 +252,10 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
 // S is a template argument here, which cannot be parenthesised.
 // NOLINTBEGIN(bugprone-macro-parentheses)
 #define ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                      \
+  EXTERN template VecQ<S> detail::reducedDynamicsImpl<S>(const ModelTpl<S>&, const VecQ<S>&,        \
+                                                         const VecQ<S>&, const VecTau<S>&,         \
+                                                         const LoadOptions&, ReducedWorkspaceTpl<S>&, \
+                                                         bool);                                    \
   EXTERN template VecQ<S> reducedDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,  \
                                              const VecTau<S>&, const LoadOptions&,                \
                                              ReducedWorkspaceTpl<S>&);                            \

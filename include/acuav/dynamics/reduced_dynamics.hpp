@@ -63,6 +63,7 @@ struct ReducedWorkspaceTpl {
                                      ///< complement of M; reducedDynamics()
   Eigen::Matrix<S, 3, kNa> Vua;      ///< V_Ua: velocity coefficients of the upper assembly's mass
                                      ///< centre (F2, attitude columns); reducedDynamics()
+  detail::ModelCheckMemo<S> model_check;  ///< the model checked last (detail::requireValidModel)
 };
 using ReducedWorkspace = ReducedWorkspaceTpl<double>;
 
@@ -296,10 +297,13 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
 /// Runs the input checks of forwardDynamics() (the model, then q and qd), then kinematics -> loads -> body loads for
 /// (q, qd). Throws std::invalid_argument on non-finite input, SingularConfigurationError at
 /// gimbal lock of the base.
+/// `check_model` false skips the model check: only for a caller that has checked this model
+/// already and holds it unchanged (the integrators' right-hand side, detail::evaluateRhs: their
+/// constructors check their own copy of the model).
 template <typename S>
 void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                            const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
-  detail::requireValidModel(model);
+                            const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws, bool check_model = true) {
+  if (check_model) detail::requireValidModel(model, ws.model_check);
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
@@ -307,6 +311,13 @@ void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
   computeLoads(model, qd, ws.kin, opt, ws.loads);
   computeBodyLoads(model, ws.kin, ws.loads, ws.f_known, ws.n_known);
 }
+
+namespace detail {
+template <typename S>
+VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                            const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws,
+                            bool check_model);
+}  // namespace detail
 
 /// Reduced direct dynamics: qdd from M qdd = h + S Q (Kane's form of Eq. 3.86). Allocation-free.
 /// Agrees with forwardDynamicsDense() (the dense LU of the 30x30 augmented system) to rounding;
@@ -329,9 +340,19 @@ void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
 template <typename S>
 VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
                         const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
+  return detail::reducedDynamicsImpl(model, q, qd, Q, opt, ws, true);
+}
+
+namespace detail {
+/// reducedDynamics(); `check_model` as in prepareReducedDynamics() (false: the integrators'
+/// right-hand side only, whose constructors checked the model).
+template <typename S>
+VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
+                            const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws,
+                            bool check_model) {
   using Vec5 = Eigen::Matrix<S, kNa, 1>;
   detail::requireFinite(Q, "Q");
-  prepareReducedDynamics(model, q, qd, opt, ws);
+  prepareReducedDynamics(model, q, qd, opt, ws, check_model);
   const KinematicsTpl<S>& k = ws.kin;
   const auto& f = ws.f_known;
   const auto& n = ws.n_known;
@@ -385,6 +406,7 @@ VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
   detail::requireFiniteResult(qdd, "reducedDynamics");
   return qdd;
 }
+}  // namespace detail
 
 /// As above with an internal workspace.
 template <typename S>

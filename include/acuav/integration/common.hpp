@@ -322,7 +322,8 @@ void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuat
   const VecTau<double> Q = actuation(t, q, qd);
   xd.head<kNq>() = qd;
   try {
-    xd.tail<kNq>() = reducedDynamics(model, q, qd, Q, loads, ws.reduced);
+    // The constructors of the integrators checked `model` (their own copy): no check per call.
+    xd.tail<kNq>() = reducedDynamicsImpl(model, q, qd, Q, loads, ws.reduced, false);
   } catch (const SingularConfigurationError& e) {  // name the time (the cold path only)
     throw SingularConfigurationError(std::string(e.what()) + " at t = " + formatTime(t) + " s");
   } catch (const std::invalid_argument& e) {
