@@ -70,6 +70,31 @@ TEST_CASE("modal: a damped oscillator gives its closed-form wn, zeta, period and
   CHECK(worstEigenResidual(A, ma) <= 1e-14);
 }
 
+TEST_CASE("modal: a badly scaled similarity S T S^-1 of a triangular T (entries 1e-6 .. 1e6) keeps T's "
+          "eigenvalues, the slow ones included (closed form: the diagonal of T)",
+          "[modal]") {
+  // The scaling of a closed loop: slow poles beside entries near 1e6 (acuav linearize --scenario).
+  Eigen::MatrixXd T(4, 4);
+  T << -0.0676, 1, 5, 0,    //
+      0, -1.32, 1, 0.25,    //
+      0, 0, -40, 1,         //
+      0, 0, 0, -92;
+  Eigen::VectorXd s(4);
+  s << 1e6, 1e3, 1, 1e-3;  // A(0, 2) = 5e6: unbalanced, the zero tolerance swallowed -0.0676
+  const Eigen::MatrixXd A = s.asDiagonal() * T * s.cwiseInverse().asDiagonal();
+  CHECK(A.cwiseAbs().maxCoeff() >= 1e6);
+  const ModalAnalysis ma = modalAnalysis(A, Eigen::MatrixXd::Zero(4, 1), {"a", "b", "c", "d"});
+  REQUIRE(ma.modes.size() == 4);
+  const double expected[4] = {-0.0676, -1.32, -40, -92};  // sorted by decreasing real part
+  for (int k = 0; k < 4; ++k) {
+    INFO("mode " << k);
+    CHECK_FALSE(ma.modes[k].zero);
+    CHECK(ma.modes[k].re == Approx(expected[k]).epsilon(1e-9));
+    CHECK(ma.modes[k].im == 0.0);
+  }
+  CHECK(worstEigenResidual(A, ma) <= 1e-12);
+}
+
 TEST_CASE("modal: an unactuated decoupled state is the PBH direction and lowers the rank", "[modal]") {
   Eigen::MatrixXd A(3, 3);
   A << 0, 1, 0, 0, -1, 0, 0, 0, 0.5;  // p, p_dot actuated; r' = 0.5 r alone

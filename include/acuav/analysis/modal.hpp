@@ -67,7 +67,8 @@ struct UncontrollableDirection {
 struct ModalOptions {
   double dominant_fraction = 0.3;  ///< component >= this fraction of the largest -> dominant
   int max_dominant = 4;            ///< at most this many dominant names
-  double zero_tolerance = 1e-7;    ///< |lambda| <= this * max(1, ||A||_max) counts as zero
+  double zero_tolerance = 1e-7;    ///< |lambda| <= this * max(1, ||D^-1 A D||_max) counts as zero
+                                   ///< (D: the balancing scale, detail::balancingScale())
   double pbh_tolerance = 1e-9;     ///< relative sigma_min below which a mode is uncontrollable
   double rank_tolerance = 1e-9;    ///< relative singular value of the staircase steps
 };
@@ -131,6 +132,37 @@ inline int controllableRank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, 
   return rank;
 }
 
+namespace detail {
+/// Diagonal balancing (Parlett and Reinsch; the scaling step of LAPACK's dgebal): D with powers
+/// of 2 such that the rows and columns of D^-1 A D have comparable norms. Eigen's EigenSolver
+/// does not balance, and a closed loop mixes entries of 1e-2 and 1e6 (the altitude loop's z
+/// column acts on the light rotors): unbalanced, its slow poles came out as "zero". The
+/// eigenvalues are D^-1 A D's; an eigenvector v of it is D v for A.
+inline Eigen::VectorXd balancingScale(Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i));
+      double r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      if (c == 0 || r == 0) continue;
+      const double s = c + r;
+      double f = 1;
+      while (c < r / 2) { f *= 2; c *= 4; }
+      while (c >= r * 2) { f /= 2; c /= 4; }
+      if ((c + r) / f < 0.95 * s) {
+        converged = false;
+        d[i] *= f;
+        A.row(i) /= f;
+        A.col(i) *= f;
+      }
+    }
+  }
+  return d;
+}
+}  // namespace detail
+
 /// Eigen-decomposition of A with the conventions of the file comment, and the PBH test of every
 /// mode against B. `names` labels the states (size n).
 /// \throws std::invalid_argument on mismatched sizes or a non-finite A or B.
@@ -147,10 +179,13 @@ inline ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::Matrix
   if (n == 0) return out;
   const double a_scale = std::max(1.0, A.cwiseAbs().maxCoeff());
   const double ab_scale = std::max(a_scale, B.size() ? B.cwiseAbs().maxCoeff() : 0.0);
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  Eigen::MatrixXd A_bal = A;
+  const Eigen::VectorXd D = detail::balancingScale(A_bal);
+  const double bal_scale = std::max(1.0, A_bal.cwiseAbs().maxCoeff());  // the zero tolerance's scale
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A_bal, true);
   if (es.info() != Eigen::Success) throw std::runtime_error("modalAnalysis: the eigenvalue iteration failed");
-  const Eigen::VectorXcd lambda = es.eigenvalues();  // NOLINT(performance-unnecessary-copy-initialization): error-message / setup path, not the hot loop
-  const Eigen::MatrixXcd V = es.eigenvectors();
+  const Eigen::VectorXcd& lambda = es.eigenvalues();
+  const Eigen::MatrixXcd V = D.cast<std::complex<double>>().asDiagonal() * es.eigenvectors();
   const double two_pi = 6.28318530717958647692;
   for (Eigen::Index k = 0; k < n; ++k) {
     const std::complex<double> l = lambda[k];
@@ -159,7 +194,7 @@ inline ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::Matrix
     m.re = l.real();
     m.im = l.imag();
     m.wn = std::abs(l);
-    m.zero = m.wn <= opt.zero_tolerance * a_scale;
+    m.zero = m.wn <= opt.zero_tolerance * bal_scale;
     if (m.zero) m.re = m.im = m.wn = 0;  // rounding noise of a free coordinate's eigenvalue
     m.zeta = m.zero ? 1.0 : -m.re / m.wn;
     if (!m.zero && m.re < 0) m.time_constant = -1.0 / m.re;

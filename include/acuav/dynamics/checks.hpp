@@ -96,8 +96,9 @@ template <typename S> [[gnu::cold, gnu::noinline]] void validateModelSlow(const 
 /// affineSplit, hoverTrim, the integrators, the Simulator): accepts what
 /// `validate({allow_massless_platform = true})` accepts, and otherwise throws
 /// InvalidParameterError naming the parameter ("parameter 'J22': expected a positive principal
-/// inertia (positive definite), got -0.1"). Costs 132 instructions, 2.2 % of forwardDynamics
-/// (docs/performance.md, "The model check at the entry points").
+/// inertia (positive definite), got -0.1"). Costs about 150 instructions, 2.5 % of
+/// forwardDynamics, so the solves run it once per workspace (ModelCheckMemo below;
+/// docs/performance.md, "The model check at the entry points").
 template <typename S> void requireValidModel(const ModelTpl<S>& m) {
   if (modelParametersPlausible(m)) return;
   validateModelSlow(m);
