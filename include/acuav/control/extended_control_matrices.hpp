@@ -147,8 +147,9 @@ using ExtendedDenseAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 5, 1>>;
 /// i.e. L = D0[hz], M(0, j) = D0[Gz_j] + Dj[hz] with D0 the derivative along (qd, h) and Dj
 /// along (0, G e_j). Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h.
 ///
-/// Method (as in integration/jacobian.hpp): kinematics -> loads -> assembly run in AutoDiff, the
-/// solve does not. From K X = b, dX = K^-1 (db - dK X), and only the z row is needed, so
+/// Method: kinematics -> loads -> assembly run in AutoDiff, the solve does not (the exact
+/// Jacobian of integration/jacobian.hpp once worked this way; it now runs the reduced solve in
+/// AutoDiff). From K X = b, dX = K^-1 (db - dK X), and only the z row is needed, so
 /// D[hz] = w^T (df - dK x_f) and D[Gz] = w^T (dA - dK X_A) with w = K^-T e_z (one transposed
 /// solve with the double LU). Running Eigen's triangular solves in AutoDiff instead would drop
 /// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
