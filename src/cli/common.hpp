@@ -9,8 +9,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -50,26 +48,14 @@ inline const char* kStateHelp =
 /// Formats with 17 significant digits, so that the printed decimal reads back to the same double.
 using io::formatNumber;
 
-/// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')").
-/// Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing junk,
-/// NaN, Inf and overflow (1e999).
+/// io::parseFiniteNumber() (strtod, no trailing junk, no NaN, Inf or overflow) with its message
+/// as a UsageError; `what` names the number ("--q element 3 (phi1')").
 inline double parseFiniteNumber(const std::string& what, const std::string& token) {
-  const char* s = token.c_str();
-  while (std::isspace(static_cast<unsigned char>(*s))) ++s;
-  if (*s == '\0') throw UsageError(what + ": expected a number, got an empty field");
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(s, &end);
-  const char* rest = end;
-  while (std::isspace(static_cast<unsigned char>(*rest))) ++rest;
-  if (end == s || *rest != '\0')
-    throw UsageError(what + ": expected a number, got '" + token + "'");
-  if (!std::isfinite(v)) {
-    const bool overflow = errno == ERANGE;
-    throw UsageError(what + ": expected a finite number, got '" + token + "'" +
-                     (overflow ? " (overflows a double)" : ""));
+  try {
+    return io::parseFiniteNumber(what, token);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  return v;
 }
 
 /// Splits `text` at commas and parses exactly `n` finite numbers.

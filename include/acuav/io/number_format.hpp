@@ -1,10 +1,16 @@
 /// \file number_format.hpp
 /// \brief The one number formatter of acuav's files and messages (std::to_chars, no locale):
-///        17 significant digits for data (reads back to the same double), or fewer for reports.
+///        17 significant digits for data (reads back to the same double), or fewer for reports;
+///        and the strict parser of one number given as text (command-line values, `--set`).
 ///        Needs the standard library only.
 #pragma once
 
+#include <cctype>
+#include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <system_error>
 
@@ -31,6 +37,29 @@ inline std::string formatShort(double v, int digits = 6) {
   std::string s;
   appendNumber(s, v, digits);
   return s;
+}
+
+/// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')"; empty:
+/// no name). Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing
+/// junk, NaN, Inf and overflow (1e999).
+/// \throws std::invalid_argument "<what>: expected a number, got 'x'".
+inline double parseFiniteNumber(const std::string& what, const std::string& token) {
+  const std::string prefix = what.empty() ? std::string() : what + ": ";
+  const char* s = token.c_str();
+  while (std::isspace(static_cast<unsigned char>(*s))) ++s;
+  if (*s == '\0') throw std::invalid_argument(prefix + "expected a number, got an empty field");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s, &end);
+  const char* rest = end;
+  while (std::isspace(static_cast<unsigned char>(*rest))) ++rest;
+  if (end == s || *rest != '\0') throw std::invalid_argument(prefix + "expected a number, got '" + token + "'");
+  if (!std::isfinite(v)) {
+    const bool overflow = errno == ERANGE;
+    throw std::invalid_argument(prefix + "expected a finite number, got '" + token + "'" +
+                                (overflow ? " (overflows a double)" : ""));
+  }
+  return v;
 }
 
 }  // namespace acuav::io

@@ -9,6 +9,7 @@
 /// reactions `F1c1 ... M242` (addReactionColumns()), the Stewart legs (stewart_columns.hpp).
 #pragma once
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -29,13 +30,13 @@
 
 namespace acuav::io {
 
-/// Writes trajectory rows to a stream.
-class TrajectoryCsvWriter {
+/// The columns of a trajectory: the 25 fixed ones (t, the 20 states, the 4 torques) and any
+/// column groups added with addColumns(), and their values at one row. The CSV writer below and
+/// the Python bindings' recorder (acuav.simulate) share it, so both give the same numbers.
+class TrajectoryColumns {
  public:
   /// Computes the values of one column group for a row; `out` has room for names.size().
   using ColumnFunction = std::function<void(double t, const VecX& x, const VecTau<double>& Q, double* out)>;
-
-  explicit TrajectoryCsvWriter(std::ostream& os) : os_(os) {}
 
   /// The 25 fixed columns: t, the 20 states, the 4 torques.
   static std::vector<std::string> baseColumns() {
@@ -45,9 +46,9 @@ class TrajectoryCsvWriter {
     return c;
   }
 
-  /// Appends a column group (before writeHeader()).
+  /// Appends a column group (before the first row).
   void addColumns(std::vector<std::string> names, ColumnFunction fn) {
-    if (header_written_) throw std::logic_error("TrajectoryCsvWriter: addColumns() after writeHeader()");
+    if (frozen_) throw std::logic_error("TrajectoryColumns: addColumns() after the header or the first row");
     groups_.push_back({std::move(names), std::move(fn)});
   }
 
@@ -58,25 +59,82 @@ class TrajectoryCsvWriter {
     return c;
   }
 
+  /// The number of columns.
+  std::size_t size() const {
+    std::size_t n = 1 + kNx + kNQ;
+    for (const auto& g : groups_) n += g.names.size();
+    return n;
+  }
+
+  /// The values of one row in column order into `out` (size()).
+  /// 	hrows NonFiniteStateError for a non-finite state, std::runtime_error naming the column
+  ///         and t for any other non-finite value.
+  void values(double t, const VecX& x, const VecTau<double>& Q, double* out) {
+    frozen_ = true;
+    acuav::detail::requireFiniteState(t, x, "trajectory row");
+    std::size_t k = 0;
+    out[k++] = t;
+    for (int i = 0; i < kNx; ++i) out[k++] = x[i];
+    for (int i = 0; i < kNQ; ++i) out[k++] = Q[i];
+    requireFinite(t, out, 0, k);  // before any group sees them
+    for (auto& g : groups_) {
+      std::fill(out + k, out + k + g.names.size(), 0.0);
+      g.fn(t, x, Q, out + k);
+      requireFinite(t, out, k, k + g.names.size());
+      k += g.names.size();
+    }
+  }
+
+ protected:
+  void freeze() { frozen_ = true; }
+
+ private:
+  struct Group {
+    std::vector<std::string> names;
+    ColumnFunction fn;
+  };
+  void requireFinite(double t, const double* out, std::size_t begin, std::size_t end) const {
+    for (std::size_t i = begin; i < end; ++i)
+      if (!std::isfinite(out[i]))
+        throw std::runtime_error("non-finite value in column '" + columnName(i) + "' at t = " + formatNumber(t) +
+                                 " s: " + formatNumber(out[i]));
+  }
+  std::string columnName(std::size_t i) const {
+    if (i == 0) return "t";
+    if (i < 1 + kNx) return stateNames()[i - 1];
+    if (i < 1 + kNx + kNQ) return kTorqueNames[i - 1 - kNx];
+    i -= 1 + kNx + kNQ;
+    for (const auto& g : groups_) {
+      if (i < g.names.size()) return g.names[i];
+      i -= g.names.size();
+    }
+    return "?";
+  }
+  std::vector<Group> groups_;
+  bool frozen_ = false;
+};
+
+/// Writes trajectory rows to a stream.
+class TrajectoryCsvWriter : public TrajectoryColumns {
+ public:
+  explicit TrajectoryCsvWriter(std::ostream& os) : os_(os) {}
+
   void writeHeader() {
     const std::vector<std::string> c = columns();
     for (std::size_t i = 0; i < c.size(); ++i) os_ << (i ? "," : "") << c[i];
     os_ << '\n';
-    header_written_ = true;
+    freeze();
   }
 
   /// Writes one row. \throws NonFiniteStateError for a non-finite state, std::runtime_error
   /// for any other non-finite value (nothing of the row is written then).
   void writeRow(double t, const VecX& x, const VecTau<double>& Q) {
-    acuav::detail::requireFiniteState(t, x, "trajectory row");
+    buf_.resize(size());
+    values(t, x, Q, buf_.data());
     line_.clear();
-    append(t, "t", t);
-    for (int i = 0; i < kNx; ++i) append(x[i], stateNames()[static_cast<std::size_t>(i)].c_str(), t);
-    for (int i = 0; i < kNQ; ++i) append(Q[i], kTorqueNames[static_cast<std::size_t>(i)], t);
-    for (auto& g : groups_) {
-      buf_.assign(g.names.size(), 0.0);
-      g.fn(t, x, Q, buf_.data());
-      for (std::size_t i = 0; i < g.names.size(); ++i) append(buf_[i], g.names[i].c_str(), t);
+    for (std::size_t i = 0; i < buf_.size(); ++i) {
+      if (i) line_ += ',';
+      appendNumber(line_, buf_[i]);  // the text of printf("%.17g") (docs/performance.md)
     }
     line_ += '\n';
     os_ << line_;
@@ -86,29 +144,14 @@ class TrajectoryCsvWriter {
   long rows() const { return rows_; }
 
  private:
-  struct Group {
-    std::vector<std::string> names;
-    ColumnFunction fn;
-  };
-  void append(double v, const char* name, double t) {
-    if (!std::isfinite(v)) {
-      throw std::runtime_error("non-finite value in column '" + std::string(name) + "' at t = " + formatNumber(t) +
-                               " s: " + formatNumber(v));
-    }
-    if (!line_.empty()) line_ += ',';
-    appendNumber(line_, v);  // the text of printf("%.17g") (docs/performance.md)
-  }
-
   std::ostream& os_;
-  std::vector<Group> groups_;
   std::vector<double> buf_;
   std::string line_;
-  bool header_written_ = false;
   long rows_ = 0;
 };
 
 /// Adds the 20 reactions R (F1c1 ... M242, Eq. 3.85) of forwardDynamics at each row.
-inline void addReactionColumns(TrajectoryCsvWriter& w, const Model& model, const LoadOptions& loads) {
+inline void addReactionColumns(TrajectoryColumns& w, const Model& model, const LoadOptions& loads) {
   std::vector<std::string> names(kReactionNames.begin(), kReactionNames.end());
   auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
   w.addColumns(std::move(names), [model, loads, ws](double, const VecX& x, const VecTau<double>& Q, double* out) {
@@ -120,7 +163,7 @@ inline void addReactionColumns(TrajectoryCsvWriter& w, const Model& model, const
 
 /// Adds the controller's columns (controlColumnNames()) to `w`: each row takes the values of
 /// `*current`, which the caller points at that row's ControlOutput before writeRow().
-inline void addControlColumns(TrajectoryCsvWriter& w, const ControlOutput* const& current) {
+inline void addControlColumns(TrajectoryColumns& w, const ControlOutput* const& current) {
   w.addColumns(controlColumnNames(), [&current](double, const VecX&, const VecTau<double>&, double* out) {
     controlColumnValues(*current, out);
   });
