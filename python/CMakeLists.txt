@@ -40,6 +40,9 @@ set_target_properties(acuav_python PROPERTIES
 target_compile_options(acuav_python PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${ACUAV_WERROR}>:-Werror>)
 target_link_libraries(acuav_python PRIVATE acuav acuav_io Python3::NumPy)
 target_include_directories(acuav_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# acuav.simulate("mission") finds the scenario NAMEs of this source tree (and of $ACUAV_SCENARIO_PATH).
+set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/simulate.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ACUAV_PYTHON_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 if(TARGET acuav_cvode)
   target_link_libraries(acuav_python PRIVATE acuav_cvode)
   target_compile_definitions(acuav_python PRIVATE ACUAV_HAVE_CVODE=1)

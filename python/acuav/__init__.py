@@ -12,7 +12,8 @@ units, radians. See docs/python.md.
 Order of q (10): x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4 (Eq. 2.5); qd the same
 rates; tau (4): T1c3 Tc22 T233 T243 [N m]; R (20): the reactions of Eq. (3.85).
 Batches: q, qd (N, 10) and tau (N, 4) give qdd (N, 10), R (N, 20), computed in C++ with the
-GIL released. rollout() integrates many trajectories in C++ threads.
+GIL released. rollout() integrates many trajectories in C++ threads. linearize() gives the
+exact A, B and the modes at a state; simulate() runs a scenario as `acuav simulate` does.
 """
 import sys as _sys
 
@@ -23,13 +24,19 @@ from ._core import (
     HoverTrim,
     IntegrationError,
     InvalidParameterError,
+    LinearModel,
     Loads,
+    Mode,
     Model,
     SingularConfigurationError,
+    UncontrollableDirection,
     __version__,
+    _simulate,
+    _simulate_batch,
     forward_dynamics,
     hover_state,
     hover_trim,
+    linearize,
     reduced_dynamics,
     rollout,
     stewart,
@@ -43,8 +50,8 @@ except ImportError:  # pragma: no cover
 _sys.modules[__name__ + ".stewart"] = stewart  # `import acuav.stewart` works too
 _HAVE_SIMULATOR = "Simulator" in globals()
 for _cls in (*([Simulator] if _HAVE_SIMULATOR else []), DynamicsResult, ForwardKinematicsError,
-             HoverTrim, IntegrationError, InvalidParameterError, Loads, Model,
-             SingularConfigurationError):
+             HoverTrim, IntegrationError, InvalidParameterError, LinearModel, Loads, Mode, Model,
+             SingularConfigurationError, UncontrollableDirection):
     _cls.__module__ = __name__  # acuav.Model, not acuav._core.Model, in messages and help()
 del _cls
 
@@ -59,11 +66,103 @@ REACTION_NAMES = ("F1c1", "F1c2", "F1c3", "Fc21", "Fc22", "Fc23", "F231", "F232"
 #: Names of a state x = [q, qd] (20): the columns of rollout() and of the CSV files.
 STATE_NAMES = COORDINATE_NAMES + tuple(n + "_dot" for n in COORDINATE_NAMES)
 
+
+
+class SimulationResult:
+    """The result of simulate(): the rows `acuav simulate` writes, as numpy arrays.
+
+    Attributes:
+      name (str): the scenario's name; source (str): its file (or the dict's name).
+      closed_loop (bool): the scenario has a controller.
+      t (ndarray (rows,)): the output times t0, t0 + dt_out, ..., t_end (or the event's time) [s].
+      columns (dict str -> ndarray (rows,)): every CSV column by its header name, in CSV order:
+        t, the 20 states x ... theta4_dot (acuav.STATE_NAMES) [m, rad, m/s, rad/s], the torques
+        T1c3 Tc22 T233 T243 [N m]; closed loop then the controller's columns x_ref ...
+        condition (docs/control.md); with reactions=True the 20 reactions F1c1 ... M242 [N, N m].
+        Read-only views into one array.
+      column_names (list of str): the CSV header.
+      stats (dict): the integrator's counters (steps, rhs_evals, rhs_evals_jacobian,
+        error_test_failures, jacobian_evals, nonlinear_iterations, nonlinear_conv_failures,
+        root_evals, restarts, last_step [s], t_reached [s], wall_seconds [s]).
+      metrics (dict str -> float or None): closed loop, the metrics of metrics.json (tracking
+        errors, maxima, ...; docs/control.md), sampled every metrics_dt of the integration;
+        None for an open loop.
+      targets (list of dict or None): closed loop, one {"metric", "max", "value", "passed"} per
+        target of the scenario; passed (bool or None): all targets met.
+      event (dict or None): {"name", "t"} when an event of the scenario ended the run early.
+    """
+
+    def __init__(self, raw):
+        data = raw.pop("data")
+        data.flags.writeable = False
+        self._data = data
+        self.column_names = list(raw.pop("column_names"))
+        self.columns = {n: data[:, i] for i, n in enumerate(self.column_names)}
+        self.t = self.columns["t"]
+        for k, v in raw.items():
+            setattr(self, k, v)
+        self.passed = None if self.targets is None else all(t["passed"] for t in self.targets)
+
+    def to_numpy(self):
+        """All columns as one new array (rows, len(column_names)), in the order of column_names."""
+        return self._data.copy()
+
+    def __len__(self):
+        return self._data.shape[0]
+
+    def __repr__(self):
+        return (f"acuav.SimulationResult({self.name!r}, {self._data.shape[0]} rows x "
+                f"{self._data.shape[1]} columns, t = {self.t[0]:g} .. {self.t[-1]:g} s"
+                + (", closed loop" if self.closed_loop else "") + ")")
+
+
+def simulate(scenario, *, reactions=False, base_dir=None, **overrides):
+    """simulate(scenario, *, reactions=False, base_dir=None, **overrides) -> SimulationResult
+
+    Runs a scenario the way `acuav simulate --scenario SCENARIO [--set PATH=VALUE ...]
+    [--reactions]` does, with the same loader, runner and column code: the numbers are bit for
+    bit those of its CSV (docs/python.md).
+
+    scenario: a NAME (hover, open-loop, free, altitude-yaw, xy, mission; looked up as the CLI
+      does: $ACUAV_SCENARIO_PATH, then examples/scenarios of the source tree), a FILE path
+      (str or os.PathLike), or a dict in the JSON schema of docs/scenarios.md (relative
+      "params" files are then resolved against base_dir, default the working directory).
+    overrides: PATH=VALUE changes of the document before it is read, the paths of `--set`
+      (docs/scenarios.md): pass dotted paths with a dict, e.g.
+      simulate("mission", **{"params.m1": 0.65, "integrator.method": "rk4"}), or spell "." as
+      "__": simulate("hover", time__t_end=1.0). A value is a number, a bool or a str.
+    reactions: append the 20 reactions F1c1 ... M242 (Eq. 3.85) to the columns.
+
+    The run happens in C++ with the GIL released. Raises ValueError for an unknown scenario, a
+    bad field (the message names it) or a bad override; acuav.IntegrationError or
+    acuav.SingularConfigurationError when the run fails part-way (nothing is returned then).
+    """
+    return SimulationResult(_simulate(scenario, dict(overrides), bool(reactions), base_dir))
+
+
+def simulate_batch(scenarios, *, jobs=0, reactions=False, base_dir=None, **overrides):
+    """simulate_batch(scenarios, *, jobs=0, reactions=False, base_dir=None, **overrides)
+    -> list of SimulationResult
+
+    simulate() of many scenarios at once, run in `jobs` C++ threads (0: one per core) with the
+    GIL released; the results are in the order of `scenarios` and equal, bit for bit, those of
+    simulate() one by one (apart from stats["wall_seconds"]). Each item is a scenario as for
+    simulate(), or a pair (scenario, {PATH: value}) with its own overrides on top of the common
+    **overrides. All scenarios are read (and checked) before any runs; a failed run raises its
+    error after all have run, naming the item ("scenarios[3] ('mission'): ...").
+    """
+    return [SimulationResult(r)
+            for r in _simulate_batch(list(scenarios), int(jobs), dict(overrides), bool(reactions),
+                                     base_dir)]
+
+
 __all__ = [
     "COORDINATE_NAMES", "DynamicsResult", "ForwardKinematicsError", "HoverTrim",
-    "IntegrationError", "InvalidParameterError", "Loads", "Model", "PARAMETER_NAMES",
-    "REACTION_NAMES", "STATE_NAMES", "SingularConfigurationError", "TORQUE_NAMES",
-    "forward_dynamics", "hover_state", "hover_trim", "reduced_dynamics", "rollout", "stewart",
+    "IntegrationError", "InvalidParameterError", "LinearModel", "Loads", "Mode", "Model",
+    "PARAMETER_NAMES", "REACTION_NAMES", "STATE_NAMES", "SimulationResult",
+    "SingularConfigurationError", "TORQUE_NAMES", "UncontrollableDirection", "forward_dynamics",
+    "hover_state", "hover_trim", "linearize", "reduced_dynamics", "rollout", "simulate",
+    "simulate_batch", "stewart",
 ]
 if _HAVE_SIMULATOR:
     __all__.append("Simulator")

@@ -6,7 +6,7 @@ T1c3 Tc22 T233 T243 [N m]; R (20), Eq. (3.85): F1c1 F1c2 F1c3 Fc21 Fc22 Fc23 F23
 F241 F242 F243 [N] M1c1 M1c2 Mc21 Mc23 M231 M232 M241 M242 [N m].
 """
 from os import PathLike
-from typing import Iterator, Optional, Tuple, Union
+from typing import Any, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -117,3 +117,96 @@ class Simulator:
     def qdd(self) -> NDArray: ...
     @property
     def stats(self) -> dict[str, float]: ...
+
+class Mode:
+    """One mode of A: a real eigenvalue, or a complex pair listed once with im > 0."""
+    re: float             # [1/s]
+    im: float             # [1/s], >= 0
+    wn: float             # |lambda| [rad/s]
+    zeta: float           # -re / wn (1 for a zero mode)
+    time_constant: float  # -1/re for re < 0 [s], else 0
+    doubling_time: float  # ln 2 / re for re > 0 [s], else 0
+    period: float         # 2 pi / im for im > 0 [s], else 0
+    zero: bool            # a free coordinate (re = im = wn = 0)
+    dominant: List[str]   # names of the largest eigenvector components
+    pbh_sigma: float
+    controllable: bool    # PBH
+    @property
+    def vector(self) -> npt.NDArray[np.complex128]: ...   # (n,), order of LinearModel.x_names
+    @property
+    def eigenvalue(self) -> complex: ...
+
+class UncontrollableDirection:
+    re: float
+    im: float
+    dominant: List[str]
+    @property
+    def w(self) -> npt.NDArray[np.complex128]: ...
+
+class LinearModel:
+    """x' = A x + B u about (x0, u0) with n kept states (the order of x_names)."""
+    @property
+    def A(self) -> NDArray: ...       # (n, n)
+    @property
+    def B(self) -> NDArray: ...       # (n, 4)
+    @property
+    def dR_dx(self) -> NDArray: ...   # (20, n)
+    @property
+    def dR_du(self) -> NDArray: ...   # (20, 4)
+    @property
+    def K(self) -> Optional[NDArray]: ...  # (4, n) of tilt_servo, else None
+    x_names: List[str]
+    u_names: List[str]
+    r_names: List[str]
+    kept: List[int]                   # indices into the full 20 states
+    @property
+    def x0(self) -> NDArray: ...      # (20,)
+    @property
+    def u0(self) -> NDArray: ...      # (4,)
+    @property
+    def xdot(self) -> NDArray: ...    # f(x0, u0), (20,)
+    @property
+    def modes(self) -> List[Mode]: ...
+    @property
+    def controllable_rank(self) -> int: ...
+    @property
+    def uncontrollable(self) -> List[UncontrollableDirection]: ...
+
+def linearize(model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike,
+              loads: Optional[Loads] = None, remove: Union[None, str, Sequence[str]] = None,
+              tilt_servo: Optional[Tuple[float, float]] = None, modal: bool = True,
+              dominant_fraction: float = 0.3, max_dominant: int = 4, zero_tolerance: float = 1e-7,
+              pbh_tolerance: float = 1e-9, rank_tolerance: float = 1e-9) -> LinearModel:
+    """Exact A = df/dx, B = df/du (AutoDiff), dR/dx, dR/du and the modes at one state:
+    q, qd (10,), tau (4,) [N m]; x = [q, qd] in the order of STATE_NAMES. remove: state names
+    dropped; tilt_servo: (KP, KD) closes T1c3 = tau0 - KP phi3 - KD phi3', Tc22 likewise with
+    phi2. The numbers of `acuav linearize`."""
+
+_Scenario = Union[str, PathLike, Mapping[str, Any]]
+
+class SimulationResult:
+    """The rows `acuav simulate` writes: columns (dict CSV name -> (rows,)), t (rows,) [s]."""
+    name: str
+    source: str
+    closed_loop: bool
+    t: NDArray
+    columns: dict[str, NDArray]
+    column_names: List[str]
+    stats: dict[str, float]
+    metrics: Optional[dict[str, float]]
+    targets: Optional[List[dict[str, Any]]]
+    passed: Optional[bool]
+    event: Optional[dict[str, Any]]
+    t_final: float
+    metrics_dt: float
+    def to_numpy(self) -> NDArray: ...   # (rows, len(column_names))
+    def __len__(self) -> int: ...
+
+def simulate(scenario: _Scenario, *, reactions: bool = False, base_dir: Optional[_Path] = None,
+             **overrides: Union[float, int, bool, str]) -> SimulationResult:
+    """Runs a scenario NAME, FILE or dict (docs/scenarios.md) like `acuav simulate`; overrides
+    are `--set` paths (dotted via a dict, or "__" for "."), bit for bit the CLI's CSV."""
+def simulate_batch(scenarios: Iterable[Union[_Scenario, Tuple[_Scenario, Mapping[str, Any]]]], *,
+                   jobs: int = 0, reactions: bool = False, base_dir: Optional[_Path] = None,
+                   **overrides: Union[float, int, bool, str]) -> List[SimulationResult]:
+    """simulate() of many scenarios in `jobs` C++ threads (GIL released), results in order."""

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/integration/common.hpp"
 #include "acuav/model.hpp"
 
 namespace py = pybind11;
@@ -32,6 +33,16 @@ std::pair<py::ssize_t, bool> vectorRows(const Array& a, py::ssize_t n, const cha
 /// "(3, 10)": a shape for messages.
 std::string shapeString(const py::array& a);
 
+/// A new float64 array (n,) with the elements of an Eigen vector (or anything with size() and []).
+template <typename V> py::array toArray(const V& v) {
+  Array a(static_cast<py::ssize_t>(v.size()));
+  for (py::ssize_t i = 0; i < static_cast<py::ssize_t>(v.size()); ++i) a.mutable_at(i) = v[i];
+  return a;
+}
+
+/// The counters of an integrator run as a dict (acuav.Simulator.stats, SimulationResult.stats).
+py::dict statsDict(const IntegratorStats& st);
+
 /// The load switches of a `loads=` argument (None: every load on).
 LoadOptions loadsOf(const py::handle& loads);
 
@@ -51,5 +62,7 @@ void registerDynamics(py::module_& m);
 void registerStewart(py::module_& m);
 void registerRollout(py::module_& m);
 void registerSimulator(py::module_& m);  // with ACUAV_PYTHON_SIMULATOR
+void registerLinearize(py::module_& m);
+void registerSimulate(py::module_& m);
 
 }  // namespace acuav::python

@@ -97,12 +97,6 @@ py::array reducedDynamicsPy(const py::handle& model_obj, const py::handle& q, co
   return qdd;
 }
 
-template <typename V> py::array toArray(const V& v) {
-  Array a(static_cast<py::ssize_t>(v.size()));
-  for (py::ssize_t i = 0; i < v.size(); ++i) a.mutable_at(i) = v[i];
-  return a;
-}
-
 constexpr const char* kStateDoc = R"(
 Units SI (m, kg, s, N, N m; angles in rad, rates in rad/s).
 q (10), Eq. (2.5), in this order:

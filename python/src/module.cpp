@@ -77,6 +77,23 @@ void rethrowWithContext(const std::string& prefix) {
   }
 }
 
+py::dict statsDict(const IntegratorStats& st) {
+  py::dict d;
+  d["steps"] = st.steps;
+  d["rhs_evals"] = st.rhs_evals;
+  d["rhs_evals_jacobian"] = st.rhs_evals_jacobian;
+  d["error_test_failures"] = st.error_test_failures;
+  d["jacobian_evals"] = st.jacobian_evals;
+  d["nonlinear_iterations"] = st.nonlinear_iterations;
+  d["nonlinear_conv_failures"] = st.nonlinear_conv_failures;
+  d["root_evals"] = st.root_evals;
+  d["restarts"] = st.restarts;
+  d["last_step"] = st.last_step;
+  d["t_reached"] = st.t_reached;
+  d["wall_seconds"] = st.wall_seconds;
+  return d;
+}
+
 void registerErrors(py::module_& m) {
   // Static storage: the translator below outlives this call (pybind11's documented pattern).
   static py::exception<InvalidParameterError> invalid_parameter(m, "InvalidParameterError",
@@ -132,6 +149,8 @@ PYBIND11_MODULE(_core, m) {
   registerDynamics(m);
   registerStewart(m);
   registerRollout(m);
+  registerLinearize(m);
+  registerSimulate(m);
 #if defined(ACUAV_PYTHON_SIMULATOR)
   registerSimulator(m);
 #endif

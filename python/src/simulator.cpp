@@ -128,17 +128,7 @@ good one).)")
         return vecArray(a.data(), kNq);
       }, "accelerations (10,) at the current state with the held torques")
       .def_property_readonly("stats", [](const PySimulator& s) {
-        const IntegratorStats& st = s.sim.stats();
-        py::dict d;
-        d["steps"] = st.steps;
-        d["rhs_evals"] = st.rhs_evals;
-        d["rhs_evals_jacobian"] = st.rhs_evals_jacobian;
-        d["error_test_failures"] = st.error_test_failures;
-        d["jacobian_evals"] = st.jacobian_evals;
-        d["nonlinear_iterations"] = st.nonlinear_iterations;
-        d["restarts"] = st.restarts;
-        d["last_step"] = st.last_step;
-        return d;
+        return statsDict(s.sim.stats());
       }, "the integrator's counters (dict)")
       .def("__repr__", [](const PySimulator& s) {
         std::ostringstream os;
