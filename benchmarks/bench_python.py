@@ -3,13 +3,15 @@
 
     cmake --build build --target acuav_python acuav_python_reference
     PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--build build] [--quick]
+        [--only dynamics|rollout|step]
 
 Targets of issue 15, each a ratio from one run of this script (medians of repeated runs):
   1. forward_dynamics of 100 000 states in one batched call <= 1.3 x the C++ loop over the same
      states (benchmarks/python_reference.cpp, same workspace and output layout);
   2. rollout of 1000 trajectories x 1000 RK4 steps: jobs=2 >= 1.8 x faster than jobs=1;
   3. Simulator.step (RK4) <= 3 us of overhead over the C++ step (when acuav.Simulator exists).
-Prints one line per measurement and a JSON summary on the last line.
+Prints one line per measurement and a JSON summary on the last line (with the 1-minute load
+average before and after: the thread scaling needs two free cores).
 """
 import argparse
 import json
@@ -47,16 +49,28 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", default="build", help="build directory with python_reference")
     ap.add_argument("--quick", action="store_true", help="smaller sizes (a smoke run, no verdicts)")
+    ap.add_argument("--only", choices=("dynamics", "rollout", "step"),
+                    help="one measurement only (rollout needs no python_reference)")
     args = ap.parse_args()
     ref = pathlib.Path(args.build) / "python_reference"
-    if not ref.exists():
+    if args.only != "rollout" and not ref.exists():
         sys.exit(f"bench_python: {ref} not found; build the target acuav_python_reference")
     model = acuav.Model()
-    summary = {"cores": os.cpu_count()}
+    summary = {"cores": os.cpu_count(), "load_average_1min": os.getloadavg()[0]}
     n = 10_000 if args.quick else 100_000
     reps = 3 if args.quick else 7
+    if args.only in (None, "dynamics"):
+        bench_dynamics(model, ref, n, reps, summary)
+    if args.only in (None, "rollout"):
+        bench_rollout(model, args.quick, summary)
+    if args.only in (None, "step"):
+        bench_step(model, ref, args.quick, reps, summary)
+    summary["load_average_1min_after"] = os.getloadavg()[0]
+    print(json.dumps(summary))
 
-    # 1. Batched forward dynamics vs the C++ loop.
+
+def bench_dynamics(model, ref, n, reps, summary):
+    """1. Batched forward dynamics vs the C++ loop."""
     q, qd, tau = states(n)
     with tempfile.NamedTemporaryFile(suffix=".bin") as f:
         np.hstack([q, qd, tau]).astype("<f8").tofile(f.name)
@@ -71,8 +85,10 @@ def main():
           f"ratio {ratio:.3f} (target <= 1.3); {t_py / n * 1e9:.0f} ns per state")
     summary.update(fd_batch_n=n, fd_python_s=t_py, fd_cpp_s=t_cpp, fd_ratio=ratio)
 
-    # 2. rollout thread scaling.
-    B, T = (200, 200) if args.quick else (1000, 1000)
+
+def bench_rollout(model, quick, summary):
+    """2. rollout thread scaling."""
+    B, T = (200, 200) if quick else (1000, 1000)
     trim = acuav.hover_trim(model)
     q0 = np.zeros((B, 10))
     qd0 = np.zeros((B, 10))
@@ -88,8 +104,11 @@ def main():
     summary.update(rollout_B=B, rollout_T=T, rollout_jobs1_s=t1, rollout_jobs2_s=t2,
                    rollout_scaling=t1 / t2)
 
-    # 3. Simulator.step overhead (needs acuav.Simulator).
-    steps = 20_000 if args.quick else 200_000
+
+def bench_step(model, ref, quick, reps, summary):
+    """3. Simulator.step overhead (needs acuav.Simulator)."""
+    trim = acuav.hover_trim(model)
+    steps = 20_000 if quick else 200_000
     t_step_cpp = float(subprocess.run([str(ref), "rk4-step", str(steps), str(reps)], check=True,
                                       capture_output=True, text=True).stdout)
     summary["rk4_step_cpp_s"] = t_step_cpp
@@ -109,7 +128,6 @@ def main():
         summary.update(sim_step_s=t_sim, sim_overhead_s=t_sim - t_step_cpp)
     else:
         print(f"C++ RK4 step {t_step_cpp * 1e6:.2f} us; acuav.Simulator not available: no overhead figure")
-    print(json.dumps(summary))
 
 
 if __name__ == "__main__":
