@@ -233,7 +233,7 @@ std::string metricsPath(const SimulateArgs& a) {
 /// place of the file's, then the time and integrator flags.
 Scenario loadSimulateScenario(const SimulateArgs& a) {
   ScenarioSource src = readScenarioSource(a.scenario);
-  for (const std::string& set : a.sets) applySet(src, set);
+  for (const std::string& set : a.sets) cli::applySet(src, set);  // not io::applySet (ADL)
   io::ScenarioOverrides ov;
   if (!a.model.path.empty() || (a.model.option && a.model.option->count() > 0)) ov.model = a.model.load();
   if (!a.controller_params.empty()) {
