@@ -26,6 +26,7 @@
 #include "scenario_source.hpp"
 #include "sweep_output.hpp"
 #include "sweep_plan.hpp"
+#include "sweep_sample.hpp"
 
 namespace acuav::cli {
 namespace {
@@ -34,7 +35,8 @@ constexpr unsigned kSweepMaxJobs = 1024;
 
 struct SweepArgs {
   std::string scenario, out, t_end, jobs = "1", shard;
-  std::vector<std::string> vary;
+  std::vector<std::string> vary, sample;
+  std::string runs, seed;
   bool quiet = false;
 };
 
@@ -49,16 +51,22 @@ struct SweepRow {
   RunSummary::Status status = RunSummary::Status::kOk;
 };
 
-/// Run `index` of the grid: its values, its scenario, its run, its CSV row.
-SweepRow runSweepPoint(const SweepPlan& plan, const SweepColumns& cols, std::size_t index) {
-  const std::vector<double> point = plan.grid.point(index);
+/// Run `index` = g N + s: grid point g with sample s of the N per point (sweep_sample.hpp); its
+/// values (the grid's, then the draws), its scenario, its run, its CSV row.
+SweepRow runSweepPoint(const SweepPlan& plan, const SweepSampling& sampling, const SweepColumns& cols, std::size_t index) {
+  const std::size_t per = sampling.perPoint();
+  std::vector<double> point = plan.grid.point(index / per);
+  if (sampling.active()) {
+    const std::vector<double> drawn = sampling.point(index % per);
+    point.insert(point.end(), drawn.begin(), drawn.end());
+  }
   Scenario s;
   try {
     s = plan.scenarioAt(point);
   } catch (const std::exception& e) {
     std::string values;
     for (std::size_t a = 0; a < point.size(); ++a)
-      values += (a ? ", " : "") + plan.grid.axes[a].path + " = " + io::formatNumber(point[a]);
+      values += (a ? ", " : "") + cols.paths[a] + " = " + io::formatNumber(point[a]);
     throw BadRun("sweep run " + std::to_string(index) + (values.empty() ? "" : " (" + values + ")") + ": " + e.what());
   }
   const RunSummary r = summarizeRun(s);
@@ -103,8 +111,10 @@ int runSweep(const SweepArgs& a) {
 
   // 2. The grid, its slice and the threads.
   for (const std::string& v : a.vary) addSweepAxis(plan, v);
+  const SweepSampling sampling = addSweepSamples(plan, base, a.sample, a.runs, a.seed);
   SweepColumns cols;
   for (const SweepAxis& ax : plan.grid.axes) cols.paths.push_back(ax.path);
+  for (const auto& p : sampling.plan.params) cols.paths.push_back(p.path);
   cols.closed_loop = base.closedLoop();
   if (base.controller)
     for (const ControlTarget& t : base.controller->targets) cols.targets.push_back(t.metric);
@@ -133,7 +143,7 @@ int runSweep(const SweepArgs& a) {
   };
   try {
     parallelFor(count, jobs, [&](std::size_t k) {
-      rows[k] = runSweepPoint(plan, cols, shard_k - 1 + k * shard_n);
+      rows[k] = runSweepPoint(plan, sampling, cols, shard_k - 1 + k * shard_n);
       ++done;
     }, tick);
   } catch (const BadRun& e) {
@@ -146,6 +156,7 @@ int runSweep(const SweepArgs& a) {
                       sweepDigest(plan.source.doc.dump()) + " t_end=" +
                       (plan.t_end ? io::formatNumber(*plan.t_end) : std::string("scenario"));
   for (const SweepAxis& ax : plan.grid.axes) first += " vary=" + ax.path + "=" + ax.spec;
+  first += sampling.describe();
   std::ostream& os = out->stream();
   os << first << '\n' << cols.header();
   std::size_t ok = 0, event = 0;
@@ -177,6 +188,19 @@ const char* const kSweepFooter =
     "        v1,v2,...  the values listed.\n"
     "  Every point is checked like a scenario file; a bad point (e.g. t_end < t0) stops the\n"
     "  sweep with exit 2 and names the run.\n"
+    "Sampling (Monte Carlo): each --sample PATH=DIST draws PATH from DIST in each of --runs N\n"
+    "  samples; PATH*=DIST multiplies the scenario's value by the draw (params.m1*=uniform(0.9,1.1)\n"
+    "  is +-10 %), PATH+=DIST adds it (initial.q.x+=normal(0,1e-3)).\n"
+    "  DIST: normal(mu,sigma) | uniform(a,b) | lognormal(mu,sigma) (of log x) |\n"
+    "        truncnormal(mu,sigma,a,b) (normal conditioned on [a, b]).\n"
+    "  Parameter k (the k-th --sample, 0-based) of sample s is a function of (--seed, s, k) only\n"
+    "  (Philox4x32-10, a counter-based generator): the same draws on every thread and shard.\n"
+    "  With --vary, every grid point gets the same N samples: run = g N + s. Each sampled PATH\n"
+    "  is a column after the --vary columns (the value used, after *= or +=).\n"
+    "  A sampled params.NAME changes the PLANT only: a controller without \"params\" of its own\n"
+    "  keeps a copy of the file's nominal ones; controller.params.NAME draws the controller's\n"
+    "  model. *= and += start from the file's value, else the loaded one (Table 6.1, the hover\n"
+    "  start's initial.q.phi1p, ...).\n"
     "Output: a first line '# acuav-sweep/1 runs=N ...' (the grid, scenario digest, t_end), then\n"
     "  CSV: run, one column per PATH, status (ok | event | failed), reason, t_final,\n"
     "  x y z phi1p phi2p phi3p at t_final, max_abs_phi1p max_abs_phi2p max_abs_phi2 (over the\n"
@@ -193,12 +217,17 @@ const char* const kSweepFooter =
     "Example: 200 amplitudes of the T1c3 ramp of the open-loop scenario on 2 threads:\n"
     "  acuav sweep --scenario open-loop --vary 'torques.T1c3.points[1][1]=0:1e-4:200' \\\n"
     "              --jobs 2 --out sweep.csv\n"
-    "Exit status: 0 success (also with failed runs); 2 bad input (scenario, --vary, --shard,\n"
-    "  --jobs, --t-end, unwritable --out), one line on stderr; the previous --out stays intact.";
+    "Monte-Carlo example: the mission with the plant's base mass +-10 % (the controller keeps\n"
+    "  its model), 1000 runs; then the report (acuav sweep-report):\n"
+    "  acuav sweep --scenario mission --sample 'params.m1*=uniform(0.9,1.1)' --runs 1000 \\\n"
+    "              --seed 1 --jobs 2 --out mc.csv\n"
+    "Exit status: 0 success (also with failed runs); 2 bad input (scenario, --vary, --sample,\n"
+    "  --runs, --seed, --shard, --jobs, --t-end, unwritable --out), one line on stderr; the\n"
+    "  previous --out stays intact.";
 
 const CommandRegistrar kSweep{Command{
     "sweep",
-    "Run a scenario (open or closed loop) over a parameter grid (--vary), on --jobs threads or as --shard K/N, one summary row per run",
+    "Run a scenario (open or closed loop) over a parameter grid (--vary) and/or Monte-Carlo samples (--sample), on --jobs threads or as --shard K/N, one summary row per run",
     [](CLI::App& sub) -> std::function<int()> {
       auto a = std::make_shared<SweepArgs>();
       sub.add_option("--scenario", a->scenario, "scenario NAME (hover, open-loop, free, ...) or a FILE.json")
@@ -208,6 +237,12 @@ const CommandRegistrar kSweep{Command{
           ->type_name("PATH=SPEC")
           ->expected(1)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      sub.add_option("--sample", a->sample, "one sampled parameter: PATH=DIST, PATH*=DIST or PATH+=DIST (repeatable; see below)")
+          ->type_name("PATH=DIST")
+          ->expected(1)
+          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      sub.add_option("--runs", a->runs, "Monte-Carlo samples (per grid point with --vary); needs --sample")->type_name("N");
+      sub.add_option("--seed", a->seed, "seed of the sampler, 0 ... 2^64-1 (default 0)")->type_name("S");
       sub.add_option("--t-end", a->t_end, "end time of every run [s] (default: the scenario's time.t_end)")->type_name("T");
       sub.add_option("--jobs", a->jobs, "threads (default 1; 0 = one per core)")->type_name("N");
       sub.add_option("--shard", a->shard, "run only the K-th of N round-robin slices of the grid (1-based)")

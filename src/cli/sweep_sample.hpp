@@ -12,8 +12,15 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "acuav/io/json_path.hpp"
+#include "acuav/io/params_json.hpp"
 #include "acuav/scenario/sampling.hpp"
+#include "acuav/scenario/scenario.hpp"
+#include "acuav/state.hpp"
 #include "command.hpp"
+#include "sweep_plan.hpp"
 
 namespace acuav::cli {
 
@@ -112,6 +119,86 @@ SweepSampling parseSweepSampling(const std::vector<std::string>& samples, const 
     out.ops.push_back(op);
     out.base.push_back(value);
   }
+  return out;
+}
+
+/// The --sample parameters of `plan`'s scenario (`base` is its loaded form): resolves every
+/// PATH like --vary does (paths into "params" and "controller.params" reach every parameter),
+/// appends the paths to plan.paths after the grid's, and multiplies plan.runs by --runs. The
+/// value at PATH that *= and += start from is the file's, else the loaded model's (a parameter
+/// the file leaves at Table 6.1). A key the file lacks is accepted when the scenario takes it.
+/// \throws UsageError naming the option.
+inline SweepSampling addSweepSamples(SweepPlan& plan, const Scenario& base, const std::vector<std::string>& samples,
+                                     const std::string& runs, const std::string& seed) {
+  std::vector<std::string> varied;
+  for (const SweepAxis& ax : plan.grid.axes) varied.push_back(ax.path);
+  // A sampled plant parameter changes the plant only: a controller without a model of its own
+  // (which would follow the plant's "params") first gets a copy of the file's, nominal, one.
+  nlohmann::json& doc = plan.source.doc;
+  const bool plant = std::any_of(samples.begin(), samples.end(), [](const std::string& s) {
+    return s.rfind("params.", 0) == 0 || s.rfind("params[", 0) == 0;
+  });
+  if (plant && base.controller && doc.is_object() && doc.contains("controller") && doc["controller"].is_object() &&
+      !doc["controller"].contains("params")) {
+    try {
+      io::materializeParams(doc, "controller.params.", plan.source.base_dir);
+    } catch (const std::exception& e) {
+      throw UsageError(std::string("--sample: ") + e.what());
+    }
+  }
+  // The document with every parameter and initial coordinate written out, for the values that
+  // *= and += start from (a parameter the file leaves at Table 6.1, a hover start's x).
+  nlohmann::json full = doc;
+  if (full.is_object()) {
+    full["params"] = io::toJson(base.model);
+    if (base.controller && full.contains("controller") && full["controller"].is_object())
+      full["controller"]["params"] = io::toJson(base.controller->model ? *base.controller->model : base.model);
+    nlohmann::json& ini = full["initial"];
+    if (ini.is_null()) ini = nlohmann::json::object();
+    if (ini.is_object()) {
+      for (const char* key : {"q", "qd"}) {
+        if (ini.contains(key) && !ini[key].is_object()) continue;  // an array: its own values
+        const bool rates = key[1] == 'd';
+        const VecQ<double>& v = rates ? base.qd0 : base.q0;
+        for (int i = 0; i < kNq; ++i) {
+          const std::string name = kCoordNames[static_cast<std::size_t>(i)];
+          for (const std::string& k : rates ? std::vector<std::string>{name, name + "_dot"} : std::vector<std::string>{name})
+            if (!ini[key].contains(k)) ini[key][k] = v[i];
+        }
+      }
+    }
+  }
+  std::vector<io::JsonPath> found;
+  SweepSampling out = parseSweepSampling(
+      samples, runs, seed, varied, [&](const std::string& flag, const std::string& text, bool need_value) {
+        io::JsonPath p = resolveScenarioPath(flag, plan.source, text, /*any_type=*/false);
+        double value = 0;
+        if (p.exists) {
+          value = plan.source.doc[p.pointer].get<double>();
+        } else if (need_value) {
+          if (!full.contains(p.pointer) || !full[p.pointer].is_number())
+            throw UsageError(flag + ": path '" + text + "': " + p.missing + "; *= and += need a number there");
+          value = full[p.pointer].get<double>();
+        }
+        found.push_back(p);
+        return std::pair<std::string, double>(p.canonical, value);
+      });
+  if (!out.active()) return out;
+  const std::vector<double> first = out.point(0);
+  for (std::size_t k = 0; k < found.size(); ++k) {
+    if (found[k].exists) continue;
+    nlohmann::json j = plan.source.doc;
+    io::assignNumber(j, found[k], first[k]);
+    try {
+      (void)io::scenarioFromJson(j, plan.source.path, plan.source.base_dir);
+    } catch (const std::exception& e) {
+      throw UsageError("--sample '" + samples[k] + "': path '" + found[k].text + "': " + found[k].missing +
+                       ", and the scenario does not take it: " + e.what());
+    }
+  }
+  plan.paths.insert(plan.paths.end(), found.begin(), found.end());
+  if (plan.runs > kSweepMaxRuns / out.perPoint()) throw UsageError("--runs: the sweep has more than 1e9 runs");
+  plan.runs *= out.perPoint();
   return out;
 }
 
