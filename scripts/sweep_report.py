@@ -109,7 +109,7 @@ class Sweep:
             raise BadInput(f"'{path}': expected the columns run, PARAMETERS..., status, ...; got {','.join(self.header[:4])}...")
         s = self.header.index("status")
         self.params = self.header[1:s]
-        self.sampled = [m.group(1) for m in re.finditer(r" sample=([^=]+)=", first)]
+        self.sampled = [m.group(1) for m in re.finditer(r" sample=([^=*+]+)[*+]?=", first)]  # PATH=, PATH*=, PATH+=
         col = {name: [r[i] for r in self.rows] for i, name in enumerate(self.header)}
         self.run = [int(v) for v in col["run"]]
         self.status = col["status"]

@@ -31,8 +31,14 @@ tmp=$(mktemp -d /tmp/acuav_slurm.XXXXXX)
 chmod 700 "$tmp"
 mkdir -p "$tmp"/{munge,state,spool,log,out}
 
-# The sweep under test ($runs runs). TODO(#17): the closed-loop Monte Carlo once --sample lands.
-sweep_args=(--scenario open-loop --t-end 1 --vary "torques.T1c3.points[1][1]=0:1e-4:$runs")
+# The sweep under test: a $runs-run closed-loop Monte Carlo of the mission (the computed-torque
+# controller with its nominal model, the plant's base mass and yaw inertia +-10 %, its lift fit
+# +-20 %, a 1 mm x offset), cut to its first ACUAV_SLURM_T_END = 0.1 s (10 controller output
+# intervals) so that the 2 x $runs runs cost seconds, also under the sanitizers.
+t_end=${ACUAV_SLURM_T_END:-0.1}
+sweep_args=(--scenario mission --t-end "$t_end" --sample 'params.m1*=uniform(0.9,1.1)'
+  --sample 'params.J13*=uniform(0.9,1.1)' --sample 'params.pF2*=uniform(0.8,1.2)'
+  --sample 'initial.q.x+=uniform(-0.001,0.001)' --runs "$runs" --seed 2026)
 if [ -n "${ACUAV_SLURM_SWEEP:-}" ]; then
   read -r -a sweep_args <<< "$ACUAV_SLURM_SWEEP"  # override (whitespace-separated, no quoting)
 fi
@@ -123,8 +129,10 @@ done
 echo "test_slurm.sh: Slurm up ($(sinfo -V), node $node, $cpus CPUs) after $(since "$start") s"
 
 # 4. The reference: the same sweep in one process on this machine.
+t0=$(date +%s%N)
 "$acuav" sweep "${sweep_args[@]}" --jobs "$cpus" --quiet --out "$tmp/single.csv" \
   || fail "the single-machine sweep failed"
+echo "test_slurm.sh: the single-machine sweep ($runs runs, --jobs $cpus) took $(since "$t0") s"
 
 # 5. The 4-task array and the merge job, waited for.
 t0=$(date +%s%N)
@@ -137,5 +145,9 @@ for k in 1 2 3 4; do [ -s "$tmp/out/shard_$k.csv" ] || fail "shard_$k.csv missin
 [ "$(ls "$tmp"/out/slurm-*_*.out | wc -l)" = 4 ] || fail "expected the logs of 4 array tasks in $tmp/out"
 cmp "$tmp/single.csv" "$tmp/out/sweep.csv" || fail "the merged output differs from the single-machine run"
 rows=$(($(wc -l < "$tmp/out/sweep.csv") - 2))
+if [ -z "${ACUAV_SLURM_SWEEP:-}" ]; then
+  [ "$rows" = "$runs" ] || fail "expected $runs rows in sweep.csv, got $rows"
+  sed -n 2p "$tmp/out/sweep.csv" | grep -q ',all_passed$' || fail "sweep.csv has no closed-loop columns"
+fi
 echo "test_slurm.sh: merged sweep.csv ($rows runs) equals the single-machine run byte for byte"
 ok=1

@@ -229,22 +229,25 @@ TEST_CASE("acuav sweep --sample: bad input exits 2 with one line naming the opti
   CHECK_FALSE(std::filesystem::exists(file("bad.csv")));
 }
 
-TEST_CASE("acuav sweep-report on a sampled sweep: report.md, report.json and the plots", "[sweep][cli][sample]") {
+TEST_CASE("acuav sweep-report on a sampled sweep: report.md names the sampled parameters (=, *=, +=)", "[sweep][cli][sample]") {
   if (!acuav::test::haveCli()) return;
   if (std::system("/usr/bin/python3 -c 'import numpy, scipy, matplotlib' > /dev/null 2>&1") != 0) {
     WARN("/usr/bin/python3 lacks numpy, scipy or matplotlib: skipped");
     return;
   }
-  sweepTo(kTwoParams, "rep.csv");
-  const Run r = acuavRun("sweep-report '" + file("rep.csv") + "' --out-dir '" + file("rep") + "' --worst 3 --worst-by steps");
+  // The plots are checked by tests/test_sweep_report.py; here the sampled columns are found
+  // through '=', '*=' and '+=' of the first line.
+  sweepTo("--scenario open-loop --t-end 0.2 --sample '" + kAmp + "*=uniform(0.9,1.1)' --sample 'torques.T1c3.points[1][0]+=normal(0,0.01)' --sample 'integrator.rtol=lognormal(-20,0.5)' --runs 24 --seed 3",
+          "rep.csv");
+  const Run r = acuavRun("sweep-report '" + file("rep.csv") + "' --out-dir '" + file("rep") +
+                         "' --worst 3 --worst-by steps --metric steps --plots none");
   INFO(r.err);
   REQUIRE(r.status == 0);
   const std::string md = acuav::test::readText(file("rep/report.md"));
   CHECK_THAT(md, Contains("24 runs (ok 24)"));
-  CHECK_THAT(md, Contains("`" + kAmp + "` (sampled)"));
+  CHECK_THAT(md, Contains("`" + kAmp + "` (sampled), `torques.T1c3.points[1][0]` (sampled), `integrator.rtol` (sampled)"));
   CHECK_THAT(md, Contains("## The 3 worst runs by steps"));
   CHECK(std::filesystem::exists(file("rep/report.json")));
-  CHECK(std::filesystem::exists(file("rep/scatter_steps.png")));
   const Run bad = acuavRun("sweep-report '" + file("nothing.csv") + "' --out-dir '" + file("rep") + "'");
   CHECK(bad.status == 2);
   CHECK_THAT(bad.err, Contains("cannot read"));
