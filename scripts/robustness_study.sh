@@ -7,17 +7,25 @@
 #   bash scripts/robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]    (defaults: 1000 runs, 2 jobs)
 #
 # Writes OUT_DIR/sweep.csv and OUT_DIR/report/ (report.md, report.json, PNGs). Extra arguments
-# for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4").
+# for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4" or "--t-end 3").
+# Kd (passive roll/pitch damping, Eq. 4.23) is a mechanical, not an aerodynamic, coefficient
+# and stays nominal; so do the lengths and offsets.
 set -euo pipefail
 acuav=${1:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 out=${2:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 runs=${3:-1000}
 jobs=${4:-2}
 args=(--scenario mission --runs "$runs" --seed 2026)
-for p in m1 m2 m3 m4 J11 J12 J13 J21 J22 J23 J31 J32 J33 J41 J42 J43; do
+# The rotors' transverse inertias J31 = J32 and J41 = J42 stay nominal: the model needs each
+# pair equal (axisymmetric rotors) and the draws are independent.
+for p in m1 m2 m3 m4 J11 J12 J13 J21 J22 J23 J33 J43; do
   args+=(--sample "params.$p*=uniform(0.9,1.1)")         # masses and inertias +-10 %
 done
-for p in CD pF1 pF2 pM1 pM2 pM0h pM1h pM2h Kd cDrag; do
+# Fin drag (Eq. 3.33), lift fit (3.48), the low-speed rotor drag-torque fit (3.53: the rotors
+# hover at 628 rad/s, below the hand-over to the high-speed fit at 1046 rad/s), translational
+# drag (4.24). The high-speed fit pM0h pM1h pM2h stays nominal: +-20 % on its coefficients
+# drawn independently makes the two fits miss each other (no omega_switch: the model refuses).
+for p in CD pF1 pF2 pM1 pM2 cDrag; do
   args+=(--sample "params.$p*=uniform(0.8,1.2)")         # aerodynamic coefficients +-20 %
 done
 for c in x y z; do
