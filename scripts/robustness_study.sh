@@ -37,4 +37,8 @@ done
 mkdir -p "$out"
 # shellcheck disable=SC2086
 "$acuav" sweep "${args[@]}" --jobs "$jobs" ${ACUAV_STUDY_ARGS:-} --out "$out/sweep.csv"
-"$acuav" sweep-report "$out/sweep.csv" --out-dir "$out/report"
+# The report of the targets' metrics and the cost (all 45 metrics x 24 parameters: 2.5 min of
+# plotting); ACUAV_REPORT_ARGS replaces the selection (e.g. "" for every metric).
+report_args=${ACUAV_REPORT_ARGS---metric point_final --metric yaw_final_deg --metric z_max --metric steps}
+# shellcheck disable=SC2086
+"$acuav" sweep-report "$out/sweep.csv" --out-dir "$out/report" $report_args
