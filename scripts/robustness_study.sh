@@ -7,7 +7,8 @@
 #   bash scripts/robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]    (defaults: 1000 runs, 2 jobs)
 #
 # Writes OUT_DIR/sweep.csv and OUT_DIR/report/ (report.md, report.json, PNGs). Extra arguments
-# for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4" or "--t-end 3").
+# for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4" or "--t-end 3"), another
+# scenario file in ACUAV_STUDY_SCENARIO (default: the built-in mission).
 # Kd (passive roll/pitch damping, Eq. 4.23) is a mechanical, not an aerodynamic, coefficient
 # and stays nominal; so do the lengths and offsets.
 set -euo pipefail
@@ -15,7 +16,7 @@ acuav=${1:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 out=${2:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 runs=${3:-1000}
 jobs=${4:-2}
-args=(--scenario mission --runs "$runs" --seed 2026)
+args=(--scenario "${ACUAV_STUDY_SCENARIO:-mission}" --runs "$runs" --seed 2026)
 # The rotors' transverse inertias J31 = J32 and J41 = J42 stay nominal: the model needs each
 # pair equal (axisymmetric rotors) and the draws are independent.
 for p in m1 m2 m3 m4 J11 J12 J13 J21 J22 J23 J33 J43; do
