@@ -8,7 +8,7 @@
 #
 # Writes OUT_DIR/sweep.csv and OUT_DIR/report/ (report.md, report.json, PNGs). Extra arguments
 # for `acuav sweep` can come in ACUAV_STUDY_ARGS (e.g. "--shard 1/4" or "--t-end 3"), another
-# scenario file in ACUAV_STUDY_SCENARIO (default: the built-in mission).
+# scenario file in ACUAV_STUDY_SCENARIO (default: examples/scenarios/mission.json at rtol 1e-6).
 # Kd (passive roll/pitch damping, Eq. 4.23) is a mechanical, not an aerodynamic, coefficient
 # and stays nominal; so do the lengths and offsets.
 set -euo pipefail
@@ -16,7 +16,18 @@ acuav=${1:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 out=${2:?usage: robustness_study.sh ACUAV OUT_DIR [RUNS [JOBS]]}
 runs=${3:-1000}
 jobs=${4:-2}
-args=(--scenario "${ACUAV_STUDY_SCENARIO:-mission}" --runs "$runs" --seed 2026)
+mkdir -p "$out"
+# The mission at rtol 1e-6, atol 1e-8 (the file: 1e-8, 1e-10): at 1e-8 some perturbed runs
+# creep (55 000 BDF steps, 1.1 million RHS evaluations in [5, 9] s, 100 times the others;
+# docs/robustness.md); at 1e-6 they take 3000-4000 steps, and the final point of the runs
+# checked moves by < 2e-7 m against a 1e-2 m target.
+here=$(cd "$(dirname "$0")" && pwd)
+scenario=${ACUAV_STUDY_SCENARIO:-$out/mission.json}
+if [ -z "${ACUAV_STUDY_SCENARIO:-}" ]; then
+  sed 's/"rtol": 1e-8, "atol": 1e-10/"rtol": 1e-6, "atol": 1e-8/' "$here/../examples/scenarios/mission.json" > "$scenario"
+  grep -q '"rtol": 1e-6, "atol": 1e-8' "$scenario" || { echo "robustness_study.sh: mission.json has changed; update the sed" >&2; exit 1; }
+fi
+args=(--scenario "$scenario" --runs "$runs" --seed 2026)
 # The rotors' transverse inertias J31 = J32 and J41 = J42 stay nominal: the model needs each
 # pair equal (axisymmetric rotors) and the draws are independent.
 for p in m1 m2 m3 m4 J11 J12 J13 J21 J22 J23 J33 J43; do
@@ -35,7 +46,6 @@ done
 for c in phi1p phi2p phi3p; do
   args+=(--sample "initial.q.$c+=uniform(-0.017453292519943295,0.017453292519943295)")  # +-1 deg
 done
-mkdir -p "$out"
 # shellcheck disable=SC2086
 "$acuav" sweep "${args[@]}" --jobs "$jobs" ${ACUAV_STUDY_ARGS:-} --out "$out/sweep.csv"
 # The report of the targets' metrics and the cost (all 45 metrics x 24 parameters: 2.5 min of
