@@ -33,9 +33,10 @@ mkdir -p "$tmp"/{munge,state,spool,log,out}
 
 # The sweep under test: a $runs-run closed-loop Monte Carlo of the mission (the computed-torque
 # controller with its nominal model, the plant's base mass and yaw inertia +-10 %, its lift fit
-# +-20 %, a 1 mm x offset), cut to its first ACUAV_SLURM_T_END = 0.1 s (10 controller output
-# intervals) so that the 2 x $runs runs cost seconds, also under the sanitizers.
-t_end=${ACUAV_SLURM_T_END:-0.1}
+# +-20 %, a 1 mm x offset), cut to its first ACUAV_SLURM_T_END = 0.02 s (2 output intervals of
+# the controller): under CI's ASan build a run costs 0.10 s of CPU at 0.02 s and 0.19 s at
+# 0.1 s, most of it the set-up (loading, hover trim), so 2 x $runs runs cost ~40 s of CPU.
+t_end=${ACUAV_SLURM_T_END:-0.02}
 sweep_args=(--scenario mission --t-end "$t_end" --sample 'params.m1*=uniform(0.9,1.1)'
   --sample 'params.J13*=uniform(0.9,1.1)' --sample 'params.pF2*=uniform(0.8,1.2)'
   --sample 'initial.q.x+=uniform(-0.001,0.001)' --runs "$runs" --seed 2026)
