@@ -277,8 +277,11 @@ inline Distribution parseDistribution(std::string_view spec) {
     if (!t.empty() && t.front() == '+') t.remove_prefix(1);
     double v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v))
-      fail(std::string(form->params[k]) + " of " + usage + ": expected a finite number, got '" + shown + "'");
+    if (t.empty() || r.ec != std::errc() || r.ptr != t.data() + t.size() || !std::isfinite(v)) {
+      std::string msg(form->params[k]);
+      msg.append(" of ").append(usage).append(": expected a finite number, got '").append(shown).append("'");
+      fail(msg);
+    }
     d.p[k] = v;
   }
   auto positive = [&](std::size_t k) {
