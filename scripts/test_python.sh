@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The Python bindings' check (CI phase after ctest; docs/python.md): a g++ Release build in
-# build-python/ with only what the module and its tests need (the acuav_python module and the
+# The Python bindings' check (CI phase after ctest; docs/python.md): a Release build (g++, or
+# $ACUAV_PYTHON_CXX: CI uses clang++, which builds it faster) in build-python/ with only what the module and its tests need (the acuav_python module and the
 # acuav CLI that the pytest suite compares with to the last bit; no C++ tests or examples), then
 #   /usr/bin/python3 -m pytest tests/python -q
 # the Python examples (outputs under build-python/examples-out/), and an import of the package
