@@ -1,7 +1,7 @@
 /// \file test_pch.hpp
 /// \brief The precompiled header of the test files when -DACUAV_TEST_PCH=ON (tests/CMakeLists.txt):
-///        the heavy headers that most test files include, and explicit instantiation
-///        declarations of the dynamics that tests/test_pch.cpp compiles once. Nothing here may
+///        the heavy headers that most test files include. The dynamics' explicit
+///        instantiations live in acuav::compiled, which the test files link. Nothing here may
 ///        depend on a macro that a test file defines before its includes.
 #pragma once
 
