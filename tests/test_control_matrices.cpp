@@ -96,7 +96,7 @@ TEST_CASE("The printed computed torque (4.13) is ill-posed: B-hat is singular at
 TEST_CASE("Extended system rows phi3'_dd, phi2_dd, phi3_dd equal differences in Q - the z''' row "
           "equals central differences of z'' along the flow at constant Q", "[control]") {
   const acuav::Model m;
-  const acuav::ModelTpl<acuav::ExtendedAD> mad = m.cast<acuav::ExtendedAD>();
+  const acuav::ExtendedControlModel mad(m);
   std::mt19937 rng(11);
   for (int k = 0; k < 7; ++k) {
     Vq q, qd;
@@ -139,7 +139,7 @@ TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition
   Vq q, qd;
   hover(q, qd);
   const acuav::ExtendedControlMatrices e =
-      acuav::extendedControlMatrices(m.cast<acuav::ExtendedAD>(), q, qd);
+      acuav::extendedControlMatrices(acuav::ExtendedControlModel(m), q, qd);
   // z''': only the rotor-torque difference, 2 pF2 |w| / m_tot * (G_33 - G_34) per rotor.
   CHECK(std::abs(e.M(0, acuav::kT1c3)) <= 1e-9);
   CHECK(std::abs(e.M(0, acuav::kTc22)) <= 1e-9);
@@ -204,7 +204,7 @@ TEST_CASE("Computed torque realises the commanded outputs exactly (identity: row
   ref.yaw.rotateTo(0.5, 4, 1.0);
   ref.x.moveTo(0, 6, 2.0);
   const acuav::ComputedTorqueController ctrl(m, ref);
-  const acuav::ModelTpl<acuav::ExtendedAD> mad = m.cast<acuav::ExtendedAD>();
+  const acuav::ExtendedControlModel mad(m);
   std::mt19937 rng(17);
   for (int k = 0; k < 5; ++k) {
     Vq q, qd;

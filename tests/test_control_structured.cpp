@@ -63,7 +63,7 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
           "dense 30x30 path (independent formulation) to 1e-10 relative on 200 random states",
           "[control][structured]") {
   const acuav::Model m;
-  const acuav::ModelTpl<acuav::ExtendedAD> mad = m.cast<acuav::ExtendedAD>();
+  const acuav::ExtendedControlModel mad(m);
   const acuav::ModelTpl<acuav::ExtendedDenseAD> mdense = m.cast<acuav::ExtendedDenseAD>();
   acuav::FlightReference ref;
   ref.z.moveTo(0, 3, 1.0);

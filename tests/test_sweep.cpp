@@ -333,10 +333,17 @@ TEST_CASE("acuav sweep of a closed-loop scenario: each row's metrics and target 
   REQUIRE(s.rows.size() == 2);
   for (std::size_t k = 0; k < 2; ++k) {
     const double m1 = k == 0 ? 0.5 : 0.6;
-    acuav::Scenario ref = acuav::io::loadScenario(std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/mission.json");
-    ref.t_end = 2;
-    ref.model = acuav::io::modelFromJson(nlohmann::json{{"m1", m1}});
-    ref.controller->model = acuav::io::modelFromJson(nlohmann::json{{"m1", 0.55}});
+    // The point written into the file's JSON before it is loaded, so that "initial": {"from":
+    // "hover"} is the hover trim of this plant, as in the sweep (replacing ref.model after the
+    // load would keep the nominal plant's trim: another initial state).
+    const std::string file = std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/mission.json";
+    nlohmann::json j = acuav::io::parseScenarioText(slurp(file), file);
+    j["time"]["t_end"] = 2.0;
+    j["params"] = nlohmann::json{{"m1", m1}};
+    j["controller"]["params"] = nlohmann::json{{"m1", 0.55}};
+    const acuav::Scenario ref = acuav::io::scenarioFromJson(j, file, std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios");
+    REQUIRE(ref.model.m1 == m1);
+    REQUIRE((ref.controller->model && ref.controller->model->m1 == 0.55));
     const acuav::ScenarioResult lib = acuav::runScenario(ref);
     const auto& row = s.rows[k];
     CHECK(row[s.col("status")] == "ok");

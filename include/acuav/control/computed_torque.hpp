@@ -19,8 +19,8 @@
 ///
 /// and solves the 4x4 system (ext) for Q at every call. L and M come from
 /// extended_control_matrices.hpp: the reduced (Kane) form's affine split qdd = G Q + h and its
-/// exact derivative along the motion (one forward-mode AutoDiff pass of the structured solve,
-/// no 30x30 matrix, no heap allocation; the dense 30x30 path is kept as evaluateDense() for the
+/// exact derivative along the motion (a double pass and a five-direction forward-mode AutoDiff
+/// pass of the structured solve, no 30x30 matrix, no heap allocation; the dense 30x30 path is kept as evaluateDense() for the
 /// tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// The controller is a pure function of (t, q, qd), as the integrators require. See
 /// docs/control.md for the analysis, the torque split and every departure from the thesis.
@@ -131,10 +131,10 @@ class ComputedTorqueController {
   /// \param[in] model the controller's internal model (validated by the caller)
   ComputedTorqueController(const Model& model, FlightReference reference,
                            const ComputedTorqueOptions& options = {})
-      : model_(model), model_ad_(std::make_shared<ModelTpl<ExtendedAD>>(model.cast<ExtendedAD>())),
+      : model_(model), model_ext_(std::make_shared<ExtendedControlModel>(model)),
         ref_(std::move(reference)), opt_(options), ws_(std::make_unique<Scratch>()) {}
   ComputedTorqueController(const ComputedTorqueController& o)
-      : model_(o.model_), model_ad_(o.model_ad_), ref_(o.ref_), opt_(o.opt_),
+      : model_(o.model_), model_ext_(o.model_ext_), ref_(o.ref_), opt_(o.opt_),
         ws_(std::make_unique<Scratch>()) {}
   ComputedTorqueController(ComputedTorqueController&&) noexcept = default;
   ComputedTorqueController& operator=(const ComputedTorqueController& o) {
@@ -199,7 +199,7 @@ class ComputedTorqueController {
   const Model& model() const { return model_; }
 
  private:
-  /// The scratch of one evaluation (about 40 kB): each copy of the controller gets its own, so
+  /// The scratch of one evaluation (about 30 kB): each copy of the controller gets its own, so
   /// copies may run in parallel threads; one object must not be evaluated from two threads.
   struct Scratch {
     ExtendedWorkspace ext;      ///< extendedControlMatrices()
@@ -218,24 +218,16 @@ class ComputedTorqueController {
     return F.head<2>() / m;
   }
 
-  /// evaluate() on the structured path: one AutoDiff pass of the reduced form, whose values
-  /// also give the horizontal acceleration. Allocation-free.
+  /// evaluate() on the structured path: the double and the AutoDiff pass of the reduced form;
+  /// the double pass's kinematics and loads also give the horizontal acceleration.
+  /// Allocation-free.
   void evaluateStructured(double t, const VecQ<double>& q, const VecQ<double>& qd,
                           ControlOutput& out, bool with_condition) const {
     Scratch& s = *ws_;
-    extendedControlMatrices(*model_ad_, q, qd, opt_.loads, s.ext, s.e);
-    const KinematicsTpl<ExtendedAD>& k = s.ext.ad.kin;
-    Mat3<double> C01, C02;
-    std::array<Vec3<double>, 4> force;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        C01(i, j) = k.C01(i, j).value();
-        C02(i, j) = k.C02(i, j).value();
-      }
-      for (int b = 0; b < 4; ++b) force[b][i] = s.ext.ad.loads.force[b][i].value();
-    }
+    extendedControlMatrices(*model_ext_, q, qd, opt_.loads, s.ext, s.e);
+    const KinematicsTpl<double>& k = s.ext.value.kin;
     Eigen::Vector3d f_other;
-    const Eigen::Vector2d a_c = horizontalFromLoads(C01, C02, force, &f_other);
+    const Eigen::Vector2d a_c = horizontalFromLoads(k.C01, k.C02, s.ext.value.loads.force, &f_other);
     controlLaw(t, q, qd, s.e, a_c, f_other, out, with_condition);
   }
 
@@ -332,7 +324,7 @@ class ComputedTorqueController {
   }
 
   Model model_;
-  std::shared_ptr<const ModelTpl<ExtendedAD>> model_ad_;  ///< immutable, shared by copies
+  std::shared_ptr<const ExtendedControlModel> model_ext_;  ///< immutable, shared by copies
   FlightReference ref_;
   ComputedTorqueOptions opt_;
   std::unique_ptr<Scratch> ws_;  ///< allocated once per object (never during an evaluation)

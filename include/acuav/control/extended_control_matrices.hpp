@@ -7,8 +7,9 @@
 /// derivative along the motion; only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// Two formulations:
 ///  - extendedControlMatrices(): the controller's path. The reduced (Kane) form
-///    (dynamics/reduced_split.hpp) in forward-mode AutoDiff, one kinematics pass, a workspace
-///    held by the caller, no 30x30 matrix and no heap allocation;
+///    (dynamics/reduced_split.hpp) in double, then in forward-mode AutoDiff along the five
+///    directions of the motion, a workspace held by the caller, no 30x30 matrix and no heap
+///    allocation;
 ///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05),
 ///    kept as the independent reference of tests/test_control_structured.cpp.
 #pragma once
@@ -60,10 +61,10 @@ inline void fillAccelerationRows(ExtendedControlMatrices& e) {
 }
 }  // namespace detail
 
-/// Directions of the controller's forward-mode scalar: 0 is d/dq along qd (known before the
-/// dynamics are solved), 1..10 are d/dqd_i (the directions h and G e_j of the motion are only
-/// known after the solve, so the qd gradient is taken whole and contracted with them).
-constexpr int kExtendedDirections = 1 + kNq;
+/// Directions of the controller's forward-mode scalar: the derivatives along the motion are
+/// needed in five directions of (q, qd), which are known once the double pass has given G and h:
+/// 0 is (qd, h) (d/dt at Q = 0), 1..4 are (0, G e_j) (the change of qd by a unit torque j).
+constexpr int kExtendedDirections = 1 + kNQ;
 using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
 /// The controller's AutoDiff pass, compiled once in acuav::compiled (src/compiled/
@@ -78,66 +79,69 @@ using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirectio
 ACUAV_CONTROLLER_INSTANTIATIONS(extern)
 #endif
 
-/// Scratch of extendedControlMatrices() (about 40 kB, fixed size): hold one per controller.
+/// The controller's model in the two scalars of extendedControlMatrices(), cast once.
+struct ExtendedControlModel {
+  Model value;                 ///< the double pass (G, h)
+  ModelTpl<ExtendedAD> ad;     ///< the AutoDiff pass (their derivatives along the motion)
+  explicit ExtendedControlModel(const Model& m) : value(m), ad(m.cast<ExtendedAD>()) {}
+};
+
+/// Scratch of extendedControlMatrices() (fixed size): hold one per controller.
 struct ExtendedWorkspace {
-  ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the AutoDiff pass: kinematics, loads (their values
-                                       ///< are the double pass), body loads, Cholesky factor
+  ReducedWorkspaceTpl<double> value;   ///< the double pass: kinematics, loads, Cholesky factor
+  ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the AutoDiff pass
   ReducedSplitTpl<ExtendedAD> split;   ///< G and h with their derivatives
 };
 
-/// Computes (ext) at (q, qd) from the reduced form, exactly differentiated in one AutoDiff pass
-/// with the directions (qd, 0) and (0, e_i):
-///   D0[y] = dy/dq qd + dy/dqd h (along the motion at Q = 0),  Dj[y] = dy/dqd G e_j,
-///   L = D0[hz],  M(0, j) = D0[Gz_j] + Dj[hz]   (Gz depends on q only),
-/// rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. The values of the pass are the double
-/// kinematics and loads (ws.ad.kin, ws.ad.loads), for the caller's other uses.
+/// Computes (ext) at (q, qd) from the reduced form in two passes: reducedAffineSplit() in double
+/// gives G and h, then one forward-mode AutoDiff pass of it with the five directions
+///   D0 = (qd, h)  (along the motion at Q = 0),   Dj = (0, G e_j),  j = 0..3,
+/// gives L = D0[hz] and M(0, j) = D0[Gz_j] + Dj[hz] (Gz depends on q only: Dk[Gz_j] = 0, which
+/// gz_qd_dependence reports). Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. The double
+/// kinematics and loads stay in ws.value (kin, loads) for the caller's other uses.
 /// Allocation-free. Equals extendedControlMatricesDense() to rounding.
-/// \param[in] model_ad the controller's model cast to ExtendedAD (cast once by the caller)
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)
-inline void extendedControlMatrices(const ModelTpl<ExtendedAD>& model_ad, const VecQ<double>& q,
+inline void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
                                     const VecQ<double>& qd, const LoadOptions& opt,
                                     ExtendedWorkspace& ws, ExtendedControlMatrices& e) {
   using D = Eigen::Matrix<double, kExtendedDirections, 1>;
+  reducedAffineSplit(model.value, q, qd, opt, ws.value, e.split);
+  const auto& G = e.split.G;
+  const auto& h = e.split.h;
   VecQ<ExtendedAD> qa, qda;
   for (int i = 0; i < kNq; ++i) {
-    D dq = D::Zero();
+    D dq = D::Zero(), dqd;
     dq[0] = qd[i];
+    dqd[0] = h[i];
+    for (int j = 0; j < kNQ; ++j) dqd[1 + j] = G(i, j);
     qa[i] = ExtendedAD(q[i], dq);
-    qda[i] = ExtendedAD(qd[i], D::Unit(1 + i));
+    qda[i] = ExtendedAD(qd[i], dqd);
   }
-  reducedAffineSplit(model_ad, qa, qda, opt, ws.ad, ws.split);
-  auto& G = e.split.G;
-  auto& h = e.split.h;
-  for (int i = 0; i < kNq; ++i) {
-    h[i] = ws.split.h[i].value();
-    for (int j = 0; j < kNQ; ++j) G(i, j) = ws.split.G(i, j).value();
-  }
+  reducedAffineSplit(model.ad, qa, qda, opt, ws.ad, ws.split);
   detail::fillAccelerationRows(e);
   const D& dhz = ws.split.h[kZ].derivatives();
-  const auto grad_qd = dhz.tail<kNq>();  // d hz / d qd
-  e.L[0] = dhz[0] + grad_qd.dot(h);
+  e.L[0] = dhz[0];
   e.gz_qd_dependence = 0;
   for (int j = 0; j < kNQ; ++j) {
     const D& dgz = ws.split.G(kZ, j).derivatives();
-    e.M(0, j) = dgz[0] + grad_qd.dot(G.col(j));
-    for (int k = 0; k < kNQ; ++k)
-      e.gz_qd_dependence = std::max(e.gz_qd_dependence, std::abs(dgz.tail<kNq>().dot(G.col(k))));
+    e.M(0, j) = dgz[0] + dhz[1 + j];
+    e.gz_qd_dependence = std::max(e.gz_qd_dependence, dgz.tail<kNQ>().cwiseAbs().maxCoeff());
   }
 }
 
 /// As above with an internal workspace (on the heap: for tests and one-off analysis).
-inline ExtendedControlMatrices extendedControlMatrices(const ModelTpl<ExtendedAD>& model_ad,
+inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlModel& model,
                                                        const VecQ<double>& q, const VecQ<double>& qd,
                                                        const LoadOptions& opt = {}) {
   auto ws = std::make_unique<ExtendedWorkspace>();
   ExtendedControlMatrices e;
-  extendedControlMatrices(model_ad, q, qd, opt, *ws, e);
+  extendedControlMatrices(model, q, qd, opt, *ws, e);
   return e;
 }
 
-/// Forward-mode scalar of the dense reference, five directions: d/dt along (qd, h) and along
-/// (0, G e_j), j = 0..3.
-using ExtendedDenseAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 5, 1>>;
+/// Forward-mode scalar of the dense reference: the same five directions, d/dt along (qd, h) and
+/// along (0, G e_j), j = 0..3.
+using ExtendedDenseAD = ExtendedAD;
 
 /// The dense reference of extendedControlMatrices() (the controller's path until a24aa05, kept as
 /// an independent formulation for tests/test_control_structured.cpp): the 30x30 system of
