@@ -246,6 +246,20 @@ TEST_CASE("acuav sweep: a failed run and a run ended by an event are rows and no
   CHECK(t > 0);
   CHECK(t < 0.5);
   CHECK(std::stod(s.rows[1][s.col("z")]) == Approx(-0.01).margin(1e-6));
+
+  // A key the file does not have: a whole value is written as an integer, so an integer
+  // setting can be swept (the loader's contract: max_steps is a positive integer, and 1 step
+  // cannot reach 0.5 s), and a real-valued parameter reads it as the double (params.m1 = 1 kg).
+  const std::string bare = path("steps_bare.json");
+  writeFile(bare, R"({"time": {"t_end": 0.5, "dt_out": 0.1}, "initial": {"from": "hover"},
+    "torques": {"T1c3": 1e-4, "T233": -0.3, "T243": 0.3}, "integrator": {"method": "cvode-bdf"}})");
+  const Run b = runCli("sweep --scenario '" + bare + "' --vary integrator.max_steps=1 --vary params.m1=1 --out '" + out + "'");
+  INFO(b.err);
+  REQUIRE(b.status == 0);
+  const Sweep sb = readSweep(out);
+  REQUIRE(sb.rows.size() == 1);
+  CHECK(sb.rows[0][sb.col("status")] == "failed");
+  CHECK_THAT(sb.rows[0][sb.col("reason")], Contains("CV_TOO_MUCH_WORK"));
 }
 
 TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leaves --out as it was", "[sweep][cli]") {

@@ -101,10 +101,12 @@ inline JsonPath resolveJsonPath(const std::string& text, const nlohmann::json& d
   return out;
 }
 
-/// Writes `v` at `p` (creating absent keys): as an integer where the document holds an integer
-/// and v is whole, else as a double.
+/// Writes `v` at `p` (creating absent keys): as an integer where the document holds an integer,
+/// or the key is absent, and v is whole (so that an absent integer setting such as
+/// integrator.max_steps can be set; a real-valued setting reads an integer too), else as a double.
 inline void assignNumber(nlohmann::json& doc, const JsonPath& p, double v) {
-  if (p.integer && v == std::floor(v) && std::abs(v) < 9e15) doc[p.pointer] = static_cast<std::int64_t>(v);
+  if ((p.integer || !p.exists) && v == std::floor(v) && std::abs(v) < 9e15)
+    doc[p.pointer] = static_cast<std::int64_t>(v);
   else doc[p.pointer] = v;
 }
 
