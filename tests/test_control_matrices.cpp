@@ -171,6 +171,14 @@ TEST_CASE("Azimuth map of the x-y cascade: u3^(2) = (c3 s2, s3 s2, c2) - signed 
   CHECK(r.phi2 == 0.0);
   CHECK(r.weight == 0.0);
   CHECK(r.phi3 == Approx(0.0).margin(1e-15));
+  // The rest azimuth modulo pi (identity: (phi2, phi3) and (-phi2, phi3 + pi) give the same
+  // u3^(2)): a platform wound to -3 pi + 0.002 holds the nearest rest + k pi, -3 pi, not
+  // -2 pi (a 180 deg swing of the reference whenever the wanted tilt passes through zero).
+  r = acuav::tiltFromDirection(Eigen::Vector3d(0, 0, 1), -3 * kPi + 0.002, thr, 0.0);
+  CHECK(r.weight == 0.0);
+  CHECK(r.phi3 == Approx(-3 * kPi).epsilon(1e-15));
+  r = acuav::tiltFromDirection(Eigen::Vector3d(0, 0, 1), 0.5 * kPi + 0.1, thr, 0.0);
+  CHECK(r.phi3 == Approx(kPi).epsilon(1e-15));  // 90 deg + 0.1 from rest 0: rest + pi is nearer
   // A large tilt at the current azimuth: exactly (tilt, azimuth).
   r = acuav::tiltFromDirection(dir(0.1, 0.3), 0.3, thr, 0.0);
   CHECK(r.phi2 == Approx(0.1).epsilon(1e-12));

@@ -78,7 +78,7 @@ struct ComputedTorqueOptions {
   /// position leaves an x-y limit cycle whose size scales with it (hover from a 5 mm offset,
   /// 300 s: 27 mm at 0.5 deg, 2.8 mm at 0.05 deg, 0.28 mm at 0.005 deg; docs/control.md).
   double azimuth_tilt_threshold = 0.005 * 3.14159265358979323846 / 180.0;
-  double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad]
+  double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad], modulo pi (the nearest of rest + k pi)
   LoadOptions loads{};      ///< loads of the controller's internal model
 };
 
@@ -104,7 +104,8 @@ struct TiltReference {
 /// shaft tilt and phi2 its size. With a signed phi2 the azimuth is defined modulo pi, so the
 /// reference azimuth is the one nearest to the current phi3 (it never swings by more than 90
 /// deg); phi2* is the projection of the wanted tilt on the current azimuth (so a wrong azimuth
-/// tilts less, never the wrong way), and the azimuth is held at `rest` while the tilt is tiny.
+/// tilts less, never the wrong way), and the azimuth is held at `rest` (modulo pi, the same
+/// rule) while the tilt is tiny.
 inline TiltReference tiltFromDirection(const Eigen::Vector3d& d1, double phi3, double threshold,
                                        double rest) {
   constexpr double kHalfPi = 1.57079632679489661923;
@@ -113,14 +114,20 @@ inline TiltReference tiltFromDirection(const Eigen::Vector3d& d1, double phi3, d
   const double tilt = std::atan2(horizontal, d1[2]);  // 0..pi
   const double along = d1[0] * std::cos(phi3) + d1[1] * std::sin(phi3);
   r.phi2 = std::atan2(along, d1[2]);
-  double delta = 0;
-  if (horizontal > 0) {
-    delta = wrapToPi(std::atan2(d1[1], d1[0]) - phi3);
-    if (delta > kHalfPi) delta -= 2 * kHalfPi;
-    if (delta < -kHalfPi) delta += 2 * kHalfPi;
-  }
+  // An angle difference folded into [-pi/2, pi/2]: phi3 and phi3 + pi are the same shaft
+  // direction (with -phi2), so the nearest equivalent is at most 90 deg away.
+  auto fold = [](double angle) {
+    double d = wrapToPi(angle);
+    if (d > kHalfPi) d -= 2 * kHalfPi;
+    if (d < -kHalfPi) d += 2 * kHalfPi;
+    return d;
+  };
+  const double delta = horizontal > 0 ? fold(std::atan2(d1[1], d1[0]) - phi3) : 0.0;
   r.weight = tilt * tilt / (tilt * tilt + threshold * threshold);
-  r.phi3 = r.weight * (phi3 + delta) + (1 - r.weight) * (phi3 + wrapToPi(rest - phi3));
+  // The rest azimuth modulo pi too: taken modulo 2 pi, a platform that has turned to
+  // rest + pi (which the signed tilt allows) swung by 180 deg each time the wanted tilt passed
+  // through zero, and that step made CVODE fail (docs/robustness.md).
+  r.phi3 = r.weight * (phi3 + delta) + (1 - r.weight) * (phi3 + fold(rest - phi3));
   return r;
 }
 
