@@ -20,8 +20,8 @@
 /// and solves the 4x4 system (ext) for Q at every call. L and M come from
 /// extended_control_matrices.hpp: the reduced (Kane) form's affine split qdd = G Q + h and its
 /// exact derivative along the motion (a double pass and a five-direction forward-mode AutoDiff
-/// pass of the structured solve, no 30x30 matrix, no heap allocation; the dense 30x30 path is kept as evaluateDense() for the
-/// tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
+/// pass of the structured solve, no 30x30 matrix, no heap allocation; the dense 30x30 path is
+/// kept as evaluateDense() for the tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// The controller is a pure function of (t, q, qd), as the integrators require. See
 /// docs/control.md for the analysis, the torque split and every departure from the thesis.
 #pragma once
@@ -206,7 +206,7 @@ class ComputedTorqueController {
   const Model& model() const { return model_; }
 
  private:
-  /// The scratch of one evaluation (about 30 kB): each copy of the controller gets its own, so
+  /// The scratch of one evaluation (fixed size, tens of kB): each copy of the controller gets its own, so
   /// copies may run in parallel threads; one object must not be evaluated from two threads.
   struct Scratch {
     ExtendedWorkspace ext;      ///< extendedControlMatrices()
