@@ -146,7 +146,7 @@ TEST_CASE("A workspace checks its model once, and again after any parameter chan
   CHECK(refused >= 2 * static_cast<int>(fields().size()));  // NaN and Inf at least, for every key
 }
 
-TEST_CASE("A massless platform (m2 = 0, J2 = 0; Section 5.1) stays usable at the entry points", "[api][model]") {
+TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) stays usable at the entry points", "[api][model]") {
   Model m;
   m.m2 = 0;
   m.J21 = m.J22 = m.J23 = 0;

@@ -52,7 +52,7 @@ TEST_CASE("Autodiff d qdd / d Q through the whole dynamics equals G of the affin
   WARN("max |d qdd/dQ (autodiff) - G| = " << worst);
 }
 
-TEST_CASE("B-hat and f-bar of Eq. (4.11) equal central differences of the direct dynamics in Q; "
+TEST_CASE("B-hat and f-bar of Eq. (4.11) equal central differences of the direct dynamics in Q, "
           "the T233 and T243 columns are equal (erratum 13)", "[autodiff][control]") {
   const acuav::Model m;
   std::mt19937 rng(42);
@@ -94,7 +94,7 @@ TEST_CASE("Hover trim reproduces Eqs. (6.1)-(6.2) to 4 significant figures, from
 }
 
 TEST_CASE("The thesis' printed hover torques and speeds (Eqs. 6.1-6.2) give |qdd| <= 1e-3 for the "
-          "base and tilt; the rotors' qdd is bounded by the print's rounding", "[hover]") {
+          "base and tilt, the rotors' qdd is bounded by the print's rounding", "[hover]") {
   const acuav::Model m;
   Vq q = Vq::Zero(), qd = Vq::Zero();
   qd[acuav::kTheta3] = -627.8005;

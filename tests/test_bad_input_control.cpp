@@ -122,7 +122,7 @@ TEST_CASE("Bad-input battery, API: closed-loop scenario files and writers",
   CHECK(passed == c.size());
 }
 
-TEST_CASE("Shipped closed-loop scenarios load strictly; every metric may be a target",
+TEST_CASE("Shipped closed-loop scenarios load strictly, every metric may be a target",
           "[io][control]") {
   for (const char* f : {"altitude_yaw", "xy", "mission"}) {
     INFO(f);

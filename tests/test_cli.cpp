@@ -297,7 +297,7 @@ TEST_CASE("CLI trim prints {omega3, omega4, T233, T243} equal to acuav::hoverTri
   }
 }
 
-TEST_CASE("CLI --params: overrides reach the dynamics; warnings go to stderr as one line each",
+TEST_CASE("CLI --params: overrides reach the dynamics, warnings go to stderr as one line each",
           "[cli]") {
   if (!cliAvailable()) return;
   const State s = someStates()[2];
@@ -389,7 +389,7 @@ TEST_CASE("CLI bad input: exit 2, one line on stderr naming the problem, nothing
   }
 }
 
-TEST_CASE("CLI dynamics --batch: a bad line exits 2 naming the line; NaN never reaches stdout",
+TEST_CASE("CLI dynamics --batch: a bad line exits 2 naming the line, NaN never reaches stdout",
           "[cli][errors]") {
   if (!cliAvailable()) return;
   const State s = someStates()[0];

@@ -13,7 +13,7 @@ namespace {
 using namespace acuav;
 }  // namespace
 
-TEST_CASE("closed-loop linearization: A + B dQ/dx equals StateJacobian of the loop; no mode grows",
+TEST_CASE("closed-loop linearization: A + B dQ/dx equals StateJacobian of the loop, no mode grows",
           "[linearize][control]") {
   const Model plant;
   const LoadOptions L = LoadOptions::all();

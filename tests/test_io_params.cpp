@@ -154,7 +154,7 @@ TEST_CASE("omega_switch default is the upper root of Eq. (3.51) = Eq. (3.52) (cl
   CHECK(highFit(m, 714.0) < 0);
 }
 
-TEST_CASE("a subset of keys overrides Table 6.1; the rest keeps its defaults", "[io]") {
+TEST_CASE("a subset of keys overrides Table 6.1, the rest keeps its defaults", "[io]") {
   const Model d;
   const Model m = modelFromJson(R"({"m1": 0.6, "l0": 0.13, "phi3pp": 0.2, "g": 0})");
   CHECK(m.m1 == 0.6);

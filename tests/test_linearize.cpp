@@ -190,7 +190,7 @@ TEST_CASE("linearize: the tilt servo closes A + B K, equal to central difference
   }
 }
 
-TEST_CASE("linearize: --remove drops rows and columns by CSV name; unknown names are rejected", "[linearize]") {
+TEST_CASE("linearize: --remove drops rows and columns by CSV name, unknown names are rejected", "[linearize]") {
   const Hover h;
   LinearizeOptions opt;
   opt.loads = h.loads;

@@ -133,7 +133,7 @@ TEST_CASE("modal: hover with zero tilt torques has one real unstable mode near +
   }
 }
 
-TEST_CASE("modal: hover with the tilt-servo PD is stable; the lateral/roll block stays uncontrollable",
+TEST_CASE("modal: hover with the tilt-servo PD is stable, the lateral/roll block stays uncontrollable",
           "[modal][hover]") {
   for (const TiltServoGains g : {TiltServoGains{2, 0.5}, TiltServoGains{200, 50}}) {
     const LinearModel lm = hoverModel(g, kFree);

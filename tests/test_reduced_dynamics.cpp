@@ -79,7 +79,7 @@ TEST_CASE("reduced dynamics agrees with the 30x30 augmented system (independent 
 }
 
 TEST_CASE("Kane projection of the 30x30 equations: P [N -D] = [M 0], P A = S, P f = h "
-          "(reactions do no virtual work; actuation maps to phi3, phi2, theta3, theta4); the "
+          "(reactions do no virtual work, actuation maps to phi3, phi2, theta3, theta4), the "
           "structured solve equals a dense LLT of M",
           "[reduced]") {
   using namespace acuav;

@@ -103,7 +103,7 @@ TEST_CASE("acuav replay: a bad CSV exits 2 with one line naming the problem and 
   }
 }
 
-TEST_CASE("acuav replay: a previous page survives a bad CSV; a missing template exits 1 in one line") {
+TEST_CASE("acuav replay: a previous page survives a bad CSV, a missing template exits 1 in one line") {
   if (!acuav::test::haveCli()) return;
   const fs::path dir = cliWorkDir("replay_keep") / "keep";
   fs::create_directories(dir);

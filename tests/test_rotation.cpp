@@ -12,7 +12,7 @@ Eigen::Vector3d randomVector(std::mt19937& rng) {
 }
 }  // namespace
 
-TEST_CASE("ssm(a) b equals the cross product a x b; colm inverts ssm (Eqs. 2.7, 2.15)", "[rotation]") {
+TEST_CASE("ssm(a) b equals the cross product a x b, colm inverts ssm (Eqs. 2.7, 2.15)", "[rotation]") {
   std::mt19937 rng(1);
   for (int i = 0; i < 100; ++i) {
     const Eigen::Vector3d a = randomVector(rng), b = randomVector(rng);
@@ -33,7 +33,7 @@ TEST_CASE("Rodrigues' formula (Eq. 2.6) equals Eigen::AngleAxis", "[rotation]") 
   }
 }
 
-TEST_CASE("Elementary rotations equal AngleAxis about u1, u2, u3; every C is orthonormal with "
+TEST_CASE("Elementary rotations equal AngleAxis about u1, u2, u3, every C is orthonormal with "
           "det +1 (Eqs. 2.9-2.13, 3.17)", "[rotation]") {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ang(-M_PI, M_PI);

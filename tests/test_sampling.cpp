@@ -204,7 +204,7 @@ TEST_CASE("a draw depends only on (seed, index, stream)") {
   CHECK(acuav::sampling::uniform01(7, std::uint64_t{1} << 32, 0) != acuav::sampling::uniform01(7, 0, 0));
 }
 
-TEST_CASE("SamplePlan: parameter k of sample s is draw(dist_k, seed, s, k); appending one keeps the others") {
+TEST_CASE("SamplePlan: parameter k of sample s is draw(dist_k, seed, s, k), appending one keeps the others") {
   using acuav::sampling::SamplePlan;
   SamplePlan plan{{{"params.m1", parseDistribution("uniform(0.9,1.1)")},
                    {"controller.params.m1", parseDistribution("normal(1,0.05)")}},
@@ -222,7 +222,7 @@ TEST_CASE("SamplePlan: parameter k of sample s is draw(dist_k, seed, s, k); appe
   }
 }
 
-TEST_CASE("parseDistribution: canonical text; bad specs rejected with a message naming the spec") {
+TEST_CASE("parseDistribution: canonical text, bad specs rejected with a message naming the spec") {
   CHECK(parseDistribution(" uniform( 0.9 , 1.1 ) ").text == "uniform(0.9,1.1)");
   CHECK(parseDistribution("normal(+1e-3,2E-4)").text == "normal(0.001,2e-4)");
   CHECK(parseDistribution("uniform(-1.5e-20,3e21)").text == "uniform(-1.5e-20,3e21)");

@@ -113,7 +113,7 @@ TEST_CASE("acuav simulate --scenario hover writes the CSV of docs/scenarios.md a
   CHECK(tr.header[44] == "M242");
 }
 
-TEST_CASE("acuav simulate: rk4, cvode-adams and a scenario FILE run; the open-loop scenario moves every state",
+TEST_CASE("acuav simulate: rk4, cvode-adams and a scenario FILE run, the open-loop scenario moves every state",
           "[sim][cli]") {
   if (!haveCli()) return;
   const fs::path out = workDir() / "ol.csv";

@@ -35,7 +35,7 @@ std::size_t lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE("acuav simulate --scenario altitude-yaw: CSV rows and metrics.json equal the library's "
-          "own run; the issue's targets hold", "[sim][cli][control]") {
+          "own run, the issue's targets hold", "[sim][cli][control]") {
   if (!acuav::test::haveCli()) return;
   const fs::path sub = dir() / "ay";
   fs::create_directories(sub);
@@ -214,7 +214,7 @@ TEST_CASE("acuav simulate: the metrics do not depend on --dt-out (issue #18: 0.0
   CHECK(m[0]["metrics"]["pitch_max_deg"].get<double>() > 8);  // the peak of the manoeuvre, not a row near hover
 }
 
-TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value written in; --params changes the "
+TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value written in, --params changes the "
           "plant and --controller-params the controller's model", "[sim][cli][control]") {
   if (!acuav::test::haveCli()) return;
   // Reference: the same change written into a copy of the file.
@@ -245,12 +245,17 @@ TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value writt
   INFO(c.err);
   REQUIRE(c.status == 0);
   CHECK(c.err.find("triangle") == std::string::npos);  // the files do not set the rotor inertia: no warning
-  acuav::Scenario ref = acuav::io::loadScenario(scenarioFile("mission"));
+  // The models go in before the file's "initial": {"from": "hover"} is resolved, so the run
+  // starts in this plant's hover trim, as the CLI's does (replacing ref.model after the load
+  // would keep the nominal plant's trim: another initial state).
+  acuav::io::ScenarioOverrides ov;
+  ov.model = acuav::Model();
+  ov.model->m1 = 0.65;
+  ov.model->omega_switch = ov.model->dragFitCrossing();  // as the parameter loader recomputes it
+  ov.controller_model = acuav::Model();
+  ov.controller_model->omega_switch = ov.controller_model->dragFitCrossing();
+  acuav::Scenario ref = acuav::io::loadScenario(scenarioFile("mission"), ov);
   ref.t_end = 4;
-  ref.model.m1 = 0.65;
-  ref.model.omega_switch = ref.model.dragFitCrossing();  // as the parameter loader recomputes it
-  ref.controller->model = acuav::Model();
-  ref.controller->model->omega_switch = ref.controller->model->dragFitCrossing();
   const acuav::ScenarioResult lib = acuav::runScenario(ref);
   const nlohmann::json mc = nlohmann::json::parse(c.out)["metrics"];
   for (const char* key : {"z_rms", "z_max", "point_final", "x_max"}) CHECK(mc[key].get<double>() == lib.metrics.at(key));

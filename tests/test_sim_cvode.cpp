@@ -129,7 +129,7 @@ TEST_CASE("A forced CVODE failure (max_steps 5) throws CvodeError naming CV_TOO_
   CHECK(sim.stats().steps == 5);
 }
 
-TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t and the component; no NaN row is observed",
+TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t and the component, no NaN row is observed",
           "[sim][cvode][errors]") {
   const Model m;
   CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{});

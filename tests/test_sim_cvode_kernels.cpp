@@ -403,7 +403,7 @@ TEST_CASE("Vector kernels vs N_V*_Serial: every operation, special constants and
   }, c.ctx, rng);
 }
 
-TEST_CASE("Kernel installation checks the length and the matrix shape; the LU frees cleanly",
+TEST_CASE("Kernel installation checks the length and the matrix shape, the LU frees cleanly",
           "[cvode][kernels]") {
   ContextGuard c;
   N_Vector v7 = N_VNew_Serial(7, c.ctx);

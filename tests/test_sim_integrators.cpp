@@ -253,7 +253,7 @@ TEST_CASE("Base-tilt and platform-tilt events fire where the tilt, computed inde
   }
 }
 
-TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end; bad arguments are rejected", "[sim]") {
+TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end, bad arguments are rejected", "[sim]") {
   const auto t = outputTimes(0.0, 1.0, 0.3);
   REQUIRE(t.size() == 5);
   CHECK(t[3] == Approx(0.9));

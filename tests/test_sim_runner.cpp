@@ -116,7 +116,7 @@ TEST_CASE("Scenario loader: a setting the chosen integrator does not read is rej
 }
 
 TEST_CASE("The controller's own model: controller.params equal to the plant's gives the same run as none "
-          "(identity); a different one changes only the controller", "[sim][runner][control]") {
+          "(identity), a different one changes only the controller", "[sim][runner][control]") {
   nlohmann::json j = scenarioJson("altitude_yaw");
   j["time"]["t_end"] = 1.0;
   j["params"] = {{"m1", 0.6}};

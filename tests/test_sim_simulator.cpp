@@ -124,7 +124,7 @@ TEST_CASE("Simulator with RK4: step(h) is Rk4Integrator::step bit for bit, and 2
 }
 
 TEST_CASE("A sampled 100 Hz PD with an integral term: CVODE (reinitialised at each jump of Q) and RK4 at "
-          "1 ms give the same trajectory (independent integrators); the step counts are reported",
+          "1 ms give the same trajectory (independent integrators), the step counts are reported",
           "[sim][simulator][jump]") {
   const Start s;
   auto run = [&](SimulatorOptions so) {

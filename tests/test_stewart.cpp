@@ -809,7 +809,7 @@ const double kTablePhi3pp[] = {0.0, 0.1, 0.25, 0.5, 0.6, 0.75, 0.9, 1.0, kPi / 3
 }  // namespace
 
 TEST_CASE("Forward kinematics on the 21 x 21 grid for every phi3'' of the table in docs/stewart.md: "
-          "no failure; singular only at the pure yaw (0, -phi3'') where J loses rank",
+          "no failure, singular only at the pure yaw (0, -phi3'') where J loses rank",
           "[stewart]") {
   for (double pp : kTablePhi3pp) {
     const GridFk r = gridForwardKinematics(geometry(pp));

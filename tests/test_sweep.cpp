@@ -333,7 +333,7 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
 }
 
 TEST_CASE("acuav sweep of a closed-loop scenario: each row's metrics and target flags equal the library's "
-          "runScenario() of that point (plant m1 and the controller's m1 varied separately); the same "
+          "runScenario() of that point (plant m1 and the controller's m1 varied separately), the same "
           "bytes for --jobs 1 and 2", "[sweep][cli][control]") {
   if (!haveCli()) return;
   const std::string out1 = path("cl1.csv"), out2 = path("cl2.csv");
