@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/dynamics/trim.hpp"
 #include "acuav/integration/simulator.hpp"
 
@@ -189,4 +190,50 @@ TEST_CASE("Simulator refuses bad input with one-line messages naming the value",
     blow.setTorques(VecTau<double>::Zero());
     CHECK_NOTHROW(blow.step(0.01));  // CVODE restarts from the last good state
   }
+}
+
+TEST_CASE("Simulator accessors: qdd() and reactions() equal the dense 30x30 solve at the state with the "
+          "held Q (independent formulation), setState() continues like a fresh Simulator from that state "
+          "(time invariance), and a dt below the resolution of t is refused", "[sim][simulator]") {
+  const Start s;
+  for (const SimulatorMethod method : {SimulatorMethod::kRk4, SimulatorMethod::kCvode}) {
+    SimulatorOptions o;
+    o.method = method;
+    o.cvode = tightCvode();
+    Simulator sim(s.m, s.q, s.qd, o);
+    sim.setTorques(s.Q);
+    sim.step(0.01);
+    const DynamicsResult dense = forwardDynamicsDense(s.m, sim.q(), sim.qd(), s.Q);
+    CHECK((sim.qdd() - dense.qdd).cwiseAbs().maxCoeff() <= 1e-9 * (1 + dense.qdd.cwiseAbs().maxCoeff()));
+    CHECK((sim.reactions() - dense.R).cwiseAbs().maxCoeff() <= 1e-9 * (1 + dense.R.cwiseAbs().maxCoeff()));
+    CHECK(sim.model().m1 == s.m.m1);
+    CHECK(sim.stats().steps > 0);
+
+    // setState: the state is replaced, t stays; the next steps equal a Simulator started there
+    // (the dynamics do not depend on t: RK4 bit for bit up to the rounding of t, CVODE to its
+    // tolerance).
+    VecQ<double> q2 = s.q, qd2 = s.qd;
+    q2[kPhi2] = -0.03;
+    qd2[kZ] = 0.1;
+    sim.setState(q2, qd2);
+    CHECK(sim.q() == q2);
+    CHECK(sim.qd() == qd2);
+    CHECK(sim.t() == 0.01);
+    Simulator fresh(s.m, q2, qd2, o);
+    fresh.setTorques(s.Q);
+    for (int k = 0; k < 10; ++k) {
+      sim.step(0.01);
+      fresh.step(0.01);
+    }
+    CHECK((sim.x() - fresh.x()).cwiseAbs().maxCoeff() <= kCvodeAgreement);
+    VecQ<double> bad = q2;
+    bad[kZ] = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_WITH(sim.setState(bad, qd2), Contains("q[2] (z)"));
+  }
+  // t = 1e6 s: 1e6 + 1e-12 rounds back to 1e6, so the step would not advance time.
+  SimulatorOptions late;
+  late.t0 = 1e6;
+  Simulator sim(s.m, s.q, s.qd, late);
+  CHECK_THROWS_WITH(sim.step(1e-12), Contains("below the resolution of t"));
+  CHECK(sim.t() == 1e6);
 }
