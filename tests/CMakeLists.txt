@@ -100,6 +100,5 @@ endif()
 
 # No TEST_CASE name may contain a ';': catch_discover_tests passes the names as a CMake list, so
 # such a case would be split into pieces that run nothing and "pass" (scripts/check_test_names.py).
-file(GLOB _acuav_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_test(NAME test_case_names COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_test_names.py
-         ${_acuav_test_sources})
+         ${ACUAV_TEST_SOURCES})

@@ -64,7 +64,6 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
           "[control][structured]") {
   const acuav::Model m;
   const acuav::ExtendedControlModel mad(m);
-  const acuav::ModelTpl<acuav::ExtendedDenseAD> mdense = m.cast<acuav::ExtendedDenseAD>();
   acuav::FlightReference ref;
   ref.z.moveTo(0, 3, 1.0);
   ref.yaw.rotateTo(0.5, 4, 1.0);
@@ -79,7 +78,7 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
     const RandomState s = n % 2 ? randomState(rng) : flightState(rng);
     acuav::extendedControlMatrices(mad, s.q, s.qd, acuav::LoadOptions::all(), ws, e);
     const acuav::ExtendedControlMatrices d =
-        acuav::extendedControlMatricesDense(m, mdense, s.q, s.qd, acuav::LoadOptions::all());
+        acuav::extendedControlMatricesDense(mad, s.q, s.qd, acuav::LoadOptions::all());
     CHECK(e.gz_qd_dependence == 0.0);  // M, and so G, depends on q only
     double err = std::max({relGroup(e.split.G, d.split.G), relGroup(e.split.h, d.split.h),
                            relGroup(e.Gz, d.Gz), std::abs(e.hz - d.hz) / std::max(std::abs(d.hz), 1.0)});

@@ -210,8 +210,7 @@ TEST_CASE("Simulator accessors: qdd() and reactions() equal the dense 30x30 solv
     CHECK(sim.stats().steps > 0);
 
     // setState: the state is replaced, t stays; the next steps equal a Simulator started there
-    // (the dynamics do not depend on t: RK4 bit for bit up to the rounding of t, CVODE to its
-    // tolerance).
+    // (the dynamics do not depend on t), to CVODE's tolerance for both methods.
     VecQ<double> q2 = s.q, qd2 = s.qd;
     q2[kPhi2] = -0.03;
     qd2[kZ] = 0.1;

@@ -180,7 +180,7 @@ class ComputedTorqueController {
   ControlOutput evaluateDense(double t, const VecQ<double>& q, const VecQ<double>& qd) const {
     ControlOutput out;
     const ExtendedControlMatrices e =
-        extendedControlMatricesDense(model_, model_.cast<ExtendedDenseAD>(), q, qd, opt_.loads);
+        extendedControlMatricesDense(*model_ext_, q, qd, opt_.loads);
     Eigen::Vector3d f_other;
     const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
     controlLaw(t, q, qd, e, a_c, f_other, out, true);

@@ -139,10 +139,6 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
   return e;
 }
 
-/// Forward-mode scalar of the dense reference: the same five directions, d/dt along (qd, h) and
-/// along (0, G e_j), j = 0..3.
-using ExtendedDenseAD = ExtendedAD;
-
 /// The dense reference of extendedControlMatrices() (the controller's path until a24aa05, kept as
 /// an independent formulation for tests/test_control_structured.cpp): the 30x30 system of
 /// Eq. (3.86) and its LU. Computes (ext) at (q, qd) with the exact derivative of z'' along the
@@ -157,16 +153,15 @@ using ExtendedDenseAD = ExtendedAD;
 /// D[hz] = w^T (df - dK x_f) and D[Gz] = w^T (dA - dK X_A) with w = K^-T e_z (one transposed
 /// solve with the double LU). Running Eigen's triangular solves in AutoDiff instead would drop
 /// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
-/// \param[in] model_ad the same model cast to ExtendedDenseAD (cast once by the caller)
-inline ExtendedControlMatrices extendedControlMatricesDense(const Model& model,
-                                                            const ModelTpl<ExtendedDenseAD>& model_ad,
+/// It runs in the same scalar and the same five directions as extendedControlMatrices().
+inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
                                                             const VecQ<double>& qd,
                                                             const LoadOptions& opt = {}) {
   using D5 = Eigen::Matrix<double, 5, 1>;
   ExtendedControlMatrices e;
   DenseDynamicsWorkspaceTpl<double> ws;
-  prepareDynamics(model, q, qd, opt, ws);
+  prepareDynamics(model.value, q, qd, opt, ws);
   const Mat30x4<double> XA = ws.lu.solve(ws.sys.A);
   const Vec30<double> xf = ws.lu.solve(ws.sys.f);
   e.split.G = XA.topRows<kNq>();
@@ -174,21 +169,21 @@ inline ExtendedControlMatrices extendedControlMatricesDense(const Model& model,
   const auto& G = e.split.G;
   const auto& h = e.split.h;
 
-  VecQ<ExtendedDenseAD> qa, qda;
+  VecQ<ExtendedAD> qa, qda;
   for (int i = 0; i < kNq; ++i) {
     D5 dq = D5::Zero(), dqd = D5::Zero();
     dq[0] = qd[i];
     dqd[0] = h[i];
     for (int j = 0; j < kNQ; ++j) dqd[1 + j] = G(i, j);
-    qa[i] = ExtendedDenseAD(q[i], dq);
-    qda[i] = ExtendedDenseAD(qd[i], dqd);
+    qa[i] = ExtendedAD(q[i], dq);
+    qda[i] = ExtendedAD(qd[i], dqd);
   }
-  KinematicsTpl<ExtendedDenseAD> kin;
-  LoadsTpl<ExtendedDenseAD> loads;
-  auto sys = std::make_unique<AugmentedSystemTpl<ExtendedDenseAD>>();  // 50 kB: keep it off the stack
-  computeKinematics(model_ad, qa, qda, kin);
-  computeLoads(model_ad, qda, kin, opt, loads);
-  assembleAugmentedMatrix(model_ad, kin, loads, *sys);
+  KinematicsTpl<ExtendedAD> kin;
+  LoadsTpl<ExtendedAD> loads;
+  auto sys = std::make_unique<AugmentedSystemTpl<ExtendedAD>>();  // 50 kB: keep it off the stack
+  computeKinematics(model.ad, qa, qda, kin);
+  computeLoads(model.ad, qda, kin, opt, loads);
+  assembleAugmentedMatrix(model.ad, kin, loads, *sys);
 
   Vec30<double> ez = Vec30<double>::Zero();
   ez[kZ] = 1;
