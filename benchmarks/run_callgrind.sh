@@ -22,7 +22,7 @@ ir() {  # total instructions of one run
 }
 printf '%-24s %14s\n' path "Ir per call"
 for p in "${paths[@]}"; do
-  case $p in cvode*|mission) n1=1; n2=2 ;; controller|closed-loop-rhs) n1=100; n2=200 ;; autodiff|rk4) n1=20; n2=40 ;; forward|dense) n1=200; n2=400 ;; *) n1=1000; n2=2000 ;; esac
+  case $p in cvode*|mission|altitude-yaw) n1=1; n2=2 ;; controller|closed-loop-rhs) n1=100; n2=200 ;; autodiff|rk4) n1=20; n2=40 ;; forward|dense) n1=200; n2=400 ;; *) n1=1000; n2=2000 ;; esac
   a=$(ir "$p" "$n1") || { echo "$p: driver failed" >&2; continue; }
   b=$(ir "$p" "$n2") || { echo "$p: driver failed" >&2; continue; }
   printf '%-24s %14d\n' "$p" $(( (b - a) / (n2 - n1) ))

@@ -83,6 +83,9 @@ TEST_CASE("Bad-input battery, API: closed-loop scenario files and writers",
       {"zero mass scale", closedLoop(R"("model_mass_scale": 0)"), {"field 'controller.model_mass_scale'", "positive"}},
       {"negative azimuth threshold", closedLoop(R"("azimuth_tilt_threshold_deg": -1)"),
        {"field 'controller.azimuth_tilt_threshold_deg'", "positive"}},
+      {"zero azimuth ramp", closedLoop(R"("azimuth_ramp_deg": 0)"), {"field 'controller.azimuth_ramp_deg'", "positive"}},
+      {"azimuth ramp over 90 deg", closedLoop(R"("azimuth_ramp_deg": 91)"),
+       {"field 'controller.azimuth_ramp_deg'", "(0, 90]", "got 91"}},
       {"overflow in a gain", closedLoop(R"("gains": {"tilt": {"kp": 1e999}})"), {"field 'controller.gains.tilt.kp'", "overflows"}},
       {"NaN literal in a reference", closedLoop(R"("reference": {"yaw": [{"t0": 0, "t1": 1, "to_deg": NaN}]})"),
        {"malformed JSON", "NaN or Infinity"}},
@@ -142,4 +145,20 @@ TEST_CASE("Shipped closed-loop scenarios load strictly, every metric may be a ta
     CHECK(std::find(known.begin(), known.end(), kv.first) != known.end());
   }
   CHECK(m.values.size() == known.size());
+}
+
+TEST_CASE("The azimuth settings of a closed-loop file are honoured (the loader's counterpart of the "
+          "bad-input cases: identity of the value read and the option set)", "[control][io]") {
+  const std::string p = test::writeFile(
+      scratchDir() / "azimuth_settings.json",
+      closedLoop(R"("azimuth_ramp_deg": 10, "azimuth_rest_deg": 45, "azimuth_tilt_threshold_deg": 0.01)"));
+  const Scenario s = io::loadClosedLoopScenario(p);
+  REQUIRE(s.controller);
+  constexpr double kDeg = 3.14159265358979323846 / 180;
+  CHECK(s.controller->options.azimuth_ramp == Approx(10 * kDeg).epsilon(1e-15));
+  CHECK(s.controller->options.azimuth_rest == Approx(45 * kDeg).epsilon(1e-15));
+  CHECK(s.controller->options.azimuth_tilt_threshold == Approx(0.01 * kDeg).epsilon(1e-15));
+  // Without the keys: the defaults of ComputedTorqueOptions.
+  const Scenario d = io::loadClosedLoopScenario(test::writeFile(scratchDir() / "azimuth_default.json", closedLoop("")));
+  CHECK(d.controller->options.azimuth_ramp == kAzimuthRampDefault);
 }

@@ -203,6 +203,56 @@ TEST_CASE("Azimuth map of the x-y cascade: u3^(2) = (c3 s2, s3 s2, c2) - signed 
   CHECK((u - w).norm() <= 1e-9);
 }
 
+TEST_CASE("Azimuth map is continuous where the wanted azimuth is 90 deg from phi3 (the fold "
+          "spread over the ramp, closed form) and its only other fixed point is unstable", "[control]") {
+  const double thr = 1e-6, ramp = acuav::kAzimuthRampDefault;  // weight ~ 1 at the tilt used
+  const double deg = kPi / 180, phi3 = 0.3;
+  auto dir = [](double tilt, double az) {
+    return Eigen::Vector3d(std::cos(az) * std::sin(tilt), std::sin(az) * std::sin(tilt), std::cos(tilt));
+  };
+  // s(delta) = phi3* - phi3 at weight 1 (up to the weight's 1e-8 departure from 1).
+  auto s = [&](double delta) {
+    const auto r = acuav::tiltFromDirection(dir(0.1, phi3 + delta), phi3, thr, 0.0);
+    return r.phi3 / r.weight - phi3;  // phi3* = w (phi3 + s) + (1 - w) (phi3 + s(0 - phi3)) = w (phi3 + s)
+  };
+  // Identity outside the ramp: the nearest equivalent azimuth (as before the ramp).
+  for (double d : {-60.0, -30.0, 0.0, 45.0, 89.0, 120.0, 150.0})
+    CHECK(s(d * deg) == Approx(std::remainder(d * deg, kPi)).margin(1e-7));
+  // Across +-90 deg: the closed form of the ramp, pi/2 - (delta + pi/2) (pi - ramp) / ramp.
+  for (double d : {-89.0, -85.0, -80.0, -75.0})
+    CHECK(s(d * deg) == Approx(kPi / 2 - (d * deg + kPi / 2) * (kPi - ramp) / ramp).margin(1e-7));
+  // Continuity: no jump at 90 deg (the old fold jumped by 180 deg there) nor at the ramp's end.
+  const double e = 1e-7;
+  CHECK(std::abs(s(kPi / 2 - e) - s(kPi / 2 + e)) < 1e-5);
+  CHECK(std::abs(s(-kPi / 2 + ramp - e) - s(-kPi / 2 + ramp + e)) < 1e-5);
+  // A wanted azimuth exactly 90 deg away still turns the platform (by +90 deg, no stall).
+  CHECK(s(kPi / 2) == Approx(kPi / 2).margin(1e-7));
+  // The zero inside the ramp, delta_z = -pi/2 + (pi/2) ramp / (pi - ramp), has a negative slope:
+  // d delta/dt ~ -s(delta) pushes the platform away from it (unstable), towards delta = 0.
+  const double dz = -kPi / 2 + (kPi / 2) * ramp / (kPi - ramp);
+  CHECK(s(dz) == Approx(0.0).margin(1e-7));
+  CHECK(s(dz - 1e-3) > 0);
+  CHECK(s(dz + 1e-3) < 0);
+  // The rest term takes the same map: at zero tilt a platform just below and just above 90 deg
+  // from rest 0 (rest - phi3 at the ramp's start, and folded to just below +90 deg) both go to pi.
+  const auto a = acuav::tiltFromDirection(Eigen::Vector3d(0, 0, 1), kPi / 2 - 1e-9, thr, 0.0);
+  const auto b = acuav::tiltFromDirection(Eigen::Vector3d(0, 0, 1), kPi / 2 + 1e-9, thr, 0.0);
+  CHECK(a.phi3 == Approx(kPi).epsilon(1e-8));
+  CHECK(b.phi3 == Approx(kPi).epsilon(1e-8));
+  // Bad widths are refused by the controller (a zero width would divide by zero).
+  acuav::ComputedTorqueOptions o;
+  o.azimuth_ramp = 0;
+  CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),
+                    Catch::Contains("azimuth_ramp"));
+  o.azimuth_ramp = 2.0;
+  CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),
+                    Catch::Contains("(0, pi/2]"));
+  o = {};
+  o.azimuth_tilt_threshold = 0;
+  CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),
+                    Catch::Contains("azimuth_tilt_threshold"));
+}
+
 TEST_CASE("Computed torque realises the commanded outputs exactly (identity: rows of the plant "
           "with the controller's Q equal v) - hover with a zero reference gives the trim torques",
           "[control]") {

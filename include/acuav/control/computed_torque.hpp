@@ -35,6 +35,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "acuav/control/control_matrix_analysis.hpp"
 #include "acuav/control/extended_control_matrices.hpp"
@@ -45,6 +46,10 @@
 namespace acuav {
 
 // ---- the controller ---------------------------------------------------------------------------
+
+/// Width of the ramp that makes the azimuth map of tiltFromDirection() continuous [rad]
+/// (20 deg; our choice, docs/control.md).
+constexpr double kAzimuthRampDefault = 20 * 3.14159265358979323846 / 180;
 
 /// How the tilt reference phi2* becomes Tc22.
 enum class TiltServoMode {
@@ -79,6 +84,9 @@ struct ComputedTorqueOptions {
   /// 300 s: 27 mm at 0.5 deg, 2.8 mm at 0.05 deg, 0.28 mm at 0.005 deg; docs/control.md).
   double azimuth_tilt_threshold = 0.005 * 3.14159265358979323846 / 180.0;
   double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad], modulo pi (the nearest of rest + k pi)
+  /// Width of the ramp that keeps the azimuth reference continuous where the wanted azimuth is
+  /// 90 deg from phi3 (tiltFromDirection()), in (0, pi/2] [rad].
+  double azimuth_ramp = kAzimuthRampDefault;
   LoadOptions loads{};      ///< loads of the controller's internal model
 };
 
@@ -106,8 +114,16 @@ struct TiltReference {
 /// deg); phi2* is the projection of the wanted tilt on the current azimuth (so a wrong azimuth
 /// tilts less, never the wrong way), and the azimuth is held at `rest` (modulo pi, the same
 /// rule) while the tilt is tiny.
+///
+/// "Nearest" alone jumps by 180 deg where the wanted azimuth passes 90 deg from phi3. The step
+/// s(delta) taken towards a wanted azimuth delta away (delta folded into [-90, 90] deg) is
+/// therefore delta itself except on [-90, -90 + ramp) deg, where it falls linearly from +90 deg
+/// to -90 deg + ramp: continuous modulo pi (s(-90) = s(+90) = +90 deg), a wanted azimuth exactly
+/// 90 deg away still turns the platform (by +90 deg), and the one other zero of s, inside the
+/// ramp, is unstable, so the platform never settles there. Both the wanted azimuth and the rest
+/// use it.
 inline TiltReference tiltFromDirection(const Eigen::Vector3d& d1, double phi3, double threshold,
-                                       double rest) {
+                                       double rest, double ramp = kAzimuthRampDefault) {
   constexpr double kHalfPi = 1.57079632679489661923;
   TiltReference r;
   const double horizontal = std::hypot(d1[0], d1[1]);
@@ -122,12 +138,18 @@ inline TiltReference tiltFromDirection(const Eigen::Vector3d& d1, double phi3, d
     if (d < -kHalfPi) d += 2 * kHalfPi;
     return d;
   };
-  const double delta = horizontal > 0 ? fold(std::atan2(d1[1], d1[0]) - phi3) : 0.0;
+  // The step s(delta) of the comment above: the fold with its jump at -90 deg spread over the ramp.
+  auto step = [&](double angle) {
+    const double d = fold(angle);
+    if (d >= -kHalfPi + ramp) return d;
+    return kHalfPi - (d + kHalfPi) * (2 * kHalfPi - ramp) / ramp;
+  };
+  const double delta = horizontal > 0 ? step(std::atan2(d1[1], d1[0]) - phi3) : 0.0;
   r.weight = tilt * tilt / (tilt * tilt + threshold * threshold);
   // The rest azimuth modulo pi too: taken modulo 2 pi, a platform that has turned to
   // rest + pi (which the signed tilt allows) swung by 180 deg each time the wanted tilt passed
   // through zero, and that step made CVODE fail (docs/robustness.md).
-  r.phi3 = r.weight * (phi3 + delta) + (1 - r.weight) * (phi3 + fold(rest - phi3));
+  r.phi3 = r.weight * (phi3 + delta) + (1 - r.weight) * (phi3 + step(rest - phi3));
   return r;
 }
 
@@ -139,7 +161,7 @@ class ComputedTorqueController {
   ComputedTorqueController(const Model& model, FlightReference reference,
                            const ComputedTorqueOptions& options = {})
       : model_(model), model_ext_(std::make_shared<ExtendedControlModel>(model)),
-        ref_(std::move(reference)), opt_(options), ws_(std::make_unique<Scratch>()) {}
+        ref_(std::move(reference)), opt_(checked(options)), ws_(std::make_unique<Scratch>()) {}
   ComputedTorqueController(const ComputedTorqueController& o)
       : model_(o.model_), model_ext_(o.model_ext_), ref_(o.ref_), opt_(o.opt_),
         ws_(std::make_unique<Scratch>()) {}
@@ -206,6 +228,18 @@ class ComputedTorqueController {
   const Model& model() const { return model_; }
 
  private:
+  /// `o` if its azimuth settings are usable (they divide: a zero would give NaN torques).
+  /// \throws std::invalid_argument naming the option and the value
+  static const ComputedTorqueOptions& checked(const ComputedTorqueOptions& o) {
+    if (!(o.azimuth_tilt_threshold > 0) || !std::isfinite(o.azimuth_tilt_threshold))
+      throw std::invalid_argument("ComputedTorqueOptions::azimuth_tilt_threshold: expected a positive angle [rad], got " +
+                                  std::to_string(o.azimuth_tilt_threshold));
+    if (!(o.azimuth_ramp > 0 && o.azimuth_ramp <= 1.57079632679489661923))
+      throw std::invalid_argument("ComputedTorqueOptions::azimuth_ramp: expected a width in (0, pi/2] [rad], got " +
+                                  std::to_string(o.azimuth_ramp));
+    return o;
+  }
+
   /// The scratch of one evaluation (fixed size, tens of kB): each copy of the controller gets its own, so
   /// copies may run in parallel threads; one object must not be evaluated from two threads.
   struct Scratch {
@@ -273,7 +307,7 @@ class ComputedTorqueController {
       d1 = Rz(q[kYaw]).transpose() * d0;
     }
     const TiltReference tr =
-        tiltFromDirection(d1, q[kPhi3], opt_.azimuth_tilt_threshold, opt_.azimuth_rest);
+        tiltFromDirection(d1, q[kPhi3], opt_.azimuth_tilt_threshold, opt_.azimuth_rest, opt_.azimuth_ramp);
     out.phi2_ref = tr.phi2;
     out.phi3_ref = tr.phi3;
     out.azimuth_weight = tr.weight;

@@ -7,11 +7,12 @@
 /// derivative along the motion; only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// Two formulations:
 ///  - extendedControlMatrices(): the controller's path. The reduced (Kane) form
-///    (dynamics/reduced_split.hpp) in double, then in forward-mode AutoDiff along the five
-///    directions of the motion, a workspace held by the caller, no 30x30 matrix and no heap
-///    allocation;
-///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05),
-///    kept as the independent reference of tests/test_control_structured.cpp.
+///    (dynamics/reduced_split.hpp) in double, then in forward mode (the Dual<5> of math/dual.hpp)
+///    along the five directions of the motion, a workspace held by the caller, no 30x30 matrix
+///    and no heap allocation;
+///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05)
+///    in Eigen::AutoDiffScalar, kept as the independent reference of
+///    tests/test_control_structured.cpp (another formulation and another AD implementation).
 #pragma once
 
 #include <Eigen/LU>
@@ -22,6 +23,7 @@
 
 #include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/dynamics/reduced_split.hpp"
+#include "acuav/math/dual.hpp"
 
 #include <unsupported/Eigen/AutoDiff>
 
@@ -65,7 +67,10 @@ inline void fillAccelerationRows(ExtendedControlMatrices& e) {
 /// needed in five directions of (q, qd), which are known once the double pass has given G and h:
 /// 0 is (qd, h) (d/dt at Q = 0), 1..4 are (0, G e_j) (the change of qd by a unit torque j).
 constexpr int kExtendedDirections = 1 + kNQ;
-using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
+/// The controller's scalar (math/dual.hpp).
+using ExtendedAD = Dual<kExtendedDirections>;
+/// The dense reference's scalar: Eigen's AutoDiff, the same five directions.
+using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
 /// The controller's AutoDiff pass, compiled once in acuav::compiled (src/compiled/
 /// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
@@ -79,17 +84,20 @@ using ExtendedAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirectio
 ACUAV_CONTROLLER_INSTANTIATIONS(extern)
 #endif
 
-/// The controller's model in the two scalars of extendedControlMatrices(), cast once.
+/// The controller's model in the scalars of extendedControlMatrices() and of its dense
+/// reference, cast once.
 struct ExtendedControlModel {
-  Model value;                 ///< the double pass (G, h)
-  ModelTpl<ExtendedAD> ad;     ///< the AutoDiff pass (their derivatives along the motion)
-  explicit ExtendedControlModel(const Model& m) : value(m), ad(m.cast<ExtendedAD>()) {}
+  Model value;                             ///< the double pass (G, h)
+  ModelTpl<ExtendedAD> ad;                 ///< the forward pass (their derivatives along the motion)
+  ModelTpl<ExtendedReferenceAD> reference; ///< extendedControlMatricesDense()
+  explicit ExtendedControlModel(const Model& m)
+      : value(m), ad(m.cast<ExtendedAD>()), reference(m.cast<ExtendedReferenceAD>()) {}
 };
 
 /// Scratch of extendedControlMatrices() (fixed size): hold one per controller.
 struct ExtendedWorkspace {
   ReducedWorkspaceTpl<double> value;   ///< the double pass: kinematics, loads, Cholesky factor
-  ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the AutoDiff pass
+  ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the forward (Dual) pass
   ReducedSplitTpl<ExtendedAD> split;   ///< G and h with their derivatives
 };
 
@@ -119,11 +127,11 @@ inline void extendedControlMatrices(const ExtendedControlModel& model, const Vec
   }
   reducedAffineSplit(model.ad, qa, qda, opt, ws.ad, ws.split);
   detail::fillAccelerationRows(e);
-  const D& dhz = ws.split.h[kZ].derivatives();
+  const D dhz = ws.split.h[kZ].derivatives();
   e.L[0] = dhz[0];
   e.gz_qd_dependence = 0;
   for (int j = 0; j < kNQ; ++j) {
-    const D& dgz = ws.split.G(kZ, j).derivatives();
+    const D dgz = ws.split.G(kZ, j).derivatives();
     e.M(0, j) = dgz[0] + dhz[1 + j];
     e.gz_qd_dependence = std::max(e.gz_qd_dependence, dgz.tail<kNQ>().cwiseAbs().maxCoeff());
   }
@@ -153,7 +161,7 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
 /// D[hz] = w^T (df - dK x_f) and D[Gz] = w^T (dA - dK X_A) with w = K^-T e_z (one transposed
 /// solve with the double LU). Running Eigen's triangular solves in AutoDiff instead would drop
 /// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
-/// It runs in the same scalar and the same five directions as extendedControlMatrices().
+/// It runs in Eigen::AutoDiffScalar, in the same five directions as extendedControlMatrices().
 inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
                                                             const VecQ<double>& qd,
@@ -169,21 +177,21 @@ inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedContro
   const auto& G = e.split.G;
   const auto& h = e.split.h;
 
-  VecQ<ExtendedAD> qa, qda;
+  VecQ<ExtendedReferenceAD> qa, qda;
   for (int i = 0; i < kNq; ++i) {
     D5 dq = D5::Zero(), dqd = D5::Zero();
     dq[0] = qd[i];
     dqd[0] = h[i];
     for (int j = 0; j < kNQ; ++j) dqd[1 + j] = G(i, j);
-    qa[i] = ExtendedAD(q[i], dq);
-    qda[i] = ExtendedAD(qd[i], dqd);
+    qa[i] = ExtendedReferenceAD(q[i], dq);
+    qda[i] = ExtendedReferenceAD(qd[i], dqd);
   }
-  KinematicsTpl<ExtendedAD> kin;
-  LoadsTpl<ExtendedAD> loads;
-  auto sys = std::make_unique<AugmentedSystemTpl<ExtendedAD>>();  // 50 kB: keep it off the stack
-  computeKinematics(model.ad, qa, qda, kin);
-  computeLoads(model.ad, qda, kin, opt, loads);
-  assembleAugmentedMatrix(model.ad, kin, loads, *sys);
+  KinematicsTpl<ExtendedReferenceAD> kin;
+  LoadsTpl<ExtendedReferenceAD> loads;
+  auto sys = std::make_unique<AugmentedSystemTpl<ExtendedReferenceAD>>();  // 50 kB: keep it off the stack
+  computeKinematics(model.reference, qa, qda, kin);
+  computeLoads(model.reference, qda, kin, opt, loads);
+  assembleAugmentedMatrix(model.reference, kin, loads, *sys);
 
   Vec30<double> ez = Vec30<double>::Zero();
   ez[kZ] = 1;

@@ -205,7 +205,7 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   r.object(j, F);
   r.requireKnownKeys(j, F, {"type", "reference", "gains", "tilt_servo", "acceleration_feedforward",
                             "compensate_base_tilt", "compensate_drag", "azimuth_tilt_threshold_deg",
-                            "azimuth_rest_deg", "params", "loads", "model_mass_scale", "targets"});
+                            "azimuth_rest_deg", "azimuth_ramp_deg", "params", "loads", "model_mass_scale", "targets"});
   ControllerSpec c;
   if (j.contains("type")) r.choice(j["type"], F + ".type", {"computed-torque"});
   c.reference.x = PiecewiseTrajectory(q0[kX]);
@@ -250,6 +250,11 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   if (j.contains("azimuth_tilt_threshold_deg"))
     o.azimuth_tilt_threshold = r.positive(j["azimuth_tilt_threshold_deg"], F + ".azimuth_tilt_threshold_deg") * kDeg;
   if (j.contains("azimuth_rest_deg")) o.azimuth_rest = r.number(j["azimuth_rest_deg"], F + ".azimuth_rest_deg") * kDeg;
+  if (j.contains("azimuth_ramp_deg")) {
+    const double ramp = r.positive(j["azimuth_ramp_deg"], F + ".azimuth_ramp_deg");
+    if (ramp > 90) r.fail(F + ".azimuth_ramp_deg", "expected a width in (0, 90] deg, got " + describe(j["azimuth_ramp_deg"]));
+    o.azimuth_ramp = ramp * kDeg;
+  }
   if (overrides.controller_model) c.model = *overrides.controller_model;
   else if (j.contains("params")) c.model = readParams(r, j["params"], F + ".params", base_dir, warnings);
   if (j.contains("loads")) o.loads = readLoads(r, j["loads"], F + ".loads");
