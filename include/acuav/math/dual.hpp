@@ -30,18 +30,21 @@
 namespace acuav {
 
 /// A value and its derivatives along N fixed directions (forward mode).
+/// The derivatives come first and the struct is 16-byte aligned, so that d[0..1], d[2..3], ...
+/// are aligned pairs for SSE2 in every operation (with the value first they were not, and the
+/// vectorizer's loads and stores of one Dual could straddle each other).
 template <int N>
-struct Dual {
+struct alignas(16) Dual {
   static_assert(N > 0, "Dual<N> needs at least one direction");
   using Derivatives = Eigen::Matrix<double, N, 1>;
 
-  double v;     ///< the value
   double d[N];  ///< d v / d eps_i, i = 0..N-1
+  double v;     ///< the value
 
   /// Uninitialized, as a double (and as Eigen's fixed-size matrices of it).
   Dual() = default;
   /// A constant (all derivatives zero); implicit, as for a double.
-  Dual(double value) : v(value), d{} {}  // NOLINT(google-explicit-constructor): a scalar type
+  Dual(double value) : d{}, v(value) {}  // NOLINT(google-explicit-constructor): a scalar type
   /// A value with its derivatives.
   Dual(double value, const Derivatives& der) : v(value) {
     for (int i = 0; i < N; ++i) d[i] = der[i];
