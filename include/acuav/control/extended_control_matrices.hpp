@@ -72,7 +72,7 @@ using ExtendedAD = Dual<kExtendedDirections>;
 /// The dense reference's scalar: Eigen's AutoDiff, the same five directions.
 using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
-/// The controller's AutoDiff pass, compiled once in acuav::compiled (src/compiled/
+/// The controller's forward (Dual) pass, compiled once in acuav::compiled (src/compiled/
 /// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
 // NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
 #define ACUAV_CONTROLLER_INSTANTIATIONS(EXTERN)                                                    \
@@ -102,7 +102,7 @@ struct ExtendedWorkspace {
 };
 
 /// Computes (ext) at (q, qd) from the reduced form in two passes: reducedAffineSplit() in double
-/// gives G and h, then one forward-mode AutoDiff pass of it with the five directions
+/// gives G and h, then one forward-mode pass of it in Dual<5> with the five directions
 ///   D0 = (qd, h)  (along the motion at Q = 0),   Dj = (0, G e_j),  j = 0..3,
 /// gives L = D0[hz] and M(0, j) = D0[Gz_j] + Dj[hz] (Gz depends on q only: Dk[Gz_j] = 0, which
 /// gz_qd_dependence reports). Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. The double
