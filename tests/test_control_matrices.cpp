@@ -210,17 +210,25 @@ TEST_CASE("Azimuth map is continuous where the wanted azimuth is 90 deg from phi
   auto dir = [](double tilt, double az) {
     return Eigen::Vector3d(std::cos(az) * std::sin(tilt), std::sin(az) * std::sin(tilt), std::cos(tilt));
   };
-  // s(delta) = phi3* - phi3 at weight 1 (up to the weight's 1e-8 departure from 1).
-  auto s = [&](double delta) {
-    const auto r = acuav::tiltFromDirection(dir(0.1, phi3 + delta), phi3, thr, 0.0);
+  // s(delta) = phi3* - phi3 at weight 1 (up to the weight's 1e-10 departure from 1).
+  auto s = [&](double delta, double width = acuav::kAzimuthRampDefault) {
+    const auto r = acuav::tiltFromDirection(dir(0.1, phi3 + delta), phi3, thr, 0.0, width);
     return r.phi3 / r.weight - phi3;  // phi3* = w (phi3 + s) + (1 - w) (phi3 + s(0 - phi3)) = w (phi3 + s)
   };
   // Identity outside the ramp: the nearest equivalent azimuth (as before the ramp).
   for (double d : {-60.0, -30.0, 0.0, 45.0, 89.0, 120.0, 150.0})
     CHECK(s(d * deg) == Approx(std::remainder(d * deg, kPi)).margin(1e-7));
-  // Across +-90 deg: the closed form of the ramp, pi/2 - (delta + pi/2) (pi - ramp) / ramp.
-  for (double d : {-89.0, -85.0, -80.0, -75.0})
-    CHECK(s(d * deg) == Approx(kPi / 2 - (d * deg + kPi / 2) * (kPi - ramp) / ramp).margin(1e-7));
+  // Across +-90 deg: the straight line through (-90 deg, +90 deg) and (-90 deg + ramp,
+  // -90 deg + ramp), by two-point interpolation (not the code's slope form), for the default
+  // width and a 40 deg one.
+  for (double width : {ramp, 40 * deg}) {
+    const double x0 = -kPi / 2, y0 = kPi / 2, x1 = -kPi / 2 + width, y1 = -kPi / 2 + width;
+    for (double f : {0.05, 0.25, 0.5, 0.75, 0.95}) {
+      const double d = x0 + f * (x1 - x0);
+      CHECK(s(d, width) == Approx(y0 + f * (y1 - y0)).margin(1e-7));
+    }
+    CHECK(s(x1 + 1e-3, width) == Approx(x1 + 1e-3).margin(1e-7));  // identity just past it
+  }
   // Continuity: no jump at 90 deg (the old fold jumped by 180 deg there) nor at the ramp's end.
   const double e = 1e-7;
   CHECK(std::abs(s(kPi / 2 - e) - s(kPi / 2 + e)) < 1e-5);
@@ -239,14 +247,17 @@ TEST_CASE("Azimuth map is continuous where the wanted azimuth is 90 deg from phi
   const auto b = acuav::tiltFromDirection(Eigen::Vector3d(0, 0, 1), kPi / 2 + 1e-9, thr, 0.0);
   CHECK(a.phi3 == Approx(kPi).epsilon(1e-8));
   CHECK(b.phi3 == Approx(kPi).epsilon(1e-8));
-  // Bad widths are refused by the controller (a zero width would divide by zero).
+  // Bad widths are refused by the controller (zero: the jump again; 45 deg and more: the
+  // unstable zero near the stable one).
   acuav::ComputedTorqueOptions o;
   o.azimuth_ramp = 0;
   CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),
                     Catch::Contains("azimuth_ramp"));
-  o.azimuth_ramp = 2.0;
+  o.azimuth_ramp = kPi / 4;  // the bound is open: at 45 deg the zeros are 60 deg apart
   CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),
-                    Catch::Contains("(0, pi/2]"));
+                    Catch::Contains("(0, pi/4)"));
+  o.azimuth_ramp = 44 * deg;
+  CHECK_NOTHROW(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o));
   o = {};
   o.azimuth_tilt_threshold = 0;
   CHECK_THROWS_WITH(acuav::ComputedTorqueController(acuav::Model{}, acuav::FlightReference{}, o),

@@ -1,8 +1,7 @@
 // acuav::Dual<N> (math/dual.hpp), the controller's forward-mode scalar, against closed-form
 // derivatives of each operation and of compositions (the chain rule by hand), against central
-// differences of a double function through Eigen expressions (products, cross, norm, a
-// triangular solve), and against Eigen::AutoDiffScalar on the same expressions (an independent
-// implementation). The whole reduced split in Dual<5> is compared with the dense 30x30 path in
+// differences of a scalar composition, and against Eigen::AutoDiffScalar on Eigen expressions
+// (products, cross, norm, dot, a triangular solve: an independent implementation). The whole reduced split in Dual<5> is compared with the dense 30x30 path in
 // Eigen::AutoDiffScalar by tests/test_control_structured.cpp.
 #include <catch2/catch.hpp>
 
@@ -75,6 +74,18 @@ TEST_CASE("Dual: each operation against its closed-form derivative", "[dual]") {
   check(z, a * b, b, a);
   z /= y;  // back to x
   check(z, a, 1, 0);
+  // Aliased operands: (x x)' = 2 x x', (x / x)' = 0.
+  z = x;
+  z *= z;
+  check(z, a * a, 2 * a, 0);
+  z = x;
+  z /= z;
+  check(z, 1, 0, 0);
+  // At zero: |0| = +0 with derivative +a' (as AutoDiffScalar), sqrt(0) has an infinite slope.
+  const D3 zero = seed(0.0, 0), mzero = -seed(0.0, 0);
+  CHECK(abs(zero).d[0] == 1.0);
+  CHECK_FALSE(std::signbit(abs(mzero).value()));
+  CHECK(std::isinf(sqrt(zero).d[0]));
   // Comparisons use the value only.
   CHECK(x > y);
   CHECK(x >= 0.7);
@@ -89,13 +100,13 @@ TEST_CASE("Dual: a composition against its derivative by hand (chain rule) and c
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.2, 1.5);
   for (int k = 0; k < 50; ++k) {
-    const double a = u(rng), b = u(rng) - 2.0, c = u(rng) - 0.5;
+    const double a = u(rng), b = u(rng) - 2.0, c = u(rng) - 1.7;  // c in [-1.5, -0.2): |c| smooth
     const D3 r = mix(seed(a, 0), seed(b, 1), seed(c, 2));
     CHECK(r.value() == Approx(mix(a, b, c)).epsilon(1e-15));
     const double x[3] = {a, b, c};
     for (int i = 0; i < 3; ++i) {
-      // Central differences, step 1e-5: truncation ~1e-10 for these smooth terms (c stays away
-      // from 0, where |c| has its kink).
+      // Central differences, step 1e-5: truncation ~1e-10 for these smooth terms (c stays
+      // 0.2 away from 0, where |c| has its kink).
       double xp[3] = {x[0], x[1], x[2]}, xm[3] = {x[0], x[1], x[2]};
       const double h = 1e-5;
       xp[i] += h;

@@ -35,7 +35,6 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
-#include <string>
 
 #include "acuav/control/control_matrix_analysis.hpp"
 #include "acuav/control/extended_control_matrices.hpp"
@@ -85,7 +84,7 @@ struct ComputedTorqueOptions {
   double azimuth_tilt_threshold = 0.005 * 3.14159265358979323846 / 180.0;
   double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad], modulo pi (the nearest of rest + k pi)
   /// Width of the ramp that keeps the azimuth reference continuous where the wanted azimuth is
-  /// 90 deg from phi3 (tiltFromDirection()), in (0, pi/2] [rad].
+  /// 90 deg from phi3 (tiltFromDirection()), in (0, pi/4) [rad].
   double azimuth_ramp = kAzimuthRampDefault;
   LoadOptions loads{};      ///< loads of the controller's internal model
 };
@@ -228,15 +227,22 @@ class ComputedTorqueController {
   const Model& model() const { return model_; }
 
  private:
-  /// `o` if its azimuth settings are usable (they divide: a zero would give NaN torques).
+  /// `o` if its azimuth settings are usable: a zero threshold makes the blend weight 0/0 (NaN
+  /// torques) at zero tilt; a ramp of zero width brings back the jump, and a wide one brings
+  /// the unstable zero of the map near the stable one (60 deg apart at a 45 deg ramp, together
+  /// at 90 deg, where a small error of one sign turns the platform the long way round).
   /// \throws std::invalid_argument naming the option and the value
   static const ComputedTorqueOptions& checked(const ComputedTorqueOptions& o) {
+    auto fail = [](const char* what, double v) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "ComputedTorqueOptions::" << what << v;
+      throw std::invalid_argument(os.str());
+    };
     if (!(o.azimuth_tilt_threshold > 0) || !std::isfinite(o.azimuth_tilt_threshold))
-      throw std::invalid_argument("ComputedTorqueOptions::azimuth_tilt_threshold: expected a positive angle [rad], got " +
-                                  std::to_string(o.azimuth_tilt_threshold));
-    if (!(o.azimuth_ramp > 0 && o.azimuth_ramp <= 1.57079632679489661923))
-      throw std::invalid_argument("ComputedTorqueOptions::azimuth_ramp: expected a width in (0, pi/2] [rad], got " +
-                                  std::to_string(o.azimuth_ramp));
+      fail("azimuth_tilt_threshold: expected a positive angle [rad], got ", o.azimuth_tilt_threshold);
+    if (!(o.azimuth_ramp > 0 && o.azimuth_ramp < 0.78539816339744830962))
+      fail("azimuth_ramp: expected a width in (0, pi/4) [rad], got ", o.azimuth_ramp);
     return o;
   }
 

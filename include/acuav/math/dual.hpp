@@ -10,6 +10,11 @@
 /// 1 + N (or 1 + 2N) flops it needs. It supports exactly what the core's templated code uses:
 /// + - * / (with another Dual or a double), comparisons on the value, sin, cos, sqrt, abs and
 /// `value()`; Eigen sees it through NumTraits and ScalarBinaryOpTraits (below).
+///
+/// Limitation, as for Eigen::AutoDiffScalar: comparisons look at the value only, and Eigen's
+/// triangular vector solves above 8 unknowns (or of dynamic size) skip a right-hand-side entry
+/// whose value is exactly zero, dropping its derivatives. The core never hands a Dual to them:
+/// its solves are hand-written substitutions (detail::choleskySolveInPlace, direct_dynamics.hpp).
 /// tests/test_dual.cpp checks every operation against closed-form derivatives and the whole
 /// reduced split against Eigen::AutoDiffScalar.
 #pragma once
@@ -70,8 +75,8 @@ struct alignas(16) Dual {
     return *this;
   }
   ACUAV_DUAL_INLINE Dual& operator/=(const Dual& o) {
-    const double inv = 1.0 / o.v;
-    v *= inv;  // the quotient; (a/b)' = (a' - (a/b) b') / b
+    const double b = o.v, inv = 1.0 / b;  // o may be *this: read it first
+    v /= b;  // the quotient, rounded as the double division; (a/b)' = (a' - (a/b) b') / b
     for (int i = 0; i < N; ++i) d[i] = (d[i] - v * o.d[i]) * inv;
     return *this;
   }
@@ -160,8 +165,12 @@ template <int N> ACUAV_DUAL_INLINE Dual<N> sqrt(const Dual<N>& a) {
   const double s = std::sqrt(a.v);
   return dualChain(a, s, 0.5 / s);
 }
-/// |a| with the derivative sign(a) a' (+a' at a = 0, as Eigen::AutoDiffScalar).
-template <int N> ACUAV_DUAL_INLINE Dual<N> abs(const Dual<N>& a) { return a.v >= 0 ? a : -a; }
+/// |a| with the derivative sign(a) a' (+a' at a = 0, as Eigen::AutoDiffScalar); |-0| = +0.
+template <int N> ACUAV_DUAL_INLINE Dual<N> abs(const Dual<N>& a) {
+  Dual<N> r = a.v < 0 ? -a : a;
+  r.v = std::abs(a.v);
+  return r;
+}
 template <int N> ACUAV_DUAL_INLINE Dual<N> abs2(const Dual<N>& a) { return a * a; }
 template <int N> ACUAV_DUAL_INLINE bool isfinite(const Dual<N>& a) { return std::isfinite(a.v); }
 /// For Eigen's complex-aware paths (a real scalar: conj is the identity).
@@ -193,6 +202,10 @@ struct NumTraits<acuav::Dual<N>> : GenericNumTraits<acuav::Dual<N>> {
   static inline Real highest() { return Real(std::numeric_limits<double>::max()); }
   static inline Real lowest() { return Real(std::numeric_limits<double>::lowest()); }
   static inline int digits10() { return NumTraits<double>::digits10(); }
+  static inline Real infinity() { return Real(std::numeric_limits<double>::infinity()); }
+  static inline Real quiet_NaN() { return Real(std::numeric_limits<double>::quiet_NaN()); }
+  static inline int min_exponent() { return std::numeric_limits<double>::min_exponent; }
+  static inline int max_exponent() { return std::numeric_limits<double>::max_exponent; }
 };
 
 // Dual (op) double and double (op) Dual in Eigen expressions give a Dual.
