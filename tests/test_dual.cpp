@@ -76,10 +76,11 @@ TEST_CASE("Dual: each operation against its closed-form derivative", "[dual]") {
   check(z, a, 1, 0);
   // Aliased operands: (x x)' = 2 x x', (x / x)' = 0.
   z = x;
-  z *= z;
+  const D3& same = z;  // the operand is *this (through a reference: z *= z is a -Wself-assign)
+  z *= same;
   check(z, a * a, 2 * a, 0);
   z = x;
-  z /= z;
+  z /= same;
   check(z, 1, 0, 0);
   // At zero: |0| = +0 with derivative +a' (as AutoDiffScalar), sqrt(0) has an infinite slope.
   const D3 zero = seed(0.0, 0), mzero = -seed(0.0, 0);

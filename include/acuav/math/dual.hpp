@@ -46,7 +46,8 @@ struct alignas(16) Dual {
   double d[N];  ///< d v / d eps_i, i = 0..N-1
   double v;     ///< the value
 
-  /// Uninitialized, as a double (and as Eigen's fixed-size matrices of it).
+  /// Uninitialized, as a double (and as Eigen's fixed-size matrices of it): trivial on purpose.
+  // cppcheck-suppress uninitMemberVar
   Dual() = default;
   /// A constant (all derivatives zero); implicit, as for a double.
   Dual(double value) : d{}, v(value) {}  // NOLINT(google-explicit-constructor): a scalar type
