@@ -79,21 +79,28 @@ def test_two_calls_run_at_the_same_time(model):
     # With the GIL released two calls on two threads progress together and end at about the
     # same time (on two cores, or time-sliced on one). With the GIL held for the call the
     # second would start when the first ends, and end one call duration later.
+    # On a shared machine one attempt can be descheduled for a whole call; with the GIL held
+    # every attempt would end one call apart, so the best of three still decides.
     q, qd, tau = random_states(100_000, seed=12)
-    t0 = time.perf_counter()
-    acuav.forward_dynamics(model, q, qd, tau)
-    alone = time.perf_counter() - t0
-    ends = [0.0, 0.0]
-    barrier = threading.Barrier(2)
-
-    def work(i):
-        barrier.wait()
+    gaps = []
+    for _ in range(3):
+        t0 = time.perf_counter()
         acuav.forward_dynamics(model, q, qd, tau)
-        ends[i] = time.perf_counter()
+        alone = time.perf_counter() - t0
+        ends = [0.0, 0.0]
+        barrier = threading.Barrier(2)
 
-    ts = [threading.Thread(target=work, args=(i,)) for i in range(2)]
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
-    assert abs(ends[0] - ends[1]) < 0.5 * alone
+        def work(i):
+            barrier.wait()
+            acuav.forward_dynamics(model, q, qd, tau)
+            ends[i] = time.perf_counter()
+
+        ts = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+        for t in ts:
+            t.start()
+        for t in ts:
+            t.join()
+        gaps.append(abs(ends[0] - ends[1]) / alone)
+        if gaps[-1] < 0.5:
+            break
+    assert min(gaps) < 0.5, f"end-time gaps {gaps} call durations (GIL held: about 1)"
