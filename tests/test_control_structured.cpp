@@ -1,7 +1,8 @@
-// The controller's structured path (extended_control_matrices.hpp: the reduced Kane form in one
-// AutoDiff pass) against its independent reference, the dense path (the 30x30 LU of Eq. 3.86 and
+// The controller's structured path (extended_control_matrices.hpp: the reduced Kane form in a
+// position pass and a velocity pass of forward mode) against its independent reference, the dense path (the 30x30 LU of Eq. 3.86 and
 // the implicit differentiation of its solve, extendedControlMatricesDense()), on 200 random
-// states; and the reduced affine split against the dense affineSplit().
+// states; the reduced affine split against the dense affineSplit(); reducedMassSolve() against
+// the mass matrix.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -59,6 +60,32 @@ TEST_CASE("Reduced affine split qdd = G Q + h equals the dense affineSplit (30x3
   WARN("reduced vs dense affine split: worst rel. error " << worst);
 }
 
+TEST_CASE("reducedMassSolve: M x = r with the mass matrix of computeMassMatrix (identity) on "
+          "random states", "[control][structured]") {
+  const acuav::Model m;
+  std::mt19937 rng(1303);
+  std::normal_distribution<double> g(0.0, 1.0);
+  acuav::ReducedWorkspace ws;
+  double worst = 0;
+  for (int n = 0; n < kStates; ++n) {
+    const RandomState s = randomState(rng);
+    acuav::reducedDynamics(m, s.q, s.qd, acuav::VecTau<double>::Zero(), acuav::LoadOptions::all(), ws);
+    acuav::MatQ<double> M;
+    acuav::computeMassMatrix(m, ws.kin, M);
+    acuav::VecQ<double> r;
+    for (int i = 0; i < acuav::kNq; ++i) r[i] = g(rng);
+    if (n < acuav::kNq) r = acuav::VecQ<double>::Unit(n);  // each unit force once (e_z: the controller's)
+    const acuav::VecQ<double> x = acuav::reducedMassSolve(m, ws, r);
+    // Residual relative to |M| |x| (backward error of the solve).
+    const double e = (M * x - r).cwiseAbs().maxCoeff() /
+                     (M.cwiseAbs().rowwise().sum().maxCoeff() * x.cwiseAbs().maxCoeff());
+    worst = std::max(worst, e);
+    INFO("state " << n << ": backward error " << e);
+    REQUIRE(e <= 1e-14);
+  }
+  WARN("reducedMassSolve: worst backward error " << worst);
+}
+
 TEST_CASE("Extended control matrices and the controller's torques: the structured path equals the "
           "dense 30x30 path (independent formulation) to 1e-10 relative on 200 random states",
           "[control][structured]") {
@@ -79,7 +106,9 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
     acuav::extendedControlMatrices(mad, s.q, s.qd, acuav::LoadOptions::all(), ws, e);
     const acuav::ExtendedControlMatrices d =
         acuav::extendedControlMatricesDense(mad, s.q, s.qd, acuav::LoadOptions::all());
-    CHECK(e.gz_qd_dependence == 0.0);  // M, and so G, depends on q only
+    // The structured path takes Gz to have no velocity part (M, and so G, depends on q only);
+    // the dense path differentiates Gz along the velocity directions too and finds it so.
+    CHECK(d.gz_qd_dependence == 0.0);
     double err = std::max({relGroup(e.split.G, d.split.G), relGroup(e.split.h, d.split.h),
                            relGroup(e.Gz, d.Gz), std::abs(e.hz - d.hz) / std::max(std::abs(d.hz), 1.0)});
     for (int r = 0; r < 4; ++r) {  // each row of (ext) relative to its own size

@@ -19,8 +19,9 @@
 ///
 /// and solves the 4x4 system (ext) for Q at every call. L and M come from
 /// extended_control_matrices.hpp: the reduced (Kane) form's affine split qdd = G Q + h and its
-/// exact derivative along the motion (a double pass and a five-direction forward-mode pass in
-/// Dual<5> of the structured solve, no 30x30 matrix, no heap allocation; the dense 30x30 path is
+/// exact derivative along the motion (one forward-mode pass of the structured solve along the
+/// position direction, one of the velocity terms along five velocity directions, no 30x30
+/// matrix, no heap allocation; the dense 30x30 path is
 /// kept as evaluateDense() for the tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// The controller is a pure function of (t, q, qd), as the integrators require. See
 /// docs/control.md for the analysis, the torque split and every departure from the thesis.
@@ -265,8 +266,8 @@ class ComputedTorqueController {
     return F.head<2>() / m;
   }
 
-  /// evaluate() on the structured path: the double and the forward (Dual) pass of the reduced form;
-  /// the double pass's kinematics and loads also give the horizontal acceleration.
+  /// evaluate() on the structured path (extendedControlMatrices()); the values of its one
+  /// kinematics pass (rotations, loads) also give the horizontal acceleration.
   /// Allocation-free.
   void evaluateStructured(double t, const VecQ<double>& q, const VecQ<double>& qd,
                           ControlOutput& out, bool with_condition) const {

@@ -6,10 +6,11 @@
 /// z'' = h_z + G_z Q and z''' come from the core's affine split qdd = G Q + h and its exact
 /// derivative along the motion; only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// Two formulations:
-///  - extendedControlMatrices(): the controller's path. The reduced (Kane) form
-///    (dynamics/reduced_split.hpp) in double, then in forward mode (the Dual<5> of math/dual.hpp)
-///    along the five directions of the motion, a workspace held by the caller, no 30x30 matrix
-///    and no heap allocation;
+///  - extendedControlMatrices(): the controller's path. One pass of the reduced (Kane) form
+///    (dynamics/reduced_split.hpp) in forward mode along the position direction (qd, 0) (Dual<1>
+///    of math/dual.hpp: values and that derivative), then the velocity terms alone along the five
+///    velocity directions (Dual<5> over the double positions), contracted with M^-1 e_z; a
+///    workspace held by the caller, no 30x30 matrix and no heap allocation;
 ///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05)
 ///    in Eigen::AutoDiffScalar, kept as the independent reference of
 ///    tests/test_control_structured.cpp (another formulation and another AD implementation).
@@ -18,6 +19,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -63,12 +65,19 @@ inline void fillAccelerationRows(ExtendedControlMatrices& e) {
 }
 }  // namespace detail
 
-/// Directions of the controller's forward-mode scalar: the derivatives along the motion are
-/// needed in five directions of (q, qd), which are known once the double pass has given G and h:
-/// 0 is (qd, h) (d/dt at Q = 0), 1..4 are (0, G e_j) (the change of qd by a unit torque j).
+/// The five directions of (q, qd) along which (ext) needs derivatives, known once G and h are:
+/// D0 = (qd, h) (d/dt along the motion at Q = 0) and Dj = (0, G e_j), j = 0..3 (the change of qd
+/// by a unit torque j).
 constexpr int kExtendedDirections = 1 + kNQ;
-/// The controller's scalar (math/dual.hpp).
-using ExtendedAD = Dual<kExtendedDirections>;
+/// The controller's first forward-mode scalar (math/dual.hpp): one direction, (qd, 0), the
+/// position part of D0, through the reduced dynamics and one solve with M (its values are h and
+/// M^-1 e_z).
+using PositionAD = Dual<1>;
+/// The second: the velocity parts of the five directions, (h, G e_0..3), through the velocity
+/// terms only (computeVelocityTerms(), computeLoadsFrom(), computeBodyLoadsFrom()) over the
+/// double position part: at a fixed q the mass matrix, the rotations and the influence
+/// coefficients do not change.
+using VelocityAD = Dual<kExtendedDirections>;
 /// The dense reference's scalar: Eigen's AutoDiff, the same five directions.
 using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
@@ -76,9 +85,11 @@ using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtende
 /// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
 // NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
 #define ACUAV_CONTROLLER_INSTANTIATIONS(EXTERN)                                                    \
-  EXTERN template void reducedAffineSplit<ExtendedAD>(                                             \
-      const ModelTpl<ExtendedAD>&, const VecQ<ExtendedAD>&, const VecQ<ExtendedAD>&,               \
-      const LoadOptions&, ReducedWorkspaceTpl<ExtendedAD>&, ReducedSplitTpl<ExtendedAD>&);
+  EXTERN template VecQ<PositionAD> detail::reducedDynamicsImpl<PositionAD>(                        \
+      const ModelTpl<PositionAD>&, const VecQ<PositionAD>&, const VecQ<PositionAD>&,               \
+      const VecTau<PositionAD>&, const LoadOptions&, ReducedWorkspaceTpl<PositionAD>&, bool);      \
+  EXTERN template VecQ<PositionAD> reducedMassSolve<PositionAD>(                                   \
+      const ModelTpl<PositionAD>&, const ReducedWorkspaceTpl<PositionAD>&, const VecQ<PositionAD>&);
 // NOLINTEND(bugprone-macro-parentheses)
 #if defined(ACUAV_COMPILED)
 ACUAV_CONTROLLER_INSTANTIATIONS(extern)
@@ -87,54 +98,115 @@ ACUAV_CONTROLLER_INSTANTIATIONS(extern)
 /// The controller's model in the scalars of extendedControlMatrices() and of its dense
 /// reference, cast once.
 struct ExtendedControlModel {
-  Model value;                             ///< the double pass (G, h)
-  ModelTpl<ExtendedAD> ad;                 ///< the forward pass (their derivatives along the motion)
+  Model value;                             ///< the velocity pass's parameters
+  ModelTpl<PositionAD> ad;                 ///< the position pass
   ModelTpl<ExtendedReferenceAD> reference; ///< extendedControlMatricesDense()
   explicit ExtendedControlModel(const Model& m)
-      : value(m), ad(m.cast<ExtendedAD>()), reference(m.cast<ExtendedReferenceAD>()) {}
+      : value(m), ad(m.cast<PositionAD>()), reference(m.cast<ExtendedReferenceAD>()) {}
 };
 
 /// Scratch of extendedControlMatrices() (fixed size): hold one per controller.
 struct ExtendedWorkspace {
-  ReducedWorkspaceTpl<double> value;   ///< the double pass: kinematics, loads, Cholesky factor
-  ReducedWorkspaceTpl<ExtendedAD> ad;  ///< the forward (Dual) pass
-  ReducedSplitTpl<ExtendedAD> split;   ///< G and h with their derivatives
+  ReducedWorkspaceTpl<PositionAD> ad;  ///< the position pass: kinematics, loads, Cholesky factor
+  VecQ<PositionAD> h;                  ///< h (qdd at Q = 0) with its derivative along (qd, 0)
+  VecQ<PositionAD> wz;                 ///< M^-1 e_z with its derivative along (qd, 0)
+  /// The values of `ad`: the position part of the kinematics (rotations, Omega_k, V_k, the sines),
+  /// the loads' forces, the Cholesky factor and V_Ua. The velocity terms of kin (omega, v, alpha0,
+  /// a0) and the rest of the loads are not copied.
+  ReducedWorkspaceTpl<double> value;
+  std::array<Vec3<VelocityAD>, 4> omega, alpha0, a0;  ///< the velocity pass
+  LoadsTpl<VelocityAD> loads;
+  std::array<Vec3<VelocityAD>, 4> f, n;                    ///< its body loads
 };
 
-/// Computes (ext) at (q, qd) from the reduced form in two passes: reducedAffineSplit() in double
-/// gives G and h, then one forward-mode pass of it in Dual<5> with the five directions
-///   D0 = (qd, h)  (along the motion at Q = 0),   Dj = (0, G e_j),  j = 0..3,
-/// gives L = D0[hz] and M(0, j) = D0[Gz_j] + Dj[hz] (Gz depends on q only: Dk[Gz_j] = 0, which
-/// gz_qd_dependence reports). Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. The double
-/// kinematics and loads stay in ws.value (kin, loads) for the caller's other uses.
+namespace detail {
+/// The values of the position pass that the velocity pass and the controller read.
+inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, ReducedWorkspaceTpl<double>& d) {
+  const auto val = [](const PositionAD& x) { return x.v; };
+  const KinematicsTpl<PositionAD>& ka = a.kin;
+  KinematicsTpl<double>& kd = d.kin;
+  kd.C01 = ka.C01.unaryExpr(val);
+  kd.C12 = ka.C12.unaryExpr(val);
+  kd.C02 = ka.C02.unaryExpr(val);
+  for (int b = 0; b < 4; ++b) {
+    kd.Omega[b] = ka.Omega[b].unaryExpr(val);
+    kd.V[b] = ka.V[b].unaryExpr(val);
+    d.loads.force[b] = a.loads.force[b].unaryExpr(val);
+  }
+  kd.sin_roll = ka.sin_roll.v;
+  kd.cos_roll = ka.cos_roll.v;
+  kd.sin_pitch = ka.sin_pitch.v;
+  kd.cos_pitch = ka.cos_pitch.v;
+  kd.sin_phi2 = ka.sin_phi2.v;
+  kd.cos_phi2 = ka.cos_phi2.v;
+  d.schur = a.schur.unaryExpr(val);
+  d.Vua = a.Vua.unaryExpr(val);
+}
+}  // namespace detail
+
+/// Computes (ext) at (q, qd) from the reduced form in one kinematics pass and one pass of the
+/// velocity terms. Each derivative along the motion splits into a position and a velocity part,
+/// D0 = (qd, 0) + (0, h) and Dj = (0, G e_j), and with wz = M^-1 e_z (M symmetric)
+///   hz = e_z^T M^-1 (sum_k V_k^T f_k + Omega_k^T n_k),   Gz_j = e_z^T M^-1 S e_j = wz . S e_j:
+///  1. reducedDynamics() at Q = 0 and reducedMassSolve() of e_z in PositionAD = Dual<1>, seeded
+///     with (qd, 0): their values are h and wz, their derivatives Dq[hz] and Dq[Gz_j] (G, so Gz,
+///     depends on q only: it has no velocity part). G itself, in double, from the values
+///     (reducedActuationMap());
+///  2. at the fixed q, M, V_k and Omega_k do not change, so along a velocity direction
+///        d hz = sum_k (V_k wz) . d f_k + (Omega_k wz) . d n_k,
+///     and d f_k, d n_k along (h, G e_0..3) come from the velocity terms, the loads and the body
+///     loads in VelocityAD = Dual<5> over the double position part of pass 1.
+/// Then L = D0[hz] = Dq[hz] + Dv_h[hz] and M(0, j) = D0[Gz_j] + Dj[hz] = Dq[Gz_j] + Dv_Gej[hz].
+/// Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. ws.value holds the double rotations and
+/// loads' forces for the caller's other uses. gz_qd_dependence stays 0: Gz has no velocity part
+/// by construction here (extendedControlMatricesDense() measures it).
 /// Allocation-free. Equals extendedControlMatricesDense() to rounding.
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)
 inline void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
                                     const VecQ<double>& qd, const LoadOptions& opt,
                                     ExtendedWorkspace& ws, ExtendedControlMatrices& e) {
-  using D = Eigen::Matrix<double, kExtendedDirections, 1>;
-  reducedAffineSplit(model.value, q, qd, opt, ws.value, e.split);
+  // 1. The position pass.
+  VecQ<PositionAD> qa, qda;
+  for (int i = 0; i < kNq; ++i) {
+    qa[i] = PositionAD(q[i]);
+    qa[i].d[0] = qd[i];
+    qda[i] = PositionAD(qd[i]);
+  }
+  ws.h = reducedDynamics(model.ad, qa, qda, VecTau<PositionAD>::Zero(), opt, ws.ad);
+  ws.wz = reducedMassSolve(model.ad, ws.ad, VecQ<PositionAD>(VecQ<PositionAD>::Unit(kZ)));
+  detail::copyPositionValues(ws.ad, ws.value);
+  const KinematicsTpl<double>& k = ws.value.kin;
+  for (int i = 0; i < kNq; ++i) e.split.h[i] = ws.h[i].v;
+  e.split.G = reducedActuationMap(model.value, ws.value);
   const auto& G = e.split.G;
   const auto& h = e.split.h;
-  VecQ<ExtendedAD> qa, qda;
+
+  // 2. The velocity pass, directions (h, G e_0..3), contracted with wz.
+  VecQ<VelocityAD> qdv;
   for (int i = 0; i < kNq; ++i) {
-    D dq = D::Zero(), dqd;
-    dq[0] = qd[i];
-    dqd[0] = h[i];
-    for (int j = 0; j < kNQ; ++j) dqd[1 + j] = G(i, j);
-    qa[i] = ExtendedAD(q[i], dq);
-    qda[i] = ExtendedAD(qd[i], dqd);
+    qdv[i] = VelocityAD(qd[i]);
+    qdv[i].d[0] = h[i];
+    for (int j = 0; j < kNQ; ++j) qdv[i].d[1 + j] = G(i, j);
   }
-  reducedAffineSplit(model.ad, qa, qda, opt, ws.ad, ws.split);
+  computeVelocityTerms(model.value, k, qdv, ws.omega, ws.alpha0, ws.a0);
+  Vec3<VelocityAD> v1;  // the velocity of C1 (translational drag), as in computeKinematics()
+  v1.noalias() = k.V[kB1].template leftCols<6>() * qdv.template head<6>();
+  computeLoadsFrom(model.value, qdv, k.C12, v1, opt, ws.loads);
+  computeBodyLoadsFrom(model.value, k, ws.omega, ws.alpha0, ws.a0, ws.loads, ws.f, ws.n);
+  VecQ<double> wz;
+  for (int i = 0; i < kNq; ++i) wz[i] = ws.wz[i].v;
+  double dhz[kExtendedDirections] = {};
+  for (int b = 0; b < 4; ++b) {
+    const Vec3<double> lf = k.V[b] * wz, ln = k.Omega[b] * wz;
+    for (int c = 0; c < 3; ++c)
+      for (int d = 0; d < kExtendedDirections; ++d) dhz[d] += lf[c] * ws.f[b][c].d[d] + ln[c] * ws.n[b][c].d[d];
+  }
+
   detail::fillAccelerationRows(e);
-  const D dhz = ws.split.h[kZ].derivatives();
-  e.L[0] = dhz[0];
+  e.L[0] = ws.h[kZ].d[0] + dhz[0];
+  const int actuated[kNQ] = {kPhi3, kPhi2, kTheta3, kTheta4};  // S e_j (generalizedActuation())
+  for (int j = 0; j < kNQ; ++j) e.M(0, j) = ws.wz[actuated[j]].d[0] + dhz[1 + j];
   e.gz_qd_dependence = 0;
-  for (int j = 0; j < kNQ; ++j) {
-    const D dgz = ws.split.G(kZ, j).derivatives();
-    e.M(0, j) = dgz[0] + dhz[1 + j];
-    e.gz_qd_dependence = std::max(e.gz_qd_dependence, dgz.tail<kNQ>().cwiseAbs().maxCoeff());
-  }
 }
 
 /// As above with an internal workspace (on the heap: for tests and one-off analysis).

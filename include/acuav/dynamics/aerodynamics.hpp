@@ -41,17 +41,18 @@ template <typename S> double value(const S& x) {
 }
 }  // namespace detail
 
-/// Lift magnitude of one propeller, Eq. (3.47): pF2 w^2 + pF1 |w|.
-template <typename S> S liftMagnitude(const ModelTpl<S>& m, const S& w) {
+/// Lift magnitude of one propeller, Eq. (3.47): pF2 w^2 + pF1 |w|. (SV: the scalar of the
+/// speed, which may carry derivatives that the parameters' SP does not; computeLoadsFrom().)
+template <typename SP, typename SV> SV liftMagnitude(const ModelTpl<SP>& m, const SV& w) {
   using std::abs;
   return m.pF2 * w * w + m.pF1 * abs(w);
 }
 
 /// Drag moment magnitude, Eqs. (3.51)-(3.52): the low-speed fit up to omega_switch, the
 /// high-speed fit above (docs/model.md, "Readings of the loads": continuous and positive at the upper crossing).
-template <typename S> S dragMagnitude(const ModelTpl<S>& m, const S& w) {
+template <typename SP, typename SV> SV dragMagnitude(const ModelTpl<SP>& m, const SV& w) {
   using std::abs;
-  const S a = abs(w);
+  const SV a = abs(w);
   if (detail::value(a) <= detail::value(m.omega_switch)) return m.pM2 * a * a + m.pM1 * a;
   return m.pM2h * a * a + m.pM1h * a + m.pM0h;
 }
@@ -67,12 +68,14 @@ template <typename S> S downwashDistance(const ModelTpl<S>& m) {
   return m.h1 / S(2) + m.h0 + m.l0 + (m.tp + m.hf) / S(2);
 }
 
-/// Computes the enabled aerodynamic loads for the current kinematics.
-/// \param[in] qd generalized velocities (rotor speeds theta3d, theta4d; Euler rates for damping)
-template <typename S>
-void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S>& k,
-                  const LoadOptions& opt, LoadsTpl<S>& L) {
+/// computeLoads() from the two kinematic quantities it reads, C12 and the velocity v1 of C1, in
+/// the scalar SV of the velocities (SV = SP, or a dual number over SP = double for derivatives
+/// along velocities at a fixed q: control/extended_control_matrices.hpp).
+template <typename SP, typename SV>
+void computeLoadsFrom(const ModelTpl<SP>& m, const VecQ<SV>& qd, const Mat3<SP>& C12,
+                      const Vec3<SV>& v1, const LoadOptions& opt, LoadsTpl<SV>& L) {
   using std::sqrt;
+  using S = SV;
   const S zero(0);
   for (int b = 0; b < 4; ++b) {
     L.force[b].setZero();
@@ -95,11 +98,11 @@ void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S
   if (opt.downwash) {
     // The thrust T_r is the lift of Eq. (3.34), whether or not the lift load itself is on.
     const S thrust = liftMagnitude(m, w3) + liftMagnitude(m, w4);
-    const S hz = downwashDistance(m);
-    const S pi = S(3.14159265358979323846);
-    L.f_dw = S(50) * m.CD * m.lf * m.hf * thrust / (pi * hz * hz);
-    const Vec3<S> n_dw = -k.C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
-    const S depth = -(m.c1 + (m.tp + m.hf) / S(2));
+    const SP hz = downwashDistance(m);
+    const SP pi = SP(3.14159265358979323846);
+    L.f_dw = SP(50) * m.CD * m.lf * m.hf * thrust / (pi * hz * hz);
+    const Vec3<SP> n_dw = -C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
+    const SP depth = -(m.c1 + (m.tp + m.hf) / SP(2));
     // Fins n_fk = Rz((k-1) pi/2) u1^(1) = +u1, +u2, -u1, -u2 (Eqs. 3.35, 3.38); only a fin that
     // faces the flow (p_k = n_dw . n_fk < 0) is loaded, F_k = f_dw p_k n_fk at
     // r_k = depth u3 + b0 n_fk (Eqs. 3.39, 3.42, 3.44, 3.45). The two fins of an opposite pair
@@ -111,7 +114,7 @@ void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S
     for (int axis = 0; axis < 2; ++axis) {
       Vec3<S> F = Vec3<S>::Zero();
       F[axis] = L.f_dw * n_dw[axis];  // f_dw (n_dw . u_axis) u_axis
-      const Vec3<S> r(zero, zero, depth);
+      const Vec3<SP> r(SP(0), SP(0), depth);
       L.force[kB1] += F;
       L.moment[kB1] += r.cross(F);
     }
@@ -123,10 +126,18 @@ void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S
   }
   // Translational drag -cDrag |v| v on the world velocity of C1, applied at C1 (Eq. 4.24).
   if (opt.translational_drag) {
-    const Vec3<S>& v = k.v[kB1];
+    const Vec3<S>& v = v1;
     const S n2 = v.squaredNorm();
     if (detail::value(n2) > 0.0) L.force[kB1] -= m.cDrag * sqrt(n2) * v;
   }
+}
+
+/// Computes the enabled aerodynamic loads for the current kinematics.
+/// \param[in] qd generalized velocities (rotor speeds theta3d, theta4d; Euler rates for damping)
+template <typename S>
+void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S>& k,
+                  const LoadOptions& opt, LoadsTpl<S>& L) {
+  computeLoadsFrom(m, qd, k.C12, k.v[kB1], opt, L);
 }
 
 }  // namespace acuav

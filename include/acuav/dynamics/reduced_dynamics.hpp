@@ -67,23 +67,34 @@ struct ReducedWorkspaceTpl {
 };
 using ReducedWorkspace = ReducedWorkspaceTpl<double>;
 
+/// computeBodyLoads() with the velocity terms and loads in a scalar SV of their own (SV = SP, or
+/// a dual number over the double position part `k`: computeVelocityTerms()); `k` gives the
+/// rotations only.
+template <typename SP, typename SV>
+void computeBodyLoadsFrom(const ModelTpl<SP>& m, const KinematicsTpl<SP>& k,
+                          const std::array<Vec3<SV>, 4>& omega, const std::array<Vec3<SV>, 4>& alpha0,
+                          const std::array<Vec3<SV>, 4>& a0, const LoadsTpl<SV>& L,
+                          std::array<Vec3<SV>, 4>& f, std::array<Vec3<SV>, 4>& n) {
+  const std::array<SP, 4> mass = {m.m1, m.m2, m.m3, m.m4};
+  const std::array<Vec3<SP>, 4> J = {Vec3<SP>(m.J11, m.J12, m.J13), Vec3<SP>(m.J21, m.J22, m.J23),
+                                     Vec3<SP>(m.J31, m.J32, m.J33), Vec3<SP>(m.J41, m.J42, m.J43)};
+  // Gravity -g u3^(0): the third row of C01 (B1) or C02 (B2..B4), Eq. (3.7) with erratum 2.
+  const Vec3<SP> g1 = -m.g * k.C01.row(2).transpose();
+  const Vec3<SP> g2 = -m.g * k.C02.row(2).transpose();
+  for (int b = 0; b < 4; ++b) {
+    const Vec3<SV>& w = omega[b];
+    const Vec3<SV> Jw = J[b].cwiseProduct(w);
+    f[b] = mass[b] * ((b == kB1 ? g1 : g2) - a0[b]) + L.force[b];
+    n[b] = L.moment[b] - J[b].cwiseProduct(alpha0[b]) - w.cross(Jw);
+  }
+}
+
 /// The known force f_k and moment n_k of each massive body (the right-hand side of Eq. 3.85
 /// without reactions and actuation), in the body's resolution frame.
 template <typename S>
 void computeBodyLoads(const ModelTpl<S>& m, const KinematicsTpl<S>& k, const LoadsTpl<S>& L,
                       std::array<Vec3<S>, 4>& f, std::array<Vec3<S>, 4>& n) {
-  const std::array<S, 4> mass = {m.m1, m.m2, m.m3, m.m4};
-  const std::array<Vec3<S>, 4> J = {Vec3<S>(m.J11, m.J12, m.J13), Vec3<S>(m.J21, m.J22, m.J23),
-                                    Vec3<S>(m.J31, m.J32, m.J33), Vec3<S>(m.J41, m.J42, m.J43)};
-  // Gravity -g u3^(0): the third row of C01 (B1) or C02 (B2..B4), Eq. (3.7) with erratum 2.
-  const Vec3<S> g1 = -m.g * k.C01.row(2).transpose();
-  const Vec3<S> g2 = -m.g * k.C02.row(2).transpose();
-  for (int b = 0; b < 4; ++b) {
-    const Vec3<S>& w = k.omega[b];
-    const Vec3<S> Jw = J[b].cwiseProduct(w);
-    f[b] = mass[b] * ((b == kB1 ? g1 : g2) - k.a0[b]) + L.force[b];
-    n[b] = L.moment[b] - J[b].cwiseProduct(k.alpha0[b]) - w.cross(Jw);
-  }
+  computeBodyLoadsFrom(m, k, k.omega, k.alpha0, k.a0, L, f, n);
 }
 
 /// The mass matrix M = sum_k m_k V_k^T V_k + Omega_k^T J_k Omega_k (10x10, symmetric), built

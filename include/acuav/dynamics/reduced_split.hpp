@@ -66,4 +66,38 @@ void reducedAffineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
   out.G(kTheta4, kT243) += S(1) / model.J43;
 }
 
+/// x = M^-1 r for a generalized force r (10), with the Cholesky factor and V_Ua that
+/// reducedDynamics() left in `ws` (no new kinematics): the block elimination of reducedDynamics()
+/// on a generalized right-hand side,
+///   S_aa x_a = r_a - M_ta^T r_t / m - w (r_th3 + r_th4),   M_ta = m1 C01 V_1a + m_U C02 V_Ua,
+///   x_t = (r_t - M_ta x_a) / m,   x_th = r_th / J_th - w . x_a,   w = Omega_2(u3 row, a).
+/// tests/test_reduced_split.cpp checks M x = r with computeMassMatrix().
+/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has run (any Q).
+template <typename S>
+VecQ<S> reducedMassSolve(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws, const VecQ<S>& r) {
+  using Vec5 = Eigen::Matrix<S, kNa, 1>;
+  const KinematicsTpl<S>& k = ws.kin;
+  const UpperAssemblyTpl<S> U = upperAssembly(model);
+  const S mt = model.m1 + U.mass;
+  Eigen::Matrix<S, 3, kNa> Mta;
+  Mta.template leftCols<3>().noalias() = k.C01 * (model.m1 * k.V[kB1].template middleCols<3>(kRoll));
+  Mta.template rightCols<2>().setZero();
+  Mta.noalias() += k.C02 * (U.mass * ws.Vua);
+  const Vec5 w = k.Omega[kB2].template block<1, kNa>(2, kRoll).transpose();
+  const Vec3<S> rt = r.template head<3>();
+  Vec5 xa = r.template segment<kNa>(kRoll);
+  xa.noalias() -= Mta.transpose() * (rt / mt);
+  xa -= (r[kTheta3] + r[kTheta4]) * w;
+  detail::choleskySolveInPlace(ws.schur, xa);
+  VecQ<S> x;
+  x.template head<3>() = rt;
+  x.template head<3>().noalias() -= Mta * xa;
+  x.template head<3>() /= mt;
+  x.template segment<kNa>(kRoll) = xa;
+  const S wx = w.dot(xa);
+  x[kTheta3] = r[kTheta3] / model.J33 - wx;
+  x[kTheta4] = r[kTheta4] / model.J43 - wx;
+  return x;
+}
+
 }  // namespace acuav

@@ -45,7 +45,67 @@ struct KinematicsTpl {
   std::array<Vec3<S>, 4> v;        ///< mass-centre velocity V'_k qd, resolution frame
   std::array<Vec3<S>, 4> rC;       ///< mass-centre positions C1..C4 in F0, Eqs. (2.63)-(2.71)
   Vec3<S> rQ;                      ///< universal-joint centre Q in F0, Eq. (2.61)
+  /// sin and cos of roll phi1', pitch phi2' and tilt phi2, as the bias terms use them
+  /// (computeVelocityTerms()).
+  S sin_roll = S(0), cos_roll = S(0), sin_pitch = S(0), cos_pitch = S(0), sin_phi2 = S(0),
+    cos_phi2 = S(0);
 };
+
+/// The velocity-dependent part of the kinematics (omega, alpha0, a0; not v) from its position part
+/// `k` (rotations, Omega_k, V_k, the sines) and qd, in the scalar SV of qd: computeKinematics()
+/// runs it with SV = SP, and the controller, which differentiates along velocities at a fixed q,
+/// with SV a dual number over the double position part (control/extended_control_matrices.hpp).
+/// \param[out] omega, alpha0, a0 as the fields of KinematicsTpl of the same names
+template <typename SP, typename SV>
+void computeVelocityTerms(const ModelTpl<SP>& model, const KinematicsTpl<SP>& k, const VecQ<SV>& qd,
+                          std::array<Vec3<SV>, 4>& omega, std::array<Vec3<SV>, 4>& alpha0,
+                          std::array<Vec3<SV>, 4>& a0) {
+  const SP zp(0);
+  const SV zero(0);
+  const SP &s1 = k.sin_roll, &c1 = k.cos_roll, &s2 = k.sin_pitch, &c2 = k.cos_pitch;
+  const SP &sp2 = k.sin_phi2, &cp2 = k.cos_phi2;
+  const Mat3x10<SP>& W1 = k.Omega[kB1];
+  const Mat3x10<SP>& W2 = k.Omega[kB2];
+  const Mat3<SP> C21 = k.C12.transpose();
+  // Only the columns phi1'..phi3 (and the spin) are nonzero.
+  omega[kB1].noalias() = W1.template middleCols<3>(kRoll) * qd.template segment<3>(kRoll);
+  omega[kB2].noalias() = W2.template middleCols<5>(kRoll) * qd.template segment<5>(kRoll);
+  omega[kB3] = omega[kB2];
+  omega[kB3][2] += qd[kTheta3];
+  omega[kB4] = omega[kB2];
+  omega[kB4][2] += qd[kTheta4];
+
+  // --- Angular acceleration bias terms, Eq. (2.56) -----------------------------------------
+  const SV &r1d = qd[kRoll], &r2d = qd[kPitch], &r3d = qd[kYaw];
+  const SV &p2d = qd[kPhi2], &p3d = qd[kPhi3];
+  // d/dt of W1 times qd (the Gamma_1kj qd_k qd_j of Eq. 2.42).
+  alpha0[kB1] << -r3d * r2d * c2,
+      -r2d * r1d * s1 - r3d * r2d * s2 * s1 + r3d * r1d * c2 * c1,
+      -r2d * r1d * c1 - r3d * r2d * s2 * c1 - r3d * r1d * c2 * s1;
+  // B2: alpha2 = C21 alpha1 + (C21 omega1) x omega21 + d/dt(Ry^T u3) phi3d, Eq. (2.46).
+  const Vec3<SV> omega1_in2 = C21 * omega[kB1];
+  const Vec3<SV> omega21(-sp2 * p3d, p2d, cp2 * p3d);
+  alpha0[kB2].noalias() = C21 * alpha0[kB1];
+  alpha0[kB2] += omega1_in2.cross(omega21) + Vec3<SP>(-cp2, zp, -sp2) * (p2d * p3d);
+  // B3, B4 in the non-spinning frame F2: + omega2 x (theta_dot u3), Eqs. (2.50), (2.54).
+  const Vec3<SV>& w2 = omega[kB2];
+  alpha0[kB3] = alpha0[kB2] + Vec3<SV>(w2[1], -w2[0], zero) * qd[kTheta3];
+  alpha0[kB4] = alpha0[kB2] + Vec3<SV>(w2[1], -w2[0], zero) * qd[kTheta4];
+
+  // --- Linear acceleration bias terms, Eq. (2.106) -----------------------------------------
+  // a_P = a_O + alpha x r + omega x (omega x r); the qdd part of alpha is in V'.
+  const Vec3<SP> rBC1(zp, zp, model.c1);
+  const Vec3<SP> rBQ(zp, zp, model.l0);
+  const std::array<SP, 3> shaft = {model.c2, model.h0, model.h0 + model.h1};  // Q -> C2, P1, P2
+  const Vec3<SV>& w1 = omega[kB1];
+  a0[kB1] = alpha0[kB1].cross(rBC1) + w1.cross(w1.cross(rBC1));
+  const Vec3<SV> aQ1 = alpha0[kB1].cross(rBQ) + w1.cross(w1.cross(rBQ));
+  const Vec3<SV> aQ2 = C21 * aQ1;
+  for (int b = 1; b < 4; ++b) {
+    const Vec3<SP> r(zp, zp, shaft[b - 1]);
+    a0[b] = aQ2 + alpha0[kB2].cross(r) + w2.cross(w2.cross(r));
+  }
+}
 
 /// Computes rotations, influence coefficients and bias terms.
 /// \param[in] model parameters (uses l0, c1, c2, h0, h1)
@@ -96,35 +156,9 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   k.Omega[kB3](2, kTheta3) = one;
   k.Omega[kB4] = W2;
   k.Omega[kB4](2, kTheta4) = one;
-  // Only the columns phi1'..phi3 (and the spin) are nonzero.
-  k.omega[kB1].noalias() = W1.template middleCols<3>(kRoll) * qd.template segment<3>(kRoll);
-  k.omega[kB2].noalias() = W2.template middleCols<5>(kRoll) * qd.template segment<5>(kRoll);
-  k.omega[kB3] = k.omega[kB2];
-  k.omega[kB3][2] += qd[kTheta3];
-  k.omega[kB4] = k.omega[kB2];
-  k.omega[kB4][2] += qd[kTheta4];
-
-  // --- Angular acceleration bias terms, Eq. (2.56) -----------------------------------------
-  const S &r1d = qd[kRoll], &r2d = qd[kPitch], &r3d = qd[kYaw];
-  const S &p2d = qd[kPhi2], &p3d = qd[kPhi3];
-  // d/dt of W1 times qd (the Gamma_1kj qd_k qd_j of Eq. 2.42).
-  k.alpha0[kB1] << -r3d * r2d * c2,
-      -r2d * r1d * s1 - r3d * r2d * s2 * s1 + r3d * r1d * c2 * c1,
-      -r2d * r1d * c1 - r3d * r2d * s2 * c1 - r3d * r1d * c2 * s1;
-  // B2: alpha2 = C21 alpha1 + (C21 omega1) x omega21 + d/dt(Ry^T u3) phi3d, Eq. (2.46).
-  const Vec3<S> omega1_in2 = C21 * k.omega[kB1];
-  const Vec3<S> omega21(-sp2 * p3d, p2d, cp2 * p3d);
-  k.alpha0[kB2].noalias() = C21 * k.alpha0[kB1];
-  k.alpha0[kB2] += omega1_in2.cross(omega21) + Vec3<S>(-cp2, zero, -sp2) * (p2d * p3d);
-  // B3, B4 in the non-spinning frame F2: + omega2 x (theta_dot u3), Eqs. (2.50), (2.54).
-  const Vec3<S>& w2 = k.omega[kB2];
-  k.alpha0[kB3] = k.alpha0[kB2] + Vec3<S>(w2[1], -w2[0], zero) * qd[kTheta3];
-  k.alpha0[kB4] = k.alpha0[kB2] + Vec3<S>(w2[1], -w2[0], zero) * qd[kTheta4];
 
   // --- Linear velocity influence coefficients ----------------------------------------------
   // v_P = C^(res,0) vB + omega x r, composed along B -> C1 and B -> Q -> C2 / P1 / P2.
-  const Vec3<S> rBC1(zero, zero, model.c1);
-  const Vec3<S> rBQ(zero, zero, model.l0);
   const std::array<S, 3> shaft = {model.c2, model.h0, model.h0 + model.h1};  // Q -> C2, P1, P2
 
   // omega x (d u3) = -(d u3)~ omega = d (omega_2, -omega_1, 0): rows of W scaled and swapped.
@@ -151,20 +185,17 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
     k.V[b].row(0) += d * W2.row(1);
     k.V[b].row(1) -= d * W2.row(0);
   }
+  k.sin_roll = s1;
+  k.cos_roll = c1;
+  k.sin_pitch = s2;
+  k.cos_pitch = c2;
+  k.sin_phi2 = sp2;
+  k.cos_phi2 = cp2;
+  // --- Velocities and bias accelerations ----------------------------------------------------
   // V' has no rotor columns (c3 = c4 = 0, Eq. 2.69), and B1's none beyond phi3'.
   k.v[kB1].noalias() = V1.template leftCols<6>() * qd.template head<6>();
   for (int b = 1; b < 4; ++b) k.v[b].noalias() = k.V[b].template leftCols<8>() * qd.template head<8>();
-
-  // --- Linear acceleration bias terms, Eq. (2.106) -----------------------------------------
-  // a_P = a_O + alpha x r + omega x (omega x r); the qdd part of alpha is in V'.
-  const Vec3<S>& w1 = k.omega[kB1];
-  k.a0[kB1] = k.alpha0[kB1].cross(rBC1) + w1.cross(w1.cross(rBC1));
-  const Vec3<S> aQ1 = k.alpha0[kB1].cross(rBQ) + w1.cross(w1.cross(rBQ));
-  const Vec3<S> aQ2 = C21 * aQ1;
-  for (int b = 1; b < 4; ++b) {
-    const Vec3<S> r(zero, zero, shaft[b - 1]);
-    k.a0[b] = aQ2 + k.alpha0[kB2].cross(r) + w2.cross(w2.cross(r));
-  }
+  computeVelocityTerms(model, k, qd, k.omega, k.alpha0, k.a0);
 
   // --- Positions in F0, Eqs. (2.61)-(2.71) ---------------------------------------------------
   const Vec3<S> rB = q.template head<3>();
