@@ -50,6 +50,8 @@ namespace acuav {
 /// Width of the ramp that makes the azimuth map of tiltFromDirection() continuous [rad]
 /// (20 deg; our choice, docs/control.md).
 constexpr double kAzimuthRampDefault = 20 * 3.14159265358979323846 / 180;
+/// The widest ramp accepted (exclusive) [rad]: 45 deg (ComputedTorqueController::checked() says why).
+constexpr double kAzimuthRampMax = 45 * 3.14159265358979323846 / 180;
 
 /// How the tilt reference phi2* becomes Tc22.
 enum class TiltServoMode {
@@ -242,7 +244,7 @@ class ComputedTorqueController {
     };
     if (!(o.azimuth_tilt_threshold > 0) || !std::isfinite(o.azimuth_tilt_threshold))
       fail("azimuth_tilt_threshold: expected a positive angle [rad], got ", o.azimuth_tilt_threshold);
-    if (!(o.azimuth_ramp > 0 && o.azimuth_ramp < 0.78539816339744830962))
+    if (!(o.azimuth_ramp > 0 && o.azimuth_ramp < kAzimuthRampMax))
       fail("azimuth_ramp: expected a width in (0, pi/4) [rad], got ", o.azimuth_ramp);
     return o;
   }

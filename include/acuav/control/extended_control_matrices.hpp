@@ -95,14 +95,12 @@ using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtende
 ACUAV_CONTROLLER_INSTANTIATIONS(extern)
 #endif
 
-/// The controller's model in the scalars of extendedControlMatrices() and of its dense
-/// reference, cast once.
+/// The controller's model in the scalars of extendedControlMatrices(), cast once (the dense
+/// reference casts its own, per call: it is for tests).
 struct ExtendedControlModel {
-  Model value;                             ///< the velocity pass's parameters
-  ModelTpl<PositionAD> ad;                 ///< the position pass
-  ModelTpl<ExtendedReferenceAD> reference; ///< extendedControlMatricesDense()
-  explicit ExtendedControlModel(const Model& m)
-      : value(m), ad(m.cast<PositionAD>()), reference(m.cast<ExtendedReferenceAD>()) {}
+  Model value;              ///< the velocity pass's parameters
+  ModelTpl<PositionAD> ad;  ///< the position pass
+  explicit ExtendedControlModel(const Model& m) : value(m), ad(m.cast<PositionAD>()) {}
 };
 
 /// Scratch of extendedControlMatrices() (fixed size): hold one per controller.
@@ -261,9 +259,10 @@ inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedContro
   KinematicsTpl<ExtendedReferenceAD> kin;
   LoadsTpl<ExtendedReferenceAD> loads;
   auto sys = std::make_unique<AugmentedSystemTpl<ExtendedReferenceAD>>();  // 50 kB: keep it off the stack
-  computeKinematics(model.reference, qa, qda, kin);
-  computeLoads(model.reference, qda, kin, opt, loads);
-  assembleAugmentedMatrix(model.reference, kin, loads, *sys);
+  const ModelTpl<ExtendedReferenceAD> mref = model.value.cast<ExtendedReferenceAD>();
+  computeKinematics(mref, qa, qda, kin);
+  computeLoads(mref, qda, kin, opt, loads);
+  assembleAugmentedMatrix(mref, kin, loads, *sys);
 
   Vec30<double> ez = Vec30<double>::Zero();
   ez[kZ] = 1;

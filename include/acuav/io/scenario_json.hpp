@@ -252,7 +252,7 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   if (j.contains("azimuth_rest_deg")) o.azimuth_rest = r.number(j["azimuth_rest_deg"], F + ".azimuth_rest_deg") * kDeg;
   if (j.contains("azimuth_ramp_deg")) {
     const double ramp = r.positive(j["azimuth_ramp_deg"], F + ".azimuth_ramp_deg");
-    if (!(ramp < 45)) r.fail(F + ".azimuth_ramp_deg", "expected a width in (0, 45) deg, got " + describe(j["azimuth_ramp_deg"]));
+    if (!(ramp * kDeg < kAzimuthRampMax)) r.fail(F + ".azimuth_ramp_deg", "expected a width in (0, 45) deg, got " + describe(j["azimuth_ramp_deg"]));
     o.azimuth_ramp = ramp * kDeg;
   }
   if (overrides.controller_model) c.model = *overrides.controller_model;
