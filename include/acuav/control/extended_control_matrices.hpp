@@ -8,9 +8,9 @@
 /// Two formulations:
 ///  - extendedControlMatrices(): the controller's path. One pass of the reduced (Kane) form
 ///    (dynamics/reduced_split.hpp) in forward mode along the position direction (qd, 0) (Dual<1>
-///    of math/dual.hpp: values and that derivative), then the velocity terms alone along the five
-///    velocity directions (Dual<5> over the double positions), contracted with M^-1 e_z; a
-///    workspace held by the caller, no 30x30 matrix and no heap allocation;
+///    of math/dual.hpp: values and that derivative), then the gradient of z'' with respect to qd
+///    in one reverse sweep of the velocity terms (dynamics/velocity_gradient.hpp); a workspace
+///    held by the caller, no 30x30 matrix and no heap allocation;
 ///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05)
 ///    in Eigen::AutoDiffScalar, kept as the independent reference of
 ///    tests/test_control_structured.cpp (another formulation and another AD implementation).
@@ -25,6 +25,7 @@
 
 #include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/dynamics/reduced_split.hpp"
+#include "acuav/dynamics/velocity_gradient.hpp"
 #include "acuav/math/dual.hpp"
 
 #include <unsupported/Eigen/AutoDiff>
@@ -73,11 +74,6 @@ constexpr int kExtendedDirections = 1 + kNQ;
 /// position part of D0, through the reduced dynamics and one solve with M (its values are h and
 /// M^-1 e_z).
 using PositionAD = Dual<1>;
-/// The second: the velocity parts of the five directions, (h, G e_0..3), through the velocity
-/// terms only (computeVelocityTerms(), computeLoadsFrom(), computeBodyLoadsFrom()) over the
-/// double position part: at a fixed q the mass matrix, the rotations and the influence
-/// coefficients do not change.
-using VelocityAD = Dual<kExtendedDirections>;
 /// The dense reference's scalar: Eigen's AutoDiff, the same five directions.
 using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
@@ -108,13 +104,9 @@ struct ExtendedWorkspace {
   ReducedWorkspaceTpl<PositionAD> ad;  ///< the position pass: kinematics, loads, Cholesky factor
   VecQ<PositionAD> h;                  ///< h (qdd at Q = 0) with its derivative along (qd, 0)
   VecQ<PositionAD> wz;                 ///< M^-1 e_z with its derivative along (qd, 0)
-  /// The values of `ad`: the position part of the kinematics (rotations, Omega_k, V_k, the sines),
-  /// the loads' forces, the Cholesky factor and V_Ua. The velocity terms of kin (omega, v, alpha0,
-  /// a0) and the rest of the loads are not copied.
+  /// The values of `ad` that the rest reads: the rotations, Omega_k, V_k, the sines, omega_k,
+  /// v_1, the loads' forces, the Cholesky factor and V_Ua (the other fields are not copied).
   ReducedWorkspaceTpl<double> value;
-  std::array<Vec3<VelocityAD>, 4> omega, alpha0, a0;  ///< the velocity pass
-  LoadsTpl<VelocityAD> loads;
-  std::array<Vec3<VelocityAD>, 4> f, n;                    ///< its body loads
 };
 
 namespace detail {
@@ -129,8 +121,10 @@ inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, Reduced
   for (int b = 0; b < 4; ++b) {
     kd.Omega[b] = ka.Omega[b].unaryExpr(val);
     kd.V[b] = ka.V[b].unaryExpr(val);
+    kd.omega[b] = ka.omega[b].unaryExpr(val);
     d.loads.force[b] = a.loads.force[b].unaryExpr(val);
   }
+  kd.v[kB1] = ka.v[kB1].unaryExpr(val);
   kd.sin_roll = ka.sin_roll.v;
   kd.cos_roll = ka.cos_roll.v;
   kd.sin_pitch = ka.sin_pitch.v;
@@ -142,8 +136,8 @@ inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, Reduced
 }
 }  // namespace detail
 
-/// Computes (ext) at (q, qd) from the reduced form in one kinematics pass and one pass of the
-/// velocity terms. Each derivative along the motion splits into a position and a velocity part,
+/// Computes (ext) at (q, qd) from the reduced form in one kinematics pass (forward mode, one
+/// direction) and one reverse sweep of the velocity terms. Each derivative along the motion splits into a position and a velocity part,
 /// D0 = (qd, 0) + (0, h) and Dj = (0, G e_j), and with wz = M^-1 e_z (M symmetric)
 ///   hz = e_z^T M^-1 (sum_k V_k^T f_k + Omega_k^T n_k),   Gz_j = e_z^T M^-1 S e_j = wz . S e_j:
 ///  1. reducedDynamics() at Q = 0 and reducedMassSolve() of e_z in PositionAD = Dual<1>, seeded
@@ -151,9 +145,10 @@ inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, Reduced
 ///     depends on q only: it has no velocity part). G itself, in double, from the values
 ///     (reducedActuationMap());
 ///  2. at the fixed q, M, V_k and Omega_k do not change, so along a velocity direction
-///        d hz = sum_k (V_k wz) . d f_k + (Omega_k wz) . d n_k,
-///     and d f_k, d n_k along (h, G e_0..3) come from the velocity terms, the loads and the body
-///     loads in VelocityAD = Dual<5> over the double position part of pass 1.
+///        d hz = sum_k (V_k wz) . d f_k + (Omega_k wz) . d n_k = grad . d qd,
+///     with grad the gradient of that sum with respect to qd, in one reverse sweep through the
+///     body loads, the loads and the velocity terms (bodyLoadsVelocityGradient(),
+///     dynamics/velocity_gradient.hpp); Dv[hz] = grad . v for v = h and G e_0..3.
 /// Then L = D0[hz] = Dq[hz] + Dv_h[hz] and M(0, j) = D0[Gz_j] + Dj[hz] = Dq[Gz_j] + Dv_Gej[hz].
 /// Rows 1..3 are rows kYaw, kPhi2, kPhi3 of G and h. ws.value holds the double rotations and
 /// loads' forces for the caller's other uses. gz_qd_dependence stays 0: Gz has no velocity part
@@ -179,26 +174,19 @@ inline void extendedControlMatrices(const ExtendedControlModel& model, const Vec
   const auto& G = e.split.G;
   const auto& h = e.split.h;
 
-  // 2. The velocity pass, directions (h, G e_0..3), contracted with wz.
-  VecQ<VelocityAD> qdv;
-  for (int i = 0; i < kNq; ++i) {
-    qdv[i] = VelocityAD(qd[i]);
-    qdv[i].d[0] = h[i];
-    for (int j = 0; j < kNQ; ++j) qdv[i].d[1 + j] = G(i, j);
-  }
-  computeVelocityTerms(model.value, k, qdv, ws.omega, ws.alpha0, ws.a0);
-  Vec3<VelocityAD> v1;  // the velocity of C1 (translational drag), as in computeKinematics()
-  v1.noalias() = k.V[kB1].template leftCols<6>() * qdv.template head<6>();
-  computeLoadsFrom(model.value, qdv, k.C12, v1, opt, ws.loads);
-  computeBodyLoadsFrom(model.value, k, ws.omega, ws.alpha0, ws.a0, ws.loads, ws.f, ws.n);
+  // 2. The velocity parts: the gradient of wz . qdd = sum_k (V_k wz) . f_k + (Omega_k wz) . n_k
+  // with respect to qd at the fixed q (reverse mode), then its products with h and G e_j.
   VecQ<double> wz;
   for (int i = 0; i < kNq; ++i) wz[i] = ws.wz[i].v;
-  double dhz[kExtendedDirections] = {};
+  std::array<Vec3<double>, 4> lf, ln;
   for (int b = 0; b < 4; ++b) {
-    const Vec3<double> lf = k.V[b] * wz, ln = k.Omega[b] * wz;
-    for (int c = 0; c < 3; ++c)
-      for (int d = 0; d < kExtendedDirections; ++d) dhz[d] += lf[c] * ws.f[b][c].d[d] + ln[c] * ws.n[b][c].d[d];
+    lf[b].noalias() = k.V[b] * wz;
+    ln[b].noalias() = k.Omega[b] * wz;
   }
+  const VecQ<double> grad = bodyLoadsVelocityGradient(model.value, k, qd, opt, lf, ln);
+  double dhz[kExtendedDirections];
+  dhz[0] = grad.dot(h);
+  for (int j = 0; j < kNQ; ++j) dhz[1 + j] = grad.dot(G.col(j));
 
   detail::fillAccelerationRows(e);
   e.L[0] = ws.h[kZ].d[0] + dhz[0];
