@@ -113,7 +113,8 @@ TEST_CASE("Extended system rows phi3'_dd, phi2_dd, phi3_dd equal differences in 
       offHover(rng, q, qd);
     }
     const acuav::ExtendedControlMatrices e = acuav::extendedControlMatrices(mad, q, qd);
-    CHECK(e.gz_qd_dependence == 0.0);  // [N -D] and A depend on q only
+    // [N -D] and A depend on q only: the dense path differentiates Gz along qd and finds 0.
+    CHECK(acuav::extendedControlMatricesDense(mad, q, qd).gz_qd_dependence == 0.0);
     const Tau Q(0.003, -0.004, -0.61, 0.615);
     // Rows 1..3: linear in Q with the affine split.
     const int rows[3] = {acuav::kYaw, acuav::kPhi2, acuav::kPhi3};

@@ -1,5 +1,6 @@
 // The controller's structured path (extended_control_matrices.hpp: the reduced Kane form in a
-// position pass and a velocity pass of forward mode) against its independent reference, the dense path (the 30x30 LU of Eq. 3.86 and
+// forward-mode position pass and a reverse sweep of the velocity terms) against its independent
+// reference, the dense path (the 30x30 LU of Eq. 3.86 and
 // the implicit differentiation of its solve, extendedControlMatricesDense()), on 200 random
 // states; the reduced affine split against the dense affineSplit(); reducedMassSolve() against
 // the mass matrix.
@@ -103,9 +104,15 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
   double worst_LM = 0, worst_Q = 0;
   for (int n = 0; n < kStates; ++n) {
     const RandomState s = n % 2 ? randomState(rng) : flightState(rng);
-    acuav::extendedControlMatrices(mad, s.q, s.qd, acuav::LoadOptions::all(), ws, e);
-    const acuav::ExtendedControlMatrices d =
-        acuav::extendedControlMatricesDense(mad, s.q, s.qd, acuav::LoadOptions::all());
+    // Every combination of the loads in turn (each branch of the position pass and of the
+    // velocity sweep); all of them every third state.
+    acuav::LoadOptions opt = acuav::LoadOptions::all();
+    if (n % 3 != 0) {
+      const int bits = n % 32;
+      opt = {(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0, (bits & 16) != 0};
+    }
+    acuav::extendedControlMatrices(mad, s.q, s.qd, opt, ws, e);
+    const acuav::ExtendedControlMatrices d = acuav::extendedControlMatricesDense(mad, s.q, s.qd, opt);
     // The structured path takes Gz to have no velocity part (M, and so G, depends on q only);
     // the dense path differentiates Gz along the velocity directions too and finds it so.
     CHECK(d.gz_qd_dependence == 0.0);

@@ -1,7 +1,7 @@
 // acuav::Dual<N> (math/dual.hpp), the controller's forward-mode scalar, against closed-form
 // derivatives of each operation and of compositions (the chain rule by hand), against central
 // differences of a scalar composition, and against Eigen::AutoDiffScalar on Eigen expressions
-// (products, cross, norm, dot, a triangular solve: an independent implementation). The whole reduced split in Dual<5> is compared with the dense 30x30 path in
+// (products, cross, norm, dot, a triangular solve: an independent implementation). The controller's position pass in Dual<1> is compared with the dense 30x30 path in
 // Eigen::AutoDiffScalar by tests/test_control_structured.cpp.
 #include <catch2/catch.hpp>
 

@@ -116,7 +116,8 @@ TEST_CASE("bodyLoadsVelocityGradient equals forward mode (Dual<10>, independent 
        << ", to central differences " << worst_fd);
 }
 
-TEST_CASE("bodyLoadsVelocityGradient on both branches of the drag-moment fit and at rest",
+TEST_CASE("bodyLoadsVelocityGradient equals forward mode on both branches of the drag-moment fit, "
+          "at its hand-over, at zero rotor speed (both signed zeros) and at rest",
           "[dynamics][velocity-gradient]") {
   acuav::Model m;
   std::mt19937 rng(2026);
@@ -131,8 +132,11 @@ TEST_CASE("bodyLoadsVelocityGradient on both branches of the drag-moment fit and
   q << 0.1, -0.2, 0.3, 0.05, -0.1, 0.4, 0.2, -0.3, 0, 0;
   // Rotor speeds below and above omega_switch (both signs), and a base at rest (|v| = 0: no
   // translational drag and its gradient).
-  const double w_lo = 0.5 * m.omega_switch, w_hi = 2.0 * m.omega_switch;
-  for (const auto& w : {std::array<double, 2>{w_lo, -w_hi}, std::array<double, 2>{-w_lo, w_hi}}) {
+  // At the kinks (|w| = omega_switch, w = 0) only the one-sided slope that both modes take is
+  // compared: central differences do not apply there.
+  const double w_lo = 0.5 * m.omega_switch, w_hi = 2.0 * m.omega_switch, w_sw = m.omega_switch;
+  for (const auto& w : {std::array<double, 2>{w_lo, -w_hi}, std::array<double, 2>{-w_lo, w_hi},
+                        std::array<double, 2>{w_sw, -w_sw}, std::array<double, 2>{0.0, -0.0}}) {
     for (const bool at_rest : {false, true}) {
       VecQ<double> qd;
       qd << 0.3, -0.2, 0.1, 0.4, -0.3, 0.2, 0.5, -0.4, w[0], w[1];

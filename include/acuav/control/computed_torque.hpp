@@ -20,8 +20,8 @@
 /// and solves the 4x4 system (ext) for Q at every call. L and M come from
 /// extended_control_matrices.hpp: the reduced (Kane) form's affine split qdd = G Q + h and its
 /// exact derivative along the motion (one forward-mode pass of the structured solve along the
-/// position direction, one of the velocity terms along five velocity directions, no 30x30
-/// matrix, no heap allocation; the dense 30x30 path is
+/// position direction and one reverse sweep of the velocity terms, bodyLoadsVelocityGradient();
+/// no 30x30 matrix, no heap allocation; the dense 30x30 path is
 /// kept as evaluateDense() for the tests); only the term G_z Q' (G_z = 0 at hover) is neglected.
 /// The controller is a pure function of (t, q, qd), as the integrators require. See
 /// docs/control.md for the analysis, the torque split and every departure from the thesis.

@@ -47,7 +47,9 @@ struct ExtendedControlMatrices {
   double hz = 0;
   Eigen::Matrix4d M;                ///< (ext): rows z''', phi3'_dd, phi2_dd, phi3_dd
   Eigen::Vector4d L;                ///< (ext) drift; z''' = L[0] + M.row(0) Q + Gz Q'
-  /// d Gz / d qd . (G e_j): exactly zero because M (and so G) depends on q only; kept as a check.
+  /// d Gz / d qd . (G e_j): exactly zero because M (and so G) depends on q only. Measured by
+  /// extendedControlMatricesDense() only; 0 by construction on the structured path, which relies
+  /// on it (tests/test_control_structured.cpp checks the dense value).
   double gz_qd_dependence = 0;
 };
 
@@ -94,7 +96,7 @@ ACUAV_CONTROLLER_INSTANTIATIONS(extern)
 /// The controller's model in the scalars of extendedControlMatrices(), cast once (the dense
 /// reference casts its own, per call: it is for tests).
 struct ExtendedControlModel {
-  Model value;              ///< the velocity pass's parameters
+  Model value;              ///< the double parts: G (reducedActuationMap()), the velocity gradient
   ModelTpl<PositionAD> ad;  ///< the position pass
   explicit ExtendedControlModel(const Model& m) : value(m), ad(m.cast<PositionAD>()) {}
 };
@@ -219,7 +221,8 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
 /// D[hz] = w^T (df - dK x_f) and D[Gz] = w^T (dA - dK X_A) with w = K^-T e_z (one transposed
 /// solve with the double LU). Running Eigen's triangular solves in AutoDiff instead would drop
 /// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
-/// It runs in Eigen::AutoDiffScalar, in the same five directions as extendedControlMatrices().
+/// It runs in Eigen::AutoDiffScalar along the five directions D0 and Dj themselves (the
+/// structured path splits each into its position and velocity parts).
 inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
                                                             const VecQ<double>& qd,

@@ -11,7 +11,7 @@
 /// with w = Omega_2(u3 row, attitude columns): the rotor rows J (w . x_a + x_th) = T.
 /// Templated on the scalar: in Eigen::AutoDiffScalar it gives the exact derivatives of G and h
 /// (the Cholesky solves are plain substitutions, see detail::choleskyInPlace()).
-/// tests/test_reduced_split.cpp compares it with affineSplit() (the dense 30x30 LU).
+/// tests/test_control_structured.cpp compares it with affineSplit() (the dense 30x30 LU).
 #pragma once
 
 #include "acuav/dynamics/reduced_dynamics.hpp"
@@ -71,7 +71,7 @@ void reducedAffineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S
 /// on a generalized right-hand side,
 ///   S_aa x_a = r_a - M_ta^T r_t / m - w (r_th3 + r_th4),   M_ta = m1 C01 V_1a + m_U C02 V_Ua,
 ///   x_t = (r_t - M_ta x_a) / m,   x_th = r_th / J_th - w . x_a,   w = Omega_2(u3 row, a).
-/// tests/test_reduced_split.cpp checks M x = r with computeMassMatrix().
+/// tests/test_control_structured.cpp checks M x = r with computeMassMatrix().
 /// \pre reducedDynamics(model, q, qd, Q, opt, ws) has run (any Q).
 template <typename S>
 VecQ<S> reducedMassSolve(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws, const VecQ<S>& r) {

@@ -68,7 +68,7 @@ inline VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTp
     auto dragSlope = [&](double w) {
       const double a = std::abs(w);
       const double d = a <= m.omega_switch ? 2.0 * m.pM2 * a + m.pM1 : 2.0 * m.pM2h * a + m.pM1h;
-      return -detail::value(signOf(w)) * d * detail::absSlope(w);
+      return -signOf(w) * d * detail::absSlope(w);
     };
     g[kTheta3] += ln[kB3][2] * dragSlope(w3);
     g[kTheta4] += ln[kB4][2] * dragSlope(w4);
