@@ -86,7 +86,7 @@ using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtende
   EXTERN template VecQ<PositionAD> detail::reducedDynamicsImpl<PositionAD>(                        \
       const ModelTpl<PositionAD>&, const VecQ<PositionAD>&, const VecQ<PositionAD>&,               \
       const VecTau<PositionAD>&, const LoadOptions&, ReducedWorkspaceTpl<PositionAD>&, bool);      \
-  EXTERN template VecQ<PositionAD> reducedMassSolve<PositionAD>(                                   \
+  EXTERN template VecQ<PositionAD> reducedMassSolve<PositionAD, 1>(                                \
       const ModelTpl<PositionAD>&, const ReducedWorkspaceTpl<PositionAD>&, const VecQ<PositionAD>&);
 // NOLINTEND(bugprone-macro-parentheses)
 #if defined(ACUAV_COMPILED)

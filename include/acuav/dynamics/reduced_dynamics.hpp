@@ -67,6 +67,13 @@ struct ReducedWorkspaceTpl {
 };
 using ReducedWorkspace = ReducedWorkspaceTpl<double>;
 
+/// The masses m1..m4 and the principal inertias (J_k1, J_k2, J_k3) of B1..B4, in body order.
+template <typename S> std::array<S, 4> bodyMasses(const ModelTpl<S>& m) { return {m.m1, m.m2, m.m3, m.m4}; }
+template <typename S> std::array<Vec3<S>, 4> bodyInertias(const ModelTpl<S>& m) {
+  return {Vec3<S>(m.J11, m.J12, m.J13), Vec3<S>(m.J21, m.J22, m.J23), Vec3<S>(m.J31, m.J32, m.J33),
+          Vec3<S>(m.J41, m.J42, m.J43)};
+}
+
 /// computeBodyLoads() with the velocity terms and loads in a scalar SV of their own (SV = SP, or
 /// a dual number over the double position part `k`: computeVelocityTerms()); `k` gives the
 /// rotations only.
@@ -75,9 +82,8 @@ void computeBodyLoadsFrom(const ModelTpl<SP>& m, const KinematicsTpl<SP>& k,
                           const std::array<Vec3<SV>, 4>& omega, const std::array<Vec3<SV>, 4>& alpha0,
                           const std::array<Vec3<SV>, 4>& a0, const LoadsTpl<SV>& L,
                           std::array<Vec3<SV>, 4>& f, std::array<Vec3<SV>, 4>& n) {
-  const std::array<SP, 4> mass = {m.m1, m.m2, m.m3, m.m4};
-  const std::array<Vec3<SP>, 4> J = {Vec3<SP>(m.J11, m.J12, m.J13), Vec3<SP>(m.J21, m.J22, m.J23),
-                                     Vec3<SP>(m.J31, m.J32, m.J33), Vec3<SP>(m.J41, m.J42, m.J43)};
+  const std::array<SP, 4> mass = bodyMasses(m);
+  const std::array<Vec3<SP>, 4> J = bodyInertias(m);
   // Gravity -g u3^(0): the third row of C01 (B1) or C02 (B2..B4), Eq. (3.7) with erratum 2.
   const Vec3<SP> g1 = -m.g * k.C01.row(2).transpose();
   const Vec3<SP> g2 = -m.g * k.C02.row(2).transpose();
@@ -447,40 +453,51 @@ VecQ<S> reducedDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q
   return reducedDynamics(model, q, qd, Q, opt, ws);
 }
 
-/// G = d qdd / d Q (10x4), the torque part of the affine split qdd = G(q) Q + h(q, qd), from the
-/// factor that reducedDynamics() left in `ws`: four solves with the 5x5 Cholesky factor, no new
-/// kinematics. The same elimination as reducedDynamics() with every known load set to zero
-/// (a_bar = 0; Q enters the attitude rows directly and through the rotor rows h3, h4).
-/// tests/test_linearize.cpp checks it against affineSplit() (dense LU of Eq. 3.86).
-/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has just run (any Q).
-template <typename S>
-Eigen::Matrix<S, kNq, kNQ> reducedActuationMap(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws) {
+/// X = M^-1 R for generalized forces R (10 x C, column by column), with the Cholesky factor and
+/// V_Ua that reducedDynamics() left in `ws` (no new kinematics): the block elimination of
+/// reducedDynamics() on a generalized right-hand side r,
+///   S_aa x_a = r_a - M_ta^T r_t / m - w (r_th3 + r_th4),   M_ta = m1 C01 V_1a + m_U C02 V_Ua,
+///   x_t = (r_t - M_ta x_a) / m,   x_th = r_th / J_th - w . x_a,   w = Omega_2(u3 row, a).
+/// tests/test_control_structured.cpp checks M x = r with computeMassMatrix().
+/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has run (any Q).
+template <typename S, int C>
+Eigen::Matrix<S, kNq, C> reducedMassSolve(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws,
+                                          const Eigen::Matrix<S, kNq, C>& r) {
   using Vec5 = Eigen::Matrix<S, kNa, 1>;
   const KinematicsTpl<S>& k = ws.kin;
   const UpperAssemblyTpl<S> U = upperAssembly(model);
   const S mt = model.m1 + U.mass;
-  const Eigen::Matrix<S, 3, kNa> W2a = k.Omega[kB2].template middleCols<kNa>(kRoll);
-  Eigen::Matrix<S, 3, kNa> Vua = k.V[kB2].template middleCols<kNa>(kRoll);  // as in
-  const S e = U.d_com - model.c2;  // computeAttitudeSchurComplement()
-  Vua.row(0) += e * W2a.row(1);
-  Vua.row(1) -= e * W2a.row(0);
-  const Vec5 w = W2a.row(2).transpose();
-  Eigen::Matrix<S, kNq, kNQ> G;
-  for (int j = 0; j < kNQ; ++j) {
-    const S h3 = j == kT233 ? S(1) : S(0), h4 = j == kT243 ? S(1) : S(0);
-    Vec5 ba = -(h3 + h4) * w;  // Omega_2a^T (0, 0, -(h3 + h4))
-    if (j == kT1c3) ba[kPhi3 - kRoll] += S(1);
-    if (j == kTc22) ba[kPhi2 - kRoll] += S(1);
-    detail::choleskySolveInPlace(ws.schur, ba);
-    G.col(j).template segment<kNa>(kRoll) = ba;
-    const Vec3<S> v1 = k.V[kB1].template middleCols<3>(kRoll) * ba.template head<3>();
-    const Vec3<S> vu = Vua * ba;
-    G.col(j).template head<3>() = -(model.m1 / mt) * (k.C01 * v1) - (U.mass / mt) * (k.C02 * vu);
-    const S wx = w.dot(ba);
-    G(kTheta3, j) = h3 / model.J33 - wx;
-    G(kTheta4, j) = h4 / model.J43 - wx;
+  Eigen::Matrix<S, 3, kNa> Mta;
+  Mta.template leftCols<3>().noalias() = k.C01 * (model.m1 * k.V[kB1].template middleCols<3>(kRoll));
+  Mta.template rightCols<2>().setZero();
+  Mta.noalias() += k.C02 * (U.mass * ws.Vua);
+  const Vec5 w = k.Omega[kB2].template block<1, kNa>(2, kRoll).transpose();
+  Eigen::Matrix<S, kNq, C> x;
+  for (int c = 0; c < C; ++c) {
+    const Vec3<S> rt = r.template block<3, 1>(0, c);
+    Vec5 xa = r.template block<kNa, 1>(kRoll, c);
+    xa.noalias() -= Mta.transpose() * (rt / mt);
+    xa -= (r(kTheta3, c) + r(kTheta4, c)) * w;
+    detail::choleskySolveInPlace(ws.schur, xa);
+    Vec3<S> xt = rt;
+    xt.noalias() -= Mta * xa;
+    x.template block<3, 1>(0, c) = xt / mt;
+    x.template block<kNa, 1>(kRoll, c) = xa;
+    const S wx = w.dot(xa);
+    x(kTheta3, c) = r(kTheta3, c) / model.J33 - wx;
+    x(kTheta4, c) = r(kTheta4, c) / model.J43 - wx;
   }
-  return G;
+  return x;
+}
+
+/// G = d qdd / d Q = M^-1 S (10x4), the torque part of the affine split qdd = G(q) Q + h(q, qd),
+/// from the factor that reducedDynamics() left in `ws`: reducedMassSolve() of the four columns of
+/// S (actuationMatrix()), no new kinematics.
+/// tests/test_linearize.cpp checks it against affineSplit() (dense LU of Eq. 3.86).
+/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has just run (any Q).
+template <typename S>
+Eigen::Matrix<S, kNq, kNQ> reducedActuationMap(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws) {
+  return reducedMassSolve(model, ws, actuationMatrix<S>());
 }
 
 }  // namespace acuav

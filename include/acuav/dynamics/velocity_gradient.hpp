@@ -44,9 +44,8 @@ inline VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTp
                                               const std::array<Vec3<double>, 4>& lf,
                                               const std::array<Vec3<double>, 4>& ln) {
   VecQ<double> g = VecQ<double>::Zero();
-  const std::array<double, 4> mass = {m.m1, m.m2, m.m3, m.m4};
-  const std::array<Vec3<double>, 4> J = {Vec3<double>(m.J11, m.J12, m.J13), Vec3<double>(m.J21, m.J22, m.J23),
-                                         Vec3<double>(m.J31, m.J32, m.J33), Vec3<double>(m.J41, m.J42, m.J43)};
+  const std::array<double, 4> mass = bodyMasses(m);
+  const std::array<Vec3<double>, 4> J = bodyInertias(m);
   // computeBodyLoadsFrom(): f = m (g - a0) + F, n = M - J alpha0 - omega x J omega.
   std::array<Vec3<double>, 4> a0b, al0b, omb;
   for (int b = 0; b < 4; ++b) {
