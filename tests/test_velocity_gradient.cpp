@@ -60,6 +60,16 @@ VecQ<double> forwardGradient(const acuav::Model& m, const acuav::KinematicsTpl<d
   return g;
 }
 
+/// Weights lf_k, ln_k with standard normal entries.
+void randomWeights(std::mt19937& rng, Weights& lf, Weights& ln) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int b = 0; b < 4; ++b)
+    for (int c = 0; c < 3; ++c) {
+      lf[b][c] = g(rng);
+      ln[b][c] = g(rng);
+    }
+}
+
 acuav::LoadOptions loadsFromBits(int bits) {
   acuav::LoadOptions o = acuav::LoadOptions::none();
   o.lift = bits & 1;
@@ -72,23 +82,18 @@ acuav::LoadOptions loadsFromBits(int bits) {
 
 }  // namespace
 
-TEST_CASE("bodyLoadsVelocityGradient equals forward mode (Dual<10>, independent formulation) and "
-          "central differences, for every combination of the loads",
+TEST_CASE("bodyLoadsVelocityGradient equals forward mode (the core's templates in Dual<10>, an "
+          "independent implementation) and central differences, for every combination of the loads",
           "[dynamics][velocity-gradient]") {
   acuav::Model m;
   // Both branches of the drag-moment fit: omega_switch between the two rotor speeds of some states.
   std::mt19937 rng(2025);
-  std::normal_distribution<double> g(0.0, 1.0);
   double worst_fwd = 0, worst_fd = 0;
   for (int n = 0; n < 64; ++n) {
     const acuav::test::RandomState s = acuav::test::randomState(rng);
     const acuav::LoadOptions opt = loadsFromBits(n % 32);
     Weights lf, ln;
-    for (int b = 0; b < 4; ++b)
-      for (int c = 0; c < 3; ++c) {
-        lf[b][c] = g(rng);
-        ln[b][c] = g(rng);
-      }
+    randomWeights(rng, lf, ln);
     acuav::KinematicsTpl<double> k;
     acuav::computeKinematics(m, s.q, s.qd, k);
     const VecQ<double> rev = acuav::bodyLoadsVelocityGradient(m, k, s.qd, opt, lf, ln);
@@ -121,13 +126,8 @@ TEST_CASE("bodyLoadsVelocityGradient equals forward mode on both branches of the
           "[dynamics][velocity-gradient]") {
   acuav::Model m;
   std::mt19937 rng(2026);
-  std::normal_distribution<double> g(0.0, 1.0);
   Weights lf, ln;
-  for (int b = 0; b < 4; ++b)
-    for (int c = 0; c < 3; ++c) {
-      lf[b][c] = g(rng);
-      ln[b][c] = g(rng);
-    }
+  randomWeights(rng, lf, ln);
   VecQ<double> q;
   q << 0.1, -0.2, 0.3, 0.05, -0.1, 0.4, 0.2, -0.3, 0, 0;
   // Rotor speeds below and above omega_switch (both signs), and a base at rest (|v| = 0: no
