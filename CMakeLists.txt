@@ -64,6 +64,19 @@ if(nlohmann_json_FOUND)
   target_link_libraries(acuav_io INTERFACE acuav nlohmann_json::nlohmann_json)
 endif()
 
+# ---- acuav_runner : runScenario() compiled once (internal, not installed) -------------------
+# The run of scenario/run.hpp, with the integrators and the controller it instantiates, in one
+# static library (src/compiled/runner.cpp), so that the CLI, the tests, the examples, the
+# benchmarks and the Python module do not each compile it again (docs/performance.md: compile
+# times). Linking it defines ACUAV_COMPILED_RUNNER; with SUNDIALS it runs CVODE too.
+add_library(acuav_runner STATIC src/compiled/runner.cpp)
+set_target_properties(acuav_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(acuav_runner PUBLIC acuav acuav_compiled PRIVATE acuav_warnings)
+if(TARGET acuav_cvode)
+  target_link_libraries(acuav_runner PUBLIC acuav_cvode)
+endif()
+target_compile_definitions(acuav_runner INTERFACE ACUAV_COMPILED_RUNNER)
+
 # ---- project-internal warning flags --------------------------------------------------------
 add_library(acuav_warnings INTERFACE)
 target_compile_options(acuav_warnings INTERFACE -Wall -Wextra -Wpedantic

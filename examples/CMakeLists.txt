@@ -10,8 +10,10 @@ foreach(src IN LISTS ACUAV_EXAMPLE_SOURCES)
   endif()
   add_executable(example_${name} ${src})
   set_target_properties(example_${name} PROPERTIES OUTPUT_NAME ${name})
-  # acuav::compiled: the dynamics' explicit instantiations, compiled once (docs/performance.md)
-  target_link_libraries(example_${name} PRIVATE acuav acuav_compiled acuav_warnings)
+  # acuav::compiled: the dynamics' explicit instantiations, compiled once (docs/performance.md);
+  # acuav_runner: runScenario() compiled once (an internal target; a user's own program may
+  # leave it out and compile the run from the headers)
+  target_link_libraries(example_${name} PRIVATE acuav acuav_compiled acuav_runner acuav_warnings)
   if(TARGET acuav_cvode)
     target_link_libraries(example_${name} PRIVATE acuav_cvode)
   endif()

@@ -29,14 +29,23 @@ unity=(build-tidy/src/CMakeFiles/acuav_cli.dir/Unity/unity_*_cxx.cxx)
 # except bugprone-suspicious-include, which would report the unity source's own #include lines.
 groups=("-bugprone-*,-clang-analyzer-*" "-performance-*,-modernize-*,-readability-*,-misc-*,-clang-analyzer-*,-bugprone-suspicious-include")
 [ "$full" = 1 ] && groups+=("-bugprone-*,-performance-*,-modernize-*,-readability-*,-misc-*")
+# The CLI links acuav_runner, whose definition of the run (scenario/run.hpp) the CLI's sources
+# then only declare; -UACUAV_COMPILED_RUNNER gives clang-tidy the inline definition, so that the
+# run is analysed with the CLI as before.
+# cppcheck runs beside the clang-tidy groups (three processes on CI's two cores: the shorter
+# group leaves a core free for it).
 pids=()
 for g in "${groups[@]}"; do
-  clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 "--checks=$g" "${unity[@]}" &
+  clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 --extra-arg=-UACUAV_COMPILED_RUNNER \
+    "--checks=$g" "${unity[@]}" &
   pids+=($!)
 done
+cppcheck --std=c++17 --enable=warning,performance,portability --inline-suppr --quiet \
+  --error-exitcode=1 --suppress=missingIncludeSystem -I include include src &
+cppcheck_pid=$!
 status=0
 for p in "${pids[@]}"; do wait "$p" || status=1; done
-[ "$status" = 0 ] || { echo "acuav: clang-tidy reported findings (above)" >&2; exit 1; }
-cppcheck --std=c++17 --enable=warning,performance,portability --inline-suppr --quiet \
-  --error-exitcode=1 --suppress=missingIncludeSystem -I include include src
+[ "$status" = 0 ] || echo "acuav: clang-tidy reported findings (above)" >&2
+wait "$cppcheck_pid" || { echo "acuav: cppcheck reported findings (above)" >&2; status=1; }
+[ "$status" = 0 ] || exit 1
 echo "acuav: static analysis clean ($([ "$full" = 1 ] && echo "all checks" || echo "without clang-analyzer-*"))"

@@ -6,6 +6,13 @@ include(Catch)
 # its name: test_cvode_*.cpp / test_sim_* link acuav::cvode, test_io_* link acuav::io.
 add_library(acuav_catch_main OBJECT catch_main.cpp)
 target_link_libraries(acuav_catch_main PUBLIC Catch2::Catch2 acuav_warnings)
+if(ACUAV_SANITIZE)
+  # Catch2's own main (its runner and reporters, no acuav code) is compiled without
+  # optimization, still instrumented: at -O1 it was among the slowest files to compile under the
+  # sanitizers (78 s against 13 s at -O0, 2 cores). The source's own options come after the
+  # target's on the command line.
+  set_source_files_properties(catch_main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON COMPILE_OPTIONS "-O0")
+endif()
 
 # The libraries and definitions of every test file (and of the precompiled header below,
 # which must be built with exactly the same flags).
@@ -17,11 +24,12 @@ function(acuav_test_setup target)
   if(TARGET acuav_cvode)
     target_link_libraries(${target} PRIVATE acuav_cvode)
   endif()
-  # The dynamics compiled once (explicit instantiations, ACUAV_COMPILED), except for
+  # The dynamics compiled once (explicit instantiations, ACUAV_COMPILED) and runScenario()
+  # compiled once (acuav_runner, ACUAV_COMPILED_RUNNER), except for
   # test_allocation, which configures Eigen with macros before its includes: its solves must be
   # compiled under those macros.
   if(NOT target STREQUAL "test_allocation")
-    target_link_libraries(${target} PRIVATE acuav_compiled)
+    target_link_libraries(${target} PRIVATE acuav_compiled acuav_runner)
   endif()
   target_compile_definitions(${target} PRIVATE
     ACUAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -55,6 +63,22 @@ foreach(src IN LISTS ACUAV_TEST_SOURCES)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endforeach()
+
+# With -DACUAV_TEST_PCH=ON the example programs reuse the tests' precompiled header as well:
+# without it each parsed the acuav headers and instantiated their templates again (20-80 s each
+# under the sanitizers). They then get the test files' flags and definitions, which the header
+# requires; the programs' code is unchanged, and the normal build compiles them as a user does.
+if(ACUAV_TEST_PCH)
+  file(GLOB _acuav_examples CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/*.cpp)
+  foreach(src IN LISTS _acuav_examples)
+    get_filename_component(ex ${src} NAME_WE)
+    if(TARGET example_${ex})
+      acuav_test_setup(example_${ex})
+      target_precompile_headers(example_${ex} REUSE_FROM acuav_test_pch)
+      target_link_libraries(example_${ex} PRIVATE acuav_test_pch)
+    endif()
+  endforeach()
+endif()
 
 # The soak test of issue #7 (examples/soak.cpp): 600 s of the closed-loop hover, about 25 s of
 # wall time in Release; it fails on a NaN, a z error above its bounds or VmRSS growth above 10 %.

@@ -1,7 +1,7 @@
 // Reference trajectories of control/trajectory.hpp against closed forms (boundary conditions,
 // the rest-to-rest polynomial 10 s^3 - 15 s^4 + 6 s^5), central differences (each derivative is
 // the derivative of the one before), continuity at the segment joints; and the pole placement of
-// control/pid.hpp against the roots quoted in erratum 6.
+// control/pid.hpp and pid_poles.hpp against the roots quoted in erratum 6.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "acuav/control/pid.hpp"
+#include "acuav/control/pid_poles.hpp"
 #include "acuav/control/trajectory.hpp"
 
 namespace {

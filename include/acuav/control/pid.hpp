@@ -1,7 +1,8 @@
 /// \file pid.hpp
 /// \brief Gains of the loops of Section 6.3 (Eqs. 6.3-6.5) and the pole placement behind them:
 ///        the roots of the error polynomials s^2 + Kd s + Kp (PD, Eq. 4.16 for the yaw) and
-///        s^3 + Kd s^2 + Kp s + Ki (PID with qdd = u, erratum 6). Needs Eigen only.
+///        s^3 + Kd s^2 + Kp s + Ki (PID with qdd = u, erratum 6; its roots: pid_poles.hpp).
+///        Needs Eigen only.
 ///
 /// The laws themselves are stateless: every "integral" the thesis' loops need is a coordinate
 /// error that the state already holds (docs/control.md, "No integrator states"), so the
@@ -9,7 +10,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include <complex>
 
@@ -42,14 +42,6 @@ inline PdGains thesisTiltGains() { return {200.0, 50.0}; }
 inline Eigen::Vector2cd pdPoles(const PdGains& g) {
   const std::complex<double> d = std::sqrt(std::complex<double>(g.kd * g.kd - 4 * g.kp, 0));
   return {(-g.kd + d) / 2.0, (-g.kd - d) / 2.0};
-}
-
-/// Roots of s^3 + Kd s^2 + Kp s + Ki (the third-order error equation of erratum 6), from the
-/// eigenvalues of the companion matrix.
-inline Eigen::Vector3cd pidPoles(const PidGains& g) {
-  Eigen::Matrix3d C;
-  C << -g.kd, -g.kp, -g.ki, 1, 0, 0, 0, 1, 0;
-  return Eigen::EigenSolver<Eigen::Matrix3d>(C, false).eigenvalues();
 }
 
 }  // namespace acuav

@@ -232,23 +232,61 @@ ScenarioResult runWith(const Scenario& s, const Actuation& actuation, std::vecto
 
 }  // namespace detail
 
+/// A non-owning reference to an observer: one indirect call per output row (not per right-hand
+/// side), so that the run below is one function, compiled once, whatever the observer's type.
+class ObserverRef {
+ public:
+  template <typename Observer, typename = std::enable_if_t<!std::is_same_v<std::decay_t<Observer>, ObserverRef>>>
+  ObserverRef(Observer& observer)  // NOLINT(google-explicit-constructor): a view of the callable
+      : object_(const_cast<void*>(static_cast<const void*>(&observer))), call_(&callImpl<Observer>) {}
+  void operator()(const ScenarioRow& row) const { call_(object_, row); }
+
+ private:
+  template <typename Observer>
+  static void callImpl(void* object, const ScenarioRow& row) { (*static_cast<Observer*>(object))(row); }
+  void* object_;
+  void (*call_)(void*, const ScenarioRow&);
+};
+
+// The run itself is one non-template function. Header-only use defines it inline here; a
+// program that links the internal target acuav_runner (the CLI, the tests, the examples, the
+// benchmarks and the Python module; it defines ACUAV_COMPILED_RUNNER) sees only its declaration
+// and links the copy compiled once in src/compiled/runner.cpp, which defines ACUAV_RUNNER_SOURCE.
+// That takes the integrators, the controller and the metrics out of every translation unit that
+// runs a scenario (docs/performance.md, compile times).
+namespace detail {
+#if defined(ACUAV_COMPILED_RUNNER) && !defined(ACUAV_RUNNER_SOURCE)
+ScenarioResult runScenarioErased(const Scenario& s, ObserverRef observer);
+#else
+#if defined(ACUAV_RUNNER_SOURCE)
+ScenarioResult runScenarioErased(const Scenario& s, ObserverRef observer);
+ScenarioResult runScenarioErased(const Scenario& s, ObserverRef observer) {
+#else
+inline ScenarioResult runScenarioErased(const Scenario& s, ObserverRef observer) {
+#endif
+  validateScenario(s);
+  if (s.controller) {
+    const ComputedTorqueController controller(controllerModel(s), s.controller->reference, s.controller->options);
+    return runWith(s, controller, s.controller->reference.breakpoints(), observer);
+  }
+  return runWith(s, s.torques, s.torques.breakpoints(), observer);
+}
+#endif
+}  // namespace detail
+
 /// Runs `s` and calls `observer(const ScenarioRow&)` at every output row (t0, t0 + dt_out, ...,
 /// t_end, or up to an event). Closed loop (s.controller): the computed-torque controller with
 /// controllerModel(s) and the spec's reference and options is the actuation; the reference's
 /// breakpoints restart the integrator. Open loop: the torque schedule, with its knots as
 /// breakpoints. The metrics (control/metrics.hpp) come from samples every metricsInterval(s)
-/// of the integration, the same for every dt_out. The observer is a template parameter (no
-/// std::function in the loop).
+/// of the integration, the same for every dt_out. The observer is called through an
+/// ObserverRef, once per row; the right-hand sides inside the integrator are templates, with no
+/// std::function or virtual call.
 /// \throws std::invalid_argument for a scenario validateScenario() rejects (before any work);
 ///         ScenarioRunError when the run fails part-way (its cause() is the integrator's error).
 template <typename Observer>
 ScenarioResult runScenario(const Scenario& s, Observer&& observer) {
-  validateScenario(s);
-  if (s.controller) {
-    const ComputedTorqueController controller(controllerModel(s), s.controller->reference, s.controller->options);
-    return detail::runWith(s, controller, s.controller->reference.breakpoints(), observer);
-  }
-  return detail::runWith(s, s.torques, s.torques.breakpoints(), observer);
+  return detail::runScenarioErased(s, ObserverRef(observer));
 }
 
 /// runScenario() without an observer: the metrics and the final state only.
