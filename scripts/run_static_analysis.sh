@@ -29,14 +29,15 @@ unity=(build-tidy/src/CMakeFiles/acuav_cli.dir/Unity/unity_*_cxx.cxx)
 # except bugprone-suspicious-include, which would report the unity source's own #include lines.
 groups=("-bugprone-*,-clang-analyzer-*" "-performance-*,-modernize-*,-readability-*,-misc-*,-clang-analyzer-*,-bugprone-suspicious-include")
 [ "$full" = 1 ] && groups+=("-bugprone-*,-performance-*,-modernize-*,-readability-*,-misc-*")
-# The CLI links acuav_runner, whose definition of the run (scenario/run.hpp) the CLI's sources
-# then only declare; -UACUAV_COMPILED_RUNNER gives clang-tidy the inline definition, so that the
-# run is analysed with the CLI as before.
+# The CLI links acuav_runner and acuav::compiled, whose functions (the run of scenario/run.hpp;
+# the controller's evaluation, linearize() and the modal analysis: ACUAV_COMPILED_BODY in fwd.hpp)
+# its sources then only declare. -UACUAV_COMPILED_RUNNER and -DACUAV_COMPILED_SOURCE give
+# clang-tidy their definitions, so that they are analysed with the CLI as before.
 # cppcheck runs beside the clang-tidy groups (three processes on CI's two cores: the shorter
 # group leaves a core free for it).
 pids=()
 for g in "${groups[@]}"; do
-  clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 --extra-arg=-UACUAV_COMPILED_RUNNER \
+  clang-tidy -p build-tidy --quiet --extra-arg=-std=c++17 --extra-arg=-UACUAV_COMPILED_RUNNER --extra-arg=-DACUAV_COMPILED_SOURCE \
     "--checks=$g" "${unity[@]}" &
   pids+=($!)
 done

@@ -6,6 +6,22 @@
 #include <stdexcept>
 #include <string>
 
+// The controller's evaluation (control/extended_control_matrices.hpp, control/computed_torque.hpp,
+// dynamics/velocity_gradient.hpp) is compiled once in acuav::compiled for the programs that link
+// it (ACUAV_COMPILED): they see declarations only. src/compiled/instantiations.cpp defines
+// ACUAV_COMPILED_SOURCE and so the one out-of-line definition; header-only use defines the
+// functions inline, as before.
+#if defined(ACUAV_COMPILED_SOURCE)
+#define ACUAV_COMPILED_BODY 1
+#define ACUAV_COMPILED_INLINE
+#elif defined(ACUAV_COMPILED)
+#define ACUAV_COMPILED_BODY 0
+#define ACUAV_COMPILED_INLINE
+#else
+#define ACUAV_COMPILED_BODY 1
+#define ACUAV_COMPILED_INLINE inline
+#endif
+
 namespace acuav {
 
 constexpr int kNq = 10;  ///< generalized coordinates, Eq. (2.5)

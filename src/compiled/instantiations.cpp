@@ -4,8 +4,14 @@
 // ACUAV_COMPILED for its users, and the headers then declare these instantiations `extern`
 // (ACUAV_*_INSTANTIATIONS in dynamics/direct_dynamics.hpp, integration/cvode_jacobian.hpp).
 // docs/performance.md has the compile times with and without it.
+// ACUAV_COMPILED_SOURCE (fwd.hpp): this file also holds the one out-of-line definition of the
+// controller's evaluation (extendedControlMatrices(), extendedControlMatricesDense(),
+// bodyLoadsVelocityGradient() and the evaluating members of ComputedTorqueController), which the
+// programs linking acuav::compiled only declare.
+#define ACUAV_COMPILED_SOURCE
 #include "acuav/acuav.hpp"
 #include "acuav/analysis/linearize.hpp"
+#include "acuav/control/computed_torque.hpp"
 #include "acuav/control/extended_control_matrices.hpp"
 #include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/integration/jacobian.hpp"

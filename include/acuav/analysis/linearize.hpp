@@ -252,8 +252,23 @@ inline std::vector<int> keptStates(const std::vector<std::string>& remove) {
 
 /// The LinearModel of full Jacobians: the loop closed with `K` (if given, u = u0 + K x), the
 /// states of `opt.remove` dropped, the modal analysis run.
-inline LinearModel makeLinearModel(const PlantJacobians& J, const VecX& x0, const VecTau<double>& u0,
-                                   const MatUX* K, const LinearizeOptions& opt) {
+ACUAV_COMPILED_INLINE LinearModel makeLinearModel(const PlantJacobians& J, const VecX& x0,
+                                                  const VecTau<double>& u0, const MatUX* K,
+                                                  const LinearizeOptions& opt);
+
+/// Linearizes the plant at (x, u) (with the tilt servo of opt.tilt_servo: u0 = u + K x, the
+/// loop A + B K). See the file comment.
+/// \throws std::invalid_argument for a non-finite x or u, an unknown state name in opt.remove;
+///         SingularConfigurationError at a singular state (gimbal lock, ...).
+ACUAV_COMPILED_INLINE LinearModel linearize(const Model& model, const VecX& x, const VecTau<double>& u,
+                                            const LinearizeOptions& opt = {});
+
+// The definitions: compiled once in acuav::compiled for the programs that link it
+// (ACUAV_COMPILED_BODY, fwd.hpp).
+#if ACUAV_COMPILED_BODY
+ACUAV_COMPILED_INLINE LinearModel makeLinearModel(const PlantJacobians& J, const VecX& x0,
+                                                  const VecTau<double>& u0, const MatUX* K,
+                                                  const LinearizeOptions& opt) {
   LinearModel m;
   m.kept = keptStates(opt.remove);
   const auto& names = stateNames();
@@ -285,13 +300,8 @@ inline LinearModel makeLinearModel(const PlantJacobians& J, const VecX& x0, cons
   if (opt.modal) m.modal = modalAnalysis(m.A, m.B, m.x_names, opt.modal_options);
   return m;
 }
-
-/// Linearizes the plant at (x, u) (with the tilt servo of opt.tilt_servo: u0 = u + K x, the
-/// loop A + B K). See the file comment.
-/// \throws std::invalid_argument for a non-finite x or u, an unknown state name in opt.remove;
-///         SingularConfigurationError at a singular state (gimbal lock, ...).
-inline LinearModel linearize(const Model& model, const VecX& x, const VecTau<double>& u,
-                             const LinearizeOptions& opt = {}) {
+ACUAV_COMPILED_INLINE LinearModel linearize(const Model& model, const VecX& x, const VecTau<double>& u,
+                                            const LinearizeOptions& opt) {
   for (int i = 0; i < kNx; ++i)
     if (!std::isfinite(x[i]))
       throw std::invalid_argument("linearize: state " + stateNames()[static_cast<std::size_t>(i)] +
@@ -312,5 +322,6 @@ inline LinearModel linearize(const Model& model, const VecX& x, const VecTau<dou
   lin.compute(x, u0, J);
   return makeLinearModel(J, x, u0, K ? &*K : nullptr, opt);
 }
+#endif  // ACUAV_COMPILED_BODY
 
 }  // namespace acuav

@@ -38,6 +38,8 @@
 #include <string>
 #include <vector>
 
+#include "acuav/fwd.hpp"  // ACUAV_COMPILED_BODY
+
 namespace acuav {
 
 /// One mode (one real eigenvalue, or one complex pair listed with im > 0).
@@ -81,6 +83,21 @@ struct ModalAnalysis {
   std::vector<UncontrollableDirection> uncontrollable;
 };
 
+/// Dimension of the controllable subspace of (A, B): the orthogonal staircase reduction (each
+/// step an SVD of the current input block; singular values below `tol` * max(1, ||[A B]||_max)
+/// count as zero).
+ACUAV_COMPILED_INLINE int controllableRank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol = 1e-9);
+
+/// Eigen-decomposition of A with the conventions of the file comment, and the PBH test of every
+/// mode against B. `names` labels the states (size n).
+/// \throws std::invalid_argument on mismatched sizes or a non-finite A or B.
+ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                  const std::vector<std::string>& names,
+                                                  const ModalOptions& opt = {});
+
+// The definitions: compiled once in acuav::compiled for the programs that link it
+// (ACUAV_COMPILED_BODY, fwd.hpp); its dense eigenvalue and SVD solvers are the heaviest part.
+#if ACUAV_COMPILED_BODY
 namespace detail {
 /// Unit norm, largest component real and positive; the names of the components of at least
 /// `fraction` of the largest (at most `max_names`, largest first).
@@ -103,10 +120,7 @@ inline std::vector<std::string> normaliseAndName(Eigen::VectorXcd& v, const std:
 }
 }  // namespace detail
 
-/// Dimension of the controllable subspace of (A, B): the orthogonal staircase reduction (each
-/// step an SVD of the current input block; singular values below `tol` * max(1, ||[A B]||_max)
-/// count as zero).
-inline int controllableRank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol = 1e-9) {
+ACUAV_COMPILED_INLINE int controllableRank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n)
     throw std::invalid_argument("controllableRank: A must be n x n and B n x m, got A " +
@@ -163,11 +177,9 @@ inline Eigen::VectorXd balancingScale(Eigen::MatrixXd& A) {
 }
 }  // namespace detail
 
-/// Eigen-decomposition of A with the conventions of the file comment, and the PBH test of every
-/// mode against B. `names` labels the states (size n).
-/// \throws std::invalid_argument on mismatched sizes or a non-finite A or B.
-inline ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                   const std::vector<std::string>& names, const ModalOptions& opt = {}) {
+ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                  const std::vector<std::string>& names,
+                                                  const ModalOptions& opt) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n || static_cast<Eigen::Index>(names.size()) != n)
     throw std::invalid_argument("modalAnalysis: A must be n x n, B n x m and names n long, got A " +
@@ -236,5 +248,6 @@ inline ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::Matrix
   out.controllable_rank = controllableRank(A, B, opt.rank_tolerance);
   return out;
 }
+#endif  // ACUAV_COMPILED_BODY
 
 }  // namespace acuav

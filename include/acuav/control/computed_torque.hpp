@@ -201,15 +201,7 @@ class ComputedTorqueController {
   /// evaluate() on the dense reference: extendedControlMatricesDense() (30x30 LU) and a separate
   /// kinematics pass for horizontalAcceleration(), the controller's path until a24aa05. For
   /// tests (tests/test_control_structured.cpp); allocates.
-  ControlOutput evaluateDense(double t, const VecQ<double>& q, const VecQ<double>& qd) const {
-    ControlOutput out;
-    const ExtendedControlMatrices e =
-        extendedControlMatricesDense(*model_ext_, q, qd, opt_.loads);
-    Eigen::Vector3d f_other;
-    const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
-    controlLaw(t, q, qd, e, a_c, f_other, out, true);
-    return out;
-  }
+  ControlOutput evaluateDense(double t, const VecQ<double>& q, const VecQ<double>& qd) const;
 
   /// Horizontal acceleration of the system's mass centre from the external loads (lift, fins,
   /// drag; gravity is vertical): a pure function of the state, unlike z'' of the base, which
@@ -217,13 +209,7 @@ class ComputedTorqueController {
   /// \param[out] other if given: the external force other than lift (translational drag and
   ///             the fin loads), world frame, divided by the total mass [m/s^2]
   Eigen::Vector2d horizontalAcceleration(const VecQ<double>& q, const VecQ<double>& qd,
-                                         Eigen::Vector3d* other = nullptr) const {
-    KinematicsTpl<double> k;
-    LoadsTpl<double> l;
-    computeKinematics(model_, q, qd, k);
-    computeLoads(model_, qd, k, opt_.loads, l);
-    return horizontalFromLoads(k.C01, k.C02, l.force, other);
-  }
+                                         Eigen::Vector3d* other = nullptr) const;
 
   const FlightReference& reference() const { return ref_; }
   const ComputedTorqueOptions& options() const { return opt_; }
@@ -272,98 +258,13 @@ class ComputedTorqueController {
   /// kinematics pass (rotations, loads) also give the horizontal acceleration.
   /// Allocation-free.
   void evaluateStructured(double t, const VecQ<double>& q, const VecQ<double>& qd,
-                          ControlOutput& out, bool with_condition) const {
-    Scratch& s = *ws_;
-    extendedControlMatrices(*model_ext_, q, qd, opt_.loads, s.ext, s.e);
-    const KinematicsTpl<double>& k = s.ext.value.kin;
-    Eigen::Vector3d f_other;
-    const Eigen::Vector2d a_c = horizontalFromLoads(k.C01, k.C02, s.ext.value.loads.force, &f_other);
-    controlLaw(t, q, qd, s.e, a_c, f_other, out, with_condition);
-  }
+                          ControlOutput& out, bool with_condition) const;
 
   /// The control law of the file comment from the extended system e and the horizontal
   /// acceleration a_c (with f_other) at (t, q, qd).
   void controlLaw(double t, const VecQ<double>& q, const VecQ<double>& qd,
                   const ExtendedControlMatrices& e, const Eigen::Vector2d& a_c,
-                  const Eigen::Vector3d& f_other, ControlOutput& out, bool with_condition) const {
-    out.x = ref_.x.evaluate(t);
-    out.y = ref_.y.evaluate(t);
-    out.z = ref_.z.evaluate(t);
-    out.yaw = ref_.yaw.evaluate(t);
-    const double g = model_.g;
-
-    // Yaw, Eq. (6.4): second-order error, PD with acceleration feedforward.
-    const double v_yaw = out.yaw.acc + opt_.yaw.kd * (out.yaw.vel - qd[kYaw]) +
-                         opt_.yaw.kp * wrapToPi(out.yaw.pos - q[kYaw]);
-
-    // x-y cascade, Eq. (6.5): PID on the velocity error (its integral is the position error),
-    // output a tilt [rad], times g an acceleration; the D part uses the mass-centre acceleration.
-    // a_c: the mass-centre acceleration; f_other: external force besides lift and gravity, per
-    // unit mass (horizontalAcceleration()).
-    auto channel = [&](const TrajectorySample& r, double pos, double vel, double acc) {
-      const double tilt = opt_.velocity.kp * (r.vel - vel) + opt_.velocity.ki * (r.pos - pos) +
-                          opt_.velocity.kd * (r.acc - acc);
-      return (opt_.acceleration_feedforward ? r.acc : 0.0) + g * tilt;
-    };
-    out.a_horizontal[0] = channel(out.x, q[kX], qd[kX], a_c[0]);
-    out.a_horizontal[1] = channel(out.y, q[kY], qd[kY], a_c[1]);
-    Eigen::Vector3d d0(out.a_horizontal[0], out.a_horizontal[1], g + out.z.acc);
-    if (opt_.compensate_drag) d0 -= f_other;  // the thrust must also cancel drag and fin loads
-    Eigen::Vector3d d1;
-    if (opt_.compensate_base_tilt) {
-      d1 = rotationZYX(q[kRoll], q[kPitch], q[kYaw]).transpose() * d0;
-    } else {
-      d1 = Rz(q[kYaw]).transpose() * d0;
-    }
-    const TiltReference tr =
-        tiltFromDirection(d1, q[kPhi3], opt_.azimuth_tilt_threshold, opt_.azimuth_rest, opt_.azimuth_ramp);
-    out.phi2_ref = tr.phi2;
-    out.phi3_ref = tr.phi3;
-    out.azimuth_weight = tr.weight;
-    const double v_tilt = opt_.tilt.kp * (tr.phi2 - q[kPhi2]) - opt_.tilt.kd * qd[kPhi2];
-    const double v_azimuth = opt_.azimuth.kp * (tr.phi3 - q[kPhi3]) - opt_.azimuth.kd * qd[kPhi3];
-
-    // Altitude, Eq. (6.3) on the third-order error (erratum 6), z'' = hz + Gz Q in the solve.
-    const auto& A = opt_.altitude;
-    Eigen::Matrix4d Msys = e.M;
-    Eigen::Vector4d rhs;
-    Msys.row(kRowJerkZ) += A.kd * e.Gz;
-    rhs[kRowJerkZ] = out.z.jerk + A.kd * (out.z.acc - e.hz) + A.kp * (out.z.vel - qd[kZ]) +
-                     A.ki * (out.z.pos - q[kZ]) - e.L[0];
-    rhs[kRowYawAcc] = v_yaw - e.L[kRowYawAcc];
-    rhs[kRowTiltAcc] = v_tilt - e.L[kRowTiltAcc];
-    rhs[kRowAzimuthAcc] = v_azimuth - e.L[kRowAzimuthAcc];
-    out.v << rhs[0] + e.L[0], v_yaw, v_tilt, v_azimuth;
-
-    if (opt_.tilt_mode == TiltServoMode::kAcceleration) {
-      Eigen::PartialPivLU<Eigen::Matrix4d> lu(Msys);
-      out.Q = lu.solve(rhs);
-      if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(Msys);
-    } else {
-      // Tc22 from the literal torque PD; the other three rows solve for T1c3, T233, T243.
-      const double tc22 = opt_.tilt.kp * (tr.phi2 - q[kPhi2]) - opt_.tilt.kd * qd[kPhi2];
-      const int rows[3] = {kRowJerkZ, kRowYawAcc, kRowAzimuthAcc};
-      const int cols[3] = {kT1c3, kT233, kT243};
-      Eigen::Matrix3d M3;
-      Eigen::Vector3d b3;
-      for (int i = 0; i < 3; ++i) {  // coeff(): constant in-range indices, no range assertion
-        for (int j = 0; j < 3; ++j) M3(i, j) = Msys.coeff(rows[i], cols[j]);
-        b3[i] = rhs.coeff(rows[i]) - Msys.coeff(rows[i], kTc22) * tc22;
-      }
-      const Eigen::Vector3d s = M3.partialPivLu().solve(b3);
-      out.Q << s[0], tc22, s[1], s[2];
-      out.v[kRowTiltAcc] = e.L[kRowTiltAcc] + Msys.row(kRowTiltAcc) * out.Q;
-      if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(M3);
-    }
-    if (!out.Q.allFinite()) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "computed torque: non-finite torques at t = " << t << " s (condition number "
-         << out.condition << " of the controlled-output matrix): it is singular there, or the "
-         << "state has diverged (e.g. an explicit step too large for the stiff torque servo)";
-      throw SingularConfigurationError(os.str());
-    }
-  }
+                  const Eigen::Vector3d& f_other, ControlOutput& out, bool with_condition) const;
 
   /// 2-norm condition number sqrt(lambda_max / lambda_min) of m^T m (adequate for the values
   /// around 10 met here; reported, not used for the solve).
@@ -379,5 +280,125 @@ class ComputedTorqueController {
   ComputedTorqueOptions opt_;
   std::unique_ptr<Scratch> ws_;  ///< allocated once per object (never during an evaluation)
 };
+
+// The members that evaluate the controller (ACUAV_COMPILED_BODY: fwd.hpp).
+#if ACUAV_COMPILED_BODY
+ACUAV_COMPILED_INLINE ControlOutput ComputedTorqueController::evaluateDense(double t, const VecQ<double>& q,
+                                                                           const VecQ<double>& qd) const {
+  ControlOutput out;
+  const ExtendedControlMatrices e =
+      extendedControlMatricesDense(*model_ext_, q, qd, opt_.loads);
+  Eigen::Vector3d f_other;
+  const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
+  controlLaw(t, q, qd, e, a_c, f_other, out, true);
+  return out;
+}
+
+ACUAV_COMPILED_INLINE Eigen::Vector2d ComputedTorqueController::horizontalAcceleration(const VecQ<double>& q,
+                                                                                     const VecQ<double>& qd,
+                                                                                     Eigen::Vector3d* other) const {
+  KinematicsTpl<double> k;
+  LoadsTpl<double> l;
+  computeKinematics(model_, q, qd, k);
+  computeLoads(model_, qd, k, opt_.loads, l);
+  return horizontalFromLoads(k.C01, k.C02, l.force, other);
+}
+
+ACUAV_COMPILED_INLINE void ComputedTorqueController::evaluateStructured(double t, const VecQ<double>& q,
+                                                                       const VecQ<double>& qd, ControlOutput& out,
+                                                                       bool with_condition) const {
+  Scratch& s = *ws_;
+  extendedControlMatrices(*model_ext_, q, qd, opt_.loads, s.ext, s.e);
+  const KinematicsTpl<double>& k = s.ext.value.kin;
+  Eigen::Vector3d f_other;
+  const Eigen::Vector2d a_c = horizontalFromLoads(k.C01, k.C02, s.ext.value.loads.force, &f_other);
+  controlLaw(t, q, qd, s.e, a_c, f_other, out, with_condition);
+}
+
+ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const VecQ<double>& q, const VecQ<double>& qd,
+                                                               const ExtendedControlMatrices& e,
+                                                               const Eigen::Vector2d& a_c,
+                                                               const Eigen::Vector3d& f_other, ControlOutput& out,
+                                                               bool with_condition) const {
+  out.x = ref_.x.evaluate(t);
+  out.y = ref_.y.evaluate(t);
+  out.z = ref_.z.evaluate(t);
+  out.yaw = ref_.yaw.evaluate(t);
+  const double g = model_.g;
+
+  // Yaw, Eq. (6.4): second-order error, PD with acceleration feedforward.
+  const double v_yaw = out.yaw.acc + opt_.yaw.kd * (out.yaw.vel - qd[kYaw]) +
+                       opt_.yaw.kp * wrapToPi(out.yaw.pos - q[kYaw]);
+
+  // x-y cascade, Eq. (6.5): PID on the velocity error (its integral is the position error),
+  // output a tilt [rad], times g an acceleration; the D part uses the mass-centre acceleration.
+  // a_c: the mass-centre acceleration; f_other: external force besides lift and gravity, per
+  // unit mass (horizontalAcceleration()).
+  auto channel = [&](const TrajectorySample& r, double pos, double vel, double acc) {
+    const double tilt = opt_.velocity.kp * (r.vel - vel) + opt_.velocity.ki * (r.pos - pos) +
+                        opt_.velocity.kd * (r.acc - acc);
+    return (opt_.acceleration_feedforward ? r.acc : 0.0) + g * tilt;
+  };
+  out.a_horizontal[0] = channel(out.x, q[kX], qd[kX], a_c[0]);
+  out.a_horizontal[1] = channel(out.y, q[kY], qd[kY], a_c[1]);
+  Eigen::Vector3d d0(out.a_horizontal[0], out.a_horizontal[1], g + out.z.acc);
+  if (opt_.compensate_drag) d0 -= f_other;  // the thrust must also cancel drag and fin loads
+  Eigen::Vector3d d1;
+  if (opt_.compensate_base_tilt) {
+    d1 = rotationZYX(q[kRoll], q[kPitch], q[kYaw]).transpose() * d0;
+  } else {
+    d1 = Rz(q[kYaw]).transpose() * d0;
+  }
+  const TiltReference tr =
+      tiltFromDirection(d1, q[kPhi3], opt_.azimuth_tilt_threshold, opt_.azimuth_rest, opt_.azimuth_ramp);
+  out.phi2_ref = tr.phi2;
+  out.phi3_ref = tr.phi3;
+  out.azimuth_weight = tr.weight;
+  const double v_tilt = opt_.tilt.kp * (tr.phi2 - q[kPhi2]) - opt_.tilt.kd * qd[kPhi2];
+  const double v_azimuth = opt_.azimuth.kp * (tr.phi3 - q[kPhi3]) - opt_.azimuth.kd * qd[kPhi3];
+
+  // Altitude, Eq. (6.3) on the third-order error (erratum 6), z'' = hz + Gz Q in the solve.
+  const auto& A = opt_.altitude;
+  Eigen::Matrix4d Msys = e.M;
+  Eigen::Vector4d rhs;
+  Msys.row(kRowJerkZ) += A.kd * e.Gz;
+  rhs[kRowJerkZ] = out.z.jerk + A.kd * (out.z.acc - e.hz) + A.kp * (out.z.vel - qd[kZ]) +
+                   A.ki * (out.z.pos - q[kZ]) - e.L[0];
+  rhs[kRowYawAcc] = v_yaw - e.L[kRowYawAcc];
+  rhs[kRowTiltAcc] = v_tilt - e.L[kRowTiltAcc];
+  rhs[kRowAzimuthAcc] = v_azimuth - e.L[kRowAzimuthAcc];
+  out.v << rhs[0] + e.L[0], v_yaw, v_tilt, v_azimuth;
+
+  if (opt_.tilt_mode == TiltServoMode::kAcceleration) {
+    Eigen::PartialPivLU<Eigen::Matrix4d> lu(Msys);
+    out.Q = lu.solve(rhs);
+    if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(Msys);
+  } else {
+    // Tc22 from the literal torque PD; the other three rows solve for T1c3, T233, T243.
+    const double tc22 = opt_.tilt.kp * (tr.phi2 - q[kPhi2]) - opt_.tilt.kd * qd[kPhi2];
+    const int rows[3] = {kRowJerkZ, kRowYawAcc, kRowAzimuthAcc};
+    const int cols[3] = {kT1c3, kT233, kT243};
+    Eigen::Matrix3d M3;
+    Eigen::Vector3d b3;
+    for (int i = 0; i < 3; ++i) {  // coeff(): constant in-range indices, no range assertion
+      for (int j = 0; j < 3; ++j) M3(i, j) = Msys.coeff(rows[i], cols[j]);
+      b3[i] = rhs.coeff(rows[i]) - Msys.coeff(rows[i], kTc22) * tc22;
+    }
+    const Eigen::Vector3d s = M3.partialPivLu().solve(b3);
+    out.Q << s[0], tc22, s[1], s[2];
+    out.v[kRowTiltAcc] = e.L[kRowTiltAcc] + Msys.row(kRowTiltAcc) * out.Q;
+    if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(M3);
+  }
+  if (!out.Q.allFinite()) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "computed torque: non-finite torques at t = " << t << " s (condition number "
+       << out.condition << " of the controlled-output matrix): it is singular there, or the "
+       << "state has diverged (e.g. an explicit step too large for the stiff torque servo)";
+    throw SingularConfigurationError(os.str());
+  }
+}
+
+#endif  // ACUAV_COMPILED_BODY
 
 }  // namespace acuav

@@ -157,7 +157,12 @@ inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, Reduced
 /// by construction here (extendedControlMatricesDense() measures it).
 /// Allocation-free. Equals extendedControlMatricesDense() to rounding.
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)
-inline void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
+ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
+                                    const VecQ<double>& qd, const LoadOptions& opt,
+                                    ExtendedWorkspace& ws, ExtendedControlMatrices& e);
+
+#if ACUAV_COMPILED_BODY
+ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
                                     const VecQ<double>& qd, const LoadOptions& opt,
                                     ExtendedWorkspace& ws, ExtendedControlMatrices& e) {
   // 1. The position pass.
@@ -196,6 +201,7 @@ inline void extendedControlMatrices(const ExtendedControlModel& model, const Vec
   for (int j = 0; j < kNQ; ++j) e.M(0, j) = ws.wz[actuated[j]].d[0] + dhz[1 + j];
   e.gz_qd_dependence = 0;
 }
+#endif
 
 /// As above with an internal workspace (on the heap: for tests and one-off analysis).
 inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlModel& model,
@@ -223,10 +229,16 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
 /// the derivatives of right-hand-side entries whose value is exactly zero (symmetric states).
 /// It runs in Eigen::AutoDiffScalar along the five directions D0 and Dj themselves (the
 /// structured path splits each into its position and velocity parts).
-inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
+ACUAV_COMPILED_INLINE ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
                                                             const VecQ<double>& qd,
-                                                            const LoadOptions& opt = {}) {
+                                                            const LoadOptions& opt = {});
+
+#if ACUAV_COMPILED_BODY
+ACUAV_COMPILED_INLINE ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
+                                                            const VecQ<double>& q,
+                                                            const VecQ<double>& qd,
+                                                            const LoadOptions& opt) {
   using D5 = Eigen::Matrix<double, 5, 1>;
   ExtendedControlMatrices e;
   DenseDynamicsWorkspaceTpl<double> ws;
@@ -281,5 +293,6 @@ inline ExtendedControlMatrices extendedControlMatricesDense(const ExtendedContro
   }
   return e;
 }
+#endif
 
 }  // namespace acuav

@@ -39,7 +39,13 @@ inline double absSlope(double w) { return w < 0 ? -1.0 : 1.0; }
 /// grad_qd phi at (q, qd) for the weights lf, ln (resolution frames of the bodies, as f_k, n_k).
 /// \param[in] k the kinematics of (q, qd) (computeKinematics(): positions, omega and v are read)
 /// \param[in] opt the loads that are on (as for computeLoads())
-inline VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTpl<double>& k,
+ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTpl<double>& k,
+                                              const VecQ<double>& qd, const LoadOptions& opt,
+                                              const std::array<Vec3<double>, 4>& lf,
+                                              const std::array<Vec3<double>, 4>& ln);
+
+#if ACUAV_COMPILED_BODY
+ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTpl<double>& k,
                                               const VecQ<double>& qd, const LoadOptions& opt,
                                               const std::array<Vec3<double>, 4>& lf,
                                               const std::array<Vec3<double>, 4>& ln) {
@@ -153,5 +159,6 @@ inline VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTp
   g.segment<3>(kRoll).noalias() += k.Omega[kB1].middleCols<3>(kRoll).transpose() * w1b;
   return g;
 }
+#endif
 
 }  // namespace acuav
