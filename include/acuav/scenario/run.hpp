@@ -249,8 +249,8 @@ class ObserverRef {
 };
 
 // The run itself is one non-template function. Header-only use defines it inline here; a
-// program that links the internal target acuav_runner (the CLI, the tests, the examples, the
-// benchmarks and the Python module; it defines ACUAV_COMPILED_RUNNER) sees only its declaration
+// program that links the internal target acuav_runner (the CLI, the tests and the examples; it
+// defines ACUAV_COMPILED_RUNNER; the benchmarks and the Python module do not) sees only its declaration
 // and links the copy compiled once in src/compiled/runner.cpp, which defines ACUAV_RUNNER_SOURCE.
 // That takes the integrators, the controller and the metrics out of every translation unit that
 // runs a scenario (docs/performance.md, compile times).
