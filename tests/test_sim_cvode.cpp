@@ -1,7 +1,8 @@
 // The CVODE wrapper: hover at the exact trim stays at rest (closed form qdd = 0), exceptions of
 // the callbacks come back unchanged, CVODE failures name the flag and the time, non-finite
 // states stop the run, the exact Jacobian matches central differences and the difference-
-// quotient run, and discontinuities are handled by breakpoints.
+// quotient run, acuav's scaled difference quotients match it (derivative) and give its run, and
+// discontinuities are handled by breakpoints.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "acuav/integration/cvode.hpp"
 #include "acuav/integration/cvode_jacobian.hpp"
@@ -246,14 +248,17 @@ TEST_CASE("forwardDynamics<AutoDiffScalar> at hover matches central differences,
   CHECK(worst < 1e-5);
 }
 
-TEST_CASE("CVODE with the exact Jacobian gives the run with difference quotients, with no RHS calls for Jacobians",
-          "[sim][cvode][jacobian]") {
+namespace {
+/// One run with the difference quotients `jacobian` and one with the exact Jacobian, from the
+/// same state at rtol 1e-10; checks that the states agree to 1e-7 and returns both counters.
+std::pair<IntegratorStats, IntegratorStats> runAgainstExact(CvodeJacobian jacobian) {
   const Model m;
   const VecX x0 = test::randomState(2024u, 0.01);
   const ConstantTorque Q{VecTau<double>(0, 0, -0.61, 0.61)};
   CvodeOptions dq;
   dq.rtol = 1e-10;
   dq.atol = 1e-12;
+  dq.jacobian = jacobian;
   CvodeOptions ex = dq;
   ex.jacobian = CvodeJacobian::kExact;
   CvodeIntegrator<ConstantTorque> a(m, Q, {}, dq), b(m, Q, {}, ex);
@@ -263,9 +268,46 @@ TEST_CASE("CVODE with the exact Jacobian gives the run with difference quotients
   b.integrate(0, x0, outputTimes(0, 1, 0.5), tb);
   for (std::size_t i = 0; i < ta.size(); ++i)
     for (int k = 0; k < kNx; ++k) CHECK(ta.x[i][k] == Approx(tb.x[i][k]).margin(1e-7).epsilon(1e-7));
-  CHECK(a.stats().rhs_evals_jacobian > 0);
-  CHECK(b.stats().rhs_evals_jacobian == 0);
-  CHECK(b.stats().jacobian_evals > 0);
+  return {a.stats(), b.stats()};
+}
+}  // namespace
+
+TEST_CASE("CVODE with the exact Jacobian gives the run with difference quotients, with no RHS calls for Jacobians",
+          "[sim][cvode][jacobian]") {
+  const auto [dq, ex] = runAgainstExact(CvodeJacobian::kDifferenceQuotient);
+  CHECK(dq.rhs_evals_jacobian > 0);
+  CHECK(ex.rhs_evals_jacobian == 0);
+  CHECK(ex.jacobian_evals > 0);
+}
+
+TEST_CASE("CVODE with scaled difference quotients gives the exact-Jacobian run, at kNx RHS calls per Jacobian",
+          "[sim][cvode][jacobian]") {
+  const auto [sdq, ex] = runAgainstExact(CvodeJacobian::kScaledDifferenceQuotient);
+  CHECK(sdq.jacobian_evals > 0);
+  CHECK(sdq.rhs_evals_jacobian == kNx * sdq.jacobian_evals);
+  CHECK(ex.rhs_evals_jacobian == 0);
+}
+
+TEST_CASE("Scaled difference quotients equal the exact (AutoDiff) Jacobian within the forward-difference error "
+          "and leave the state unchanged (derivative, an independent formulation)", "[sim][jacobian]") {
+  const Model m;
+  const ConstantTorque Q{VecTau<double>(0.01, 0.02, -0.6, 0.62)};
+  CvodeIntegrator<ConstantTorque> sim(m, Q, LoadOptions::all());
+  StateJacobian<ConstantTorque> exact(m, LoadOptions::all());
+  ConstantTorque Qc = Q;
+  for (unsigned seed : {99u, 7u}) {
+    VecX x = test::randomState(seed);
+    const VecX x_before = x;
+    VecX f0, work;
+    sim.rhs(0, x, f0);
+    MatX J;
+    detail::scaledDifferenceJacobian([&](const VecX& xs, VecX& xd) { sim.rhs(0, xs, xd); }, x, f0, work, J);
+    CHECK(x == x_before);
+    const MatX Je = exact(Qc, 0.0, x);
+    // Forward differences with inc = 1.5e-8 max(|x_j|, 1): truncation inc |f''| / 2 plus
+    // rounding eps |f| / inc, about 1e-7 of the largest entry here; 1e-6 bounds it.
+    CHECK((J - Je).cwiseAbs().maxCoeff() <= 1e-6 * Je.cwiseAbs().maxCoeff());
+  }
 }
 
 TEST_CASE("A torque step at a breakpoint: CVODE restarts there and agrees with RK4 that lands on it (independent integrators)",

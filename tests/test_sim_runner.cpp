@@ -6,6 +6,8 @@
 //  - integrator.max_step of a closed-loop file reaches CVODE (CVodeSetMaxStep: no step longer);
 //  - one row per output time, at exactly the times of outputTimes();
 //  - a setting the chosen integrator does not read is rejected with its name;
+//  - integrator.jacobian reaches CVODE: the counters (20 RHS per difference-quotient Jacobian)
+//    and the same maxima within the tolerances with either Newton matrix;
 //  - the controller's own model: "controller.params" equal to the plant's gives the same run as
 //    no "controller.params" (identity), and controllerModel() is that model.
 #include <catch2/catch.hpp>
@@ -113,6 +115,44 @@ TEST_CASE("Scenario loader: a setting the chosen integrator does not read is rej
   cl["integrator"]["jacobian"] = "exact";
   CHECK_THROWS_WITH(fromJson(cl), Contains("field 'integrator.jacobian'") && Contains("closed loop"));
   CHECK_THROWS_AS(fromJson(cl), acuav::io::ScenarioError);
+}
+
+TEST_CASE("integrator.jacobian: the file's choice reaches CVODE, and unset, closed loop takes the scaled "
+          "difference quotients (20 RHS per Jacobian) and open loop CVODE's (identity of the counters)",
+          "[io][runner][jacobian]") {
+  using acuav::JacobianKind;
+  nlohmann::json cl = scenarioJson("altitude_yaw");
+  cl["time"]["t_end"] = 1.0;
+  const acuav::Scenario closed = fromJson(cl);
+  CHECK(closed.integrator.jacobian == JacobianKind::kAuto);
+  CHECK(acuav::effectiveJacobian(closed.integrator, true) == JacobianKind::kScaledDifferenceQuotient);
+  CHECK(acuav::effectiveJacobian(closed.integrator, false) == JacobianKind::kDifferenceQuotient);
+  const acuav::ScenarioResult a = acuav::runScenario(closed);
+  // Every Jacobian of acuav's difference quotients costs exactly kNx right-hand sides.
+  CHECK(a.integration.stats.jacobian_evals > 0);
+  CHECK(a.integration.stats.rhs_evals_jacobian == acuav::kNx * a.integration.stats.jacobian_evals);
+  cl["integrator"]["jacobian"] = "difference-quotient";
+  const acuav::Scenario cvode_dq = fromJson(cl);
+  CHECK(cvode_dq.integrator.jacobian == JacobianKind::kDifferenceQuotient);
+  const acuav::ScenarioResult b = acuav::runScenario(cvode_dq);
+  CHECK(b.integration.stats.jacobian_evals > 0);
+  CHECK(b.integration.stats.rhs_evals_jacobian == acuav::kNx * b.integration.stats.jacobian_evals);
+  // Another Newton matrix, the same solution within the tolerances (rtol 1e-8, atol 1e-10): the
+  // rotor torques and speeds to 1e-6 relative; the tracking errors and the joint torques (at
+  // that level or at rounding level in this manoeuvre) to 1e-7 absolute.
+  for (const char* k : {"T233_max", "T243_max", "omega3_min", "omega3_max"}) {
+    INFO(k << ": " << a.metrics.at(k) << " vs " << b.metrics.at(k));
+    CHECK(std::abs(a.metrics.at(k) - b.metrics.at(k)) <= 1e-6 * std::abs(b.metrics.at(k)));
+  }
+  for (const char* k : {"x_max", "y_max", "z_max", "z_rms", "yaw_max_deg", "roll_max_deg", "pitch_max_deg",
+                        "T1c3_max", "Tc22_max"}) {
+    INFO(k << ": " << a.metrics.at(k) << " vs " << b.metrics.at(k));
+    CHECK(std::abs(a.metrics.at(k) - b.metrics.at(k)) <= 1e-7);
+  }
+  cl["integrator"]["jacobian"] = "scaled-difference-quotient";
+  CHECK(fromJson(cl).integrator.jacobian == JacobianKind::kScaledDifferenceQuotient);
+  cl["integrator"]["jacobian"] = "scaled";
+  CHECK_THROWS_WITH(fromJson(cl), Contains("field 'integrator.jacobian'") && Contains("scaled-difference-quotient"));
 }
 
 TEST_CASE("The controller's own model: controller.params equal to the plant's gives the same run as none "

@@ -115,7 +115,7 @@ struct RunOverrides {
   std::optional<double> t_end, dt_out, rtol, atol, rk4_step;
   std::optional<long> max_steps;
   std::optional<IntegratorKind> kind;
-  std::optional<bool> exact_jacobian;
+  std::optional<JacobianKind> jacobian;
 
   explicit RunOverrides(const SimulateArgs& a) {
     auto positive = [](const char* flag, const std::string& text) {
@@ -143,9 +143,10 @@ struct RunOverrides {
       else throw UsageError("--integrator: expected cvode-bdf, cvode-adams or rk4, got '" + a.integrator + "'");
     }
     if (!a.jacobian.empty()) {
-      if (a.jacobian == "exact") exact_jacobian = true;
-      else if (a.jacobian == "dq") exact_jacobian = false;
-      else throw UsageError("--jacobian: expected exact or dq, got '" + a.jacobian + "'");
+      if (a.jacobian == "exact") jacobian = JacobianKind::kExact;
+      else if (a.jacobian == "dq") jacobian = JacobianKind::kDifferenceQuotient;
+      else if (a.jacobian == "scaled-dq") jacobian = JacobianKind::kScaledDifferenceQuotient;
+      else throw UsageError("--jacobian: expected dq, scaled-dq or exact, got '" + a.jacobian + "'");
     }
   }
 
@@ -167,17 +168,27 @@ struct RunOverrides {
     cvodeOnly("--rtol", rtol.has_value());
     cvodeOnly("--atol", atol.has_value());
     cvodeOnly("--max-steps", max_steps.has_value());
-    cvodeOnly("--jacobian", exact_jacobian.has_value());
+    cvodeOnly("--jacobian", jacobian.has_value());
     if (rk4_step && !rk4) throw UsageError("--rk4-step: only for --integrator rk4; the integrator is " + method);
     if (rtol) I.rtol = *rtol;
     if (atol) I.atol = *atol;
     if (rk4_step) I.rk4_step = *rk4_step;
     if (max_steps) I.max_steps = *max_steps;
-    if (exact_jacobian) I.exact_jacobian = *exact_jacobian;
-    if (s.controller && I.exact_jacobian && !rk4)
-      throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use dq");
+    if (jacobian) I.jacobian = *jacobian;
+    if (s.controller && I.jacobian == JacobianKind::kExact && !rk4)
+      throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use "
+                       "scaled-dq (the default) or dq");
   }
 };
+
+/// The Newton matrix in the report's words.
+const char* jacobianLabel(JacobianKind k) {
+  switch (k) {
+    case JacobianKind::kExact: return "exact";
+    case JacobianKind::kScaledDifferenceQuotient: return "scaled difference quotients";
+    default: return "CVODE's difference quotients";
+  }
+}
 
 /// The integrator's name and settings, for the report; RK4 says the step it takes.
 std::string integratorLabel(const Scenario& s) {
@@ -190,7 +201,7 @@ std::string integratorLabel(const Scenario& s) {
            " s: each step ends on an output time, --dt-out " + shortNum(s.dt_out) + ")";
   }
   return label + " (rtol " + shortNum(I.rtol) + ", atol " + shortNum(I.atol) + ", Jacobian " +
-         (I.exact_jacobian ? "exact" : "difference quotients") + ")";
+         jacobianLabel(effectiveJacobian(I, s.controller.has_value())) + ")";
 }
 
 /// The final report on stderr: span, wall time, rows, statistics.
@@ -362,9 +373,11 @@ const CommandRegistrar kSimulateRegistrar{Command{
       sub.add_option("--rtol", a->rtol, "CVODE only: relative tolerance (default: scenario, else 1e-8)")->type_name("R");
       sub.add_option("--atol", a->atol, "CVODE only: absolute tolerance (default: scenario, else 1e-10)")->type_name("A");
       sub.add_option("--jacobian", a->jacobian,
-                     "CVODE only: Newton matrix, dq = CVODE's difference quotients (default), exact = "
-                     "automatic differentiation (open loop only)")
-          ->type_name("dq|exact");
+                     "CVODE only: Newton matrix (default: the scenario's integrator.jacobian, else scaled-dq "
+                     "in closed loop and dq in open loop); dq = CVODE's difference quotients, scaled-dq = "
+                     "acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = automatic "
+                     "differentiation (open loop only)")
+          ->type_name("dq|scaled-dq|exact");
       sub.add_option("--max-steps", a->max_steps, "CVODE only: steps per output interval (default 500000)")->type_name("N");
       sub.add_option("--rk4-step", a->rk4_step,
                      "RK4 only: fixed step [s] (default: scenario, else 1e-3); a step never crosses an output "

@@ -314,6 +314,32 @@ inline std::string formatTime(double t) {
 /// not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
 /// positive definite).
+/// Forward differences of a right-hand side, J e_j = (f(x + inc_j e_j) - f0) / inc_j with
+/// inc_j = sqrt(eps) max(|x_j|, 1) (the increment actually represented by x_j + inc_j): the
+/// classical choice with a typical size of 1 for every state (Dennis and Schnabel, Numerical
+/// Methods for Unconstrained Optimization, Sec. 5.4), so that no column is left to rounding
+/// where x_j is near zero. CvodeJacobian::kScaledDifferenceQuotient; kNx calls of `rhs`.
+/// \param rhs  callable (const VecX& x, VecX& xd)
+/// \param x    the state; changed during the call, restored on return (also on a throw)
+/// \param f0   rhs at x
+/// \param work scratch for one right-hand side
+template <typename Rhs, typename F0, typename Jac>
+void scaledDifferenceJacobian(Rhs&& rhs, VecX& x, const F0& f0, VecX& work, Jac& J) {
+  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  for (int j = 0; j < kNx; ++j) {
+    const double xj = x[j];
+    struct Restore {
+      double& slot;
+      double value;
+      ~Restore() { slot = value; }
+    } restore{x[j], xj};
+    x[j] = xj + srur * std::max(std::abs(xj), 1.0);
+    const double inc = x[j] - xj;
+    rhs(static_cast<const VecX&>(x), work);
+    J.col(j) = (work - f0) / inc;
+  }
+}
+
 template <typename Actuation>
 void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
                  const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {

@@ -39,7 +39,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <limits>
@@ -63,6 +65,12 @@ enum class CvodeMethod {
 /// The Newton iteration matrix I - gamma J.
 enum class CvodeJacobian {
   kDifferenceQuotient,  ///< CVODE's internal difference quotients (20 extra RHS calls per J)
+  /// acuav's forward differences from CVODE's f(t, y), column j with the increment
+  /// sqrt(eps) max(|x_j|, 1) (20 extra RHS calls per J). CVODE's own increment falls to
+  /// about 1000 |h| uround N ||f||_wrms / ewt_j where x_j is near zero, 1e-14 at atol 1e-10:
+  /// those columns are mostly rounding, and the closed loop then takes 10-25 % more steps
+  /// (docs/performance.md, session 10). The default of closed-loop scenarios.
+  kScaledDifferenceQuotient,
   /// automatic differentiation through ModelTpl<AutoDiffScalar>: installed by
   /// acuav::useExactJacobian(integrator) of integration/cvode_jacobian.hpp, so that only the
   /// programs that ask for it compile the AutoDiff dynamics
@@ -202,6 +210,8 @@ class CvodeIntegrator {
         if (!ls_) throw CvodeError("CVODE: SUNLinSol_Dense failed", 0.0, -1, "SUNLinSol_Dense");
       }
       check(CVodeSetLinearSolver(mem_.get(), ls_.get(), A_.get()), "CVodeSetLinearSolver");
+      if (opts.jacobian == CvodeJacobian::kScaledDifferenceQuotient)
+        check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::scaledDqTrampoline), "CVodeSetJacFn");
     } else {
       nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
       if (!nls_) throw CvodeError("CVODE: SUNNonlinSol_FixedPoint failed", 0.0, -1, "SUNNonlinSol_FixedPoint");
@@ -435,6 +445,23 @@ class CvodeIntegrator {
     }
   }
 
+  /// CvodeJacobian::kScaledDifferenceQuotient (detail::scaledDifferenceJacobian); fy is CVODE's
+  /// f(t, y).
+  static int scaledDqTrampoline(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user,
+                                N_Vector, N_Vector, N_Vector) noexcept {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      self->x_ = Eigen::Map<const VecX>(N_VGetArrayPointer(y));
+      Eigen::Map<MatX> jac(SUNDenseMatrix_Data(J));  // column-major, ld = rows
+      detail::scaledDifferenceJacobian([self, t](const VecX& x, VecX& xd) { self->evaluate(t, x, xd); },
+                                       self->x_, Eigen::Map<const VecX>(N_VGetArrayPointer(fy)), self->xd_, jac);
+      return 0;
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
   static int jacobianTrampoline(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
                                 N_Vector, N_Vector, N_Vector) noexcept {
     auto* self = static_cast<CvodeIntegrator*>(user);
@@ -564,7 +591,9 @@ class CvodeIntegrator {
     if (CVodeGetNumNonlinSolvConvFails(m, &v) == CV_SUCCESS) s.nonlinear_conv_failures += v;
     if (ls_) {
       if (CVodeGetNumJacEvals(m, &v) == CV_SUCCESS) s.jacobian_evals += v;
-      if (CVodeGetNumLinRhsEvals(m, &v) == CV_SUCCESS) s.rhs_evals_jacobian += v;
+      if (CVodeGetNumLinRhsEvals(m, &v) == CV_SUCCESS) s.rhs_evals_jacobian += v;  // CVODE's DQ
+      if (opts_.jacobian == CvodeJacobian::kScaledDifferenceQuotient && CVodeGetNumJacEvals(m, &v) == CV_SUCCESS)
+        s.rhs_evals_jacobian += kNx * v;  // scaledDqTrampoline()
     }
     if (events_.count() && CVodeGetNumGEvals(m, &v) == CV_SUCCESS) s.root_evals += v;
   }

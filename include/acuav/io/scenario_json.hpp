@@ -419,8 +419,13 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
       if (I.max_step < 0) r.fail("integrator.max_step", "expected >= 0 (0 = no limit), got " + in["max_step"].dump());
     }
     if (in.contains("rk4_step")) I.rk4_step = r.positive(in["rk4_step"], "integrator.rk4_step");
-    if (in.contains("jacobian"))
-      I.exact_jacobian = r.choice(in["jacobian"], "integrator.jacobian", {"difference-quotient", "exact"}) == "exact";
+    if (in.contains("jacobian")) {
+      const std::string jk = r.choice(in["jacobian"], "integrator.jacobian",
+                                      {"difference-quotient", "scaled-difference-quotient", "exact"});
+      I.jacobian = jk == "exact" ? JacobianKind::kExact
+                   : jk == "scaled-difference-quotient" ? JacobianKind::kScaledDifferenceQuotient
+                                                        : JacobianKind::kDifferenceQuotient;
+    }
   }
 
   // events: { z_min, base_tilt_max, platform_tilt_max }
@@ -453,9 +458,10 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     if (!rk4 && in.contains("rk4_step"))
       r.fail("integrator.rk4_step", std::string("only for \"rk4\"; the method is \"") + integratorName(s.integrator.kind) +
                                         "\" (remove it)");
-    if (s.controller && s.integrator.exact_jacobian)
+    if (s.controller && s.integrator.jacobian == JacobianKind::kExact)
       r.fail("integrator.jacobian", "\"exact\" is not available in closed loop (the controller is not "
-                                    "differentiated); use \"difference-quotient\"");
+                                    "differentiated); use \"scaled-difference-quotient\" (the default) or "
+                                    "\"difference-quotient\"");
   }
   return s;
 }

@@ -67,15 +67,20 @@ class ScenarioRunError : public std::runtime_error {
 };
 
 #if defined(ACUAV_HAVE_CVODE)
-/// The CVODE options of an integrator block (method, tolerances, step limits, Jacobian).
-inline CvodeOptions cvodeOptions(const IntegratorSettings& s) {
+/// The CVODE options of an integrator block (method, tolerances, step limits, Jacobian) in closed
+/// or open loop (effectiveJacobian()).
+inline CvodeOptions cvodeOptions(const IntegratorSettings& s, bool closed_loop) {
   CvodeOptions o;
   o.method = s.kind == IntegratorKind::kCvodeAdams ? CvodeMethod::kAdams : CvodeMethod::kBdf;
   o.rtol = s.rtol;
   o.atol = s.atol;
   o.max_steps = s.max_steps;
   o.max_step = s.max_step;
-  o.jacobian = s.exact_jacobian ? CvodeJacobian::kExact : CvodeJacobian::kDifferenceQuotient;
+  switch (effectiveJacobian(s, closed_loop)) {
+    case JacobianKind::kExact: o.jacobian = CvodeJacobian::kExact; break;
+    case JacobianKind::kScaledDifferenceQuotient: o.jacobian = CvodeJacobian::kScaledDifferenceQuotient; break;
+    default: o.jacobian = CvodeJacobian::kDifferenceQuotient; break;
+  }
   return o;
 }
 #endif
@@ -111,7 +116,7 @@ inline void validateScenario(const Scenario& s) {
     if (!s.torques.empty())
       throw std::invalid_argument("scenario '" + s.name + "': torques: a closed-loop scenario takes its torques "
                                   "from the controller; leave the torque schedule empty");
-    if (s.integrator.exact_jacobian && s.integrator.kind != IntegratorKind::kRk4)
+    if (s.integrator.jacobian == JacobianKind::kExact && s.integrator.kind != IntegratorKind::kRk4)
       throw std::invalid_argument("scenario '" + s.name + "': integrator.jacobian \"exact\": not available in "
                                   "closed loop (the controller is not differentiated); use difference quotients");
     detail::requireOption(s.controller->mass_scale, "controller mass_scale", true);
@@ -157,11 +162,11 @@ auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
     return run(sim);
   }
 #if defined(ACUAV_HAVE_CVODE)
-  CvodeIntegrator<Actuation> sim(s.model, actuation, s.loads, cvodeOptions(s.integrator));
+  CvodeIntegrator<Actuation> sim(s.model, actuation, s.loads, cvodeOptions(s.integrator, s.controller.has_value()));
   // The exact Jacobian is installed on request only (integration/cvode_jacobian.hpp); a closed
   // loop never asks for it (validateScenario refuses "exact" there).
   if constexpr (std::is_same_v<Actuation, std::decay_t<decltype(s.torques)>>) {
-    if (s.integrator.exact_jacobian) useExactJacobian(sim);
+    if (s.integrator.jacobian == JacobianKind::kExact) useExactJacobian(sim);
   }
   return run(sim);
 #else

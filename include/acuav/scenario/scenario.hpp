@@ -94,8 +94,27 @@ inline const char* integratorName(IntegratorKind k) {
   return "cvode-bdf";
 }
 
+/// The Newton matrix of a CVODE run (integrator.jacobian).
+enum class JacobianKind {
+  kAuto,                      ///< unset: scaled in closed loop, CVODE's in open loop
+  kDifferenceQuotient,        ///< "difference-quotient": CVODE's own difference quotients
+  kScaledDifferenceQuotient,  ///< "scaled-difference-quotient": acuav's (CvodeJacobian::kScaledDifferenceQuotient)
+  kExact                      ///< "exact": AutoDiff (open loop only)
+};
+
+/// The file's names of JacobianKind (kAuto has none: "auto").
+inline const char* jacobianName(JacobianKind k) {
+  switch (k) {
+    case JacobianKind::kDifferenceQuotient: return "difference-quotient";
+    case JacobianKind::kScaledDifferenceQuotient: return "scaled-difference-quotient";
+    case JacobianKind::kExact: return "exact";
+    case JacobianKind::kAuto: break;
+  }
+  return "auto";
+}
+
 /// The integrator block of a scenario. CVODE reads rtol, atol, max_steps, max_step and
-/// exact_jacobian; RK4 reads rk4_step. runScenario() builds the integrator's options from it
+/// jacobian; RK4 reads rk4_step. runScenario() builds the integrator's options from it
 /// (scenario/run.hpp, the one place that does).
 struct IntegratorSettings {
   IntegratorKind kind = IntegratorKind::kCvodeBdf;
@@ -104,8 +123,16 @@ struct IntegratorSettings {
   long max_steps = 500000;     ///< CVODE: steps per output interval
   double max_step = 0;         ///< CVODE: largest step [s], 0 = no limit
   double rk4_step = 1e-3;      ///< RK4: fixed step [s]
-  bool exact_jacobian = false; ///< CVODE Newton: AutoDiff Jacobian (open loop only)
+  JacobianKind jacobian = JacobianKind::kAuto;  ///< CVODE's Newton matrix
 };
+
+/// The Newton matrix a CVODE run uses: `jacobian`, or for kAuto the scaled difference
+/// quotients in closed loop (10 % fewer steps than CVODE's on the mission, docs/performance.md)
+/// and CVODE's own in open loop (its runs and outputs as before).
+inline JacobianKind effectiveJacobian(const IntegratorSettings& s, bool closed_loop) {
+  if (s.jacobian != JacobianKind::kAuto) return s.jacobian;
+  return closed_loop ? JacobianKind::kScaledDifferenceQuotient : JacobianKind::kDifferenceQuotient;
+}
 
 /// Optional terminal events (integration/common.hpp helpers).
 struct EventSettings {
