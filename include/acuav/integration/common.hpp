@@ -309,11 +309,6 @@ inline std::string formatTime(double t) {
   return os.str();
 }
 
-/// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (the
-/// same qdd as forwardDynamics(), bit for bit, without the reactions, which the integrators do
-/// not use: fewer instructions per call, docs/performance.md). Throws what
-/// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
-/// positive definite).
 /// Forward differences of a right-hand side, J e_j = (f(x + inc_j e_j) - f0) / inc_j with
 /// inc_j = sqrt(eps) max(|x_j|, 1) (the increment actually represented by x_j + inc_j): the
 /// classical choice with a typical size of 1 for every state (Dennis and Schnabel, Numerical
@@ -340,6 +335,11 @@ void scaledDifferenceJacobian(Rhs&& rhs, VecX& x, const F0& f0, VecX& work, Jac&
   }
 }
 
+/// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (the
+/// same qdd as forwardDynamics(), bit for bit, without the reactions, which the integrators do
+/// not use: fewer instructions per call, docs/performance.md). Throws what
+/// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
+/// positive definite).
 template <typename Actuation>
 void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
                  const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {

@@ -102,17 +102,6 @@ enum class JacobianKind {
   kExact                      ///< "exact": AutoDiff (open loop only)
 };
 
-/// The file's names of JacobianKind (kAuto has none: "auto").
-inline const char* jacobianName(JacobianKind k) {
-  switch (k) {
-    case JacobianKind::kDifferenceQuotient: return "difference-quotient";
-    case JacobianKind::kScaledDifferenceQuotient: return "scaled-difference-quotient";
-    case JacobianKind::kExact: return "exact";
-    case JacobianKind::kAuto: break;
-  }
-  return "auto";
-}
-
 /// The integrator block of a scenario. CVODE reads rtol, atol, max_steps, max_step and
 /// jacobian; RK4 reads rk4_step. runScenario() builds the integrator's options from it
 /// (scenario/run.hpp, the one place that does).
