@@ -3,7 +3,8 @@
 // reference, the dense path (the 30x30 LU of Eq. 3.86 and
 // the implicit differentiation of its solve, extendedControlMatricesDense()), on 200 random
 // states; the reduced affine split against the dense affineSplit(); reducedMassSolve() against
-// the mass matrix.
+// the mass matrix; the torques against the rows of (ext) they solve; the closed-loop right-hand
+// side that reuses the controller's split against the plant's own reduced solve.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <random>
 
 #include "acuav/control/computed_torque.hpp"
+#include "acuav/integration/common.hpp"
 #include "random_states.hpp"
 
 namespace {
@@ -38,6 +40,25 @@ RandomState flightState(std::mt19937& rng) {
   s.qd[acuav::kTheta4] = 625 + 125 * u(rng);
   return s;
 }
+
+/// A reference that moves every tracked output (z, yaw, x, y) over the states' times.
+acuav::FlightReference movingReference() {
+  acuav::FlightReference ref;
+  ref.z.moveTo(0, 3, 1.0);
+  ref.yaw.rotateTo(0.5, 4, 1.0);
+  ref.x.moveTo(0, 6, 2.0);
+  ref.y.moveTo(1, 5, -1.0);
+  return ref;
+}
+
+/// Table 6.1, its controller on movingReference(), and the scratch of extendedControlMatrices().
+struct ControllerAtTableValues {
+  acuav::Model m;
+  acuav::ExtendedControlModel mad{m};
+  acuav::ComputedTorqueController ctrl{m, movingReference()};
+  acuav::ExtendedWorkspace ws;
+  acuav::ExtendedControlMatrices e;
+};
 
 }  // namespace
 
@@ -90,17 +111,12 @@ TEST_CASE("reducedMassSolve: M x = r with the mass matrix of computeMassMatrix (
 TEST_CASE("Extended control matrices and the controller's torques: the structured path equals the "
           "dense 30x30 path (independent formulation) to 1e-10 relative on 200 random states",
           "[control][structured]") {
-  const acuav::Model m;
-  const acuav::ExtendedControlModel mad(m);
-  acuav::FlightReference ref;
-  ref.z.moveTo(0, 3, 1.0);
-  ref.yaw.rotateTo(0.5, 4, 1.0);
-  ref.x.moveTo(0, 6, 2.0);
-  ref.y.moveTo(1, 5, -1.0);
-  const acuav::ComputedTorqueController ctrl(m, ref);
+  ControllerAtTableValues f;
+  const acuav::ExtendedControlModel& mad = f.mad;
+  const acuav::ComputedTorqueController& ctrl = f.ctrl;
+  acuav::ExtendedWorkspace& ws = f.ws;
+  acuav::ExtendedControlMatrices& e = f.e;
   std::mt19937 rng(1302);
-  acuav::ExtendedWorkspace ws;
-  acuav::ExtendedControlMatrices e;
   double worst_LM = 0, worst_Q = 0;
   for (int n = 0; n < kStates; ++n) {
     const RandomState s = n % 2 ? randomState(rng) : flightState(rng);
@@ -148,4 +164,72 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
     CHECK((ctrl(t, s.q, s.qd) - a.Q).cwiseAbs().maxCoeff() == 0.0);
   }
   WARN("structured vs dense: worst rel. error of (G, h, L, M) " << worst_LM << ", of Q " << worst_Q);
+}
+
+TEST_CASE("Computed torque: Q solves the rows of (ext), L + M Q = v (identity, the altitude row "
+          "with its kd Gz Q term), to 1e-12 relative on 200 random flight states",
+          "[control][structured]") {
+  ControllerAtTableValues f;
+  const acuav::ComputedTorqueController& ctrl = f.ctrl;
+  acuav::ExtendedControlMatrices& e = f.e;
+  const double kd = ctrl.options().altitude.kd;
+  std::mt19937 rng(2716);
+  double worst = 0;
+  for (int n = 0; n < kStates; ++n) {
+    const RandomState s = flightState(rng);
+    const double t = 0.041 * n;
+    const acuav::ControlOutput u = ctrl.evaluate(t, s.q, s.qd);
+    acuav::extendedControlMatrices(f.mad, s.q, s.qd, ctrl.options().loads, f.ws, e);
+    // The controller solves (M + kd e_0 Gz) Q = v - L (the altitude row carries z'' = hz + Gz Q
+    // in its kd term, computed_torque.hpp) and reports v: so L + M Q (+ kd Gz Q in row 0) = v.
+    for (int r = 0; r < 4; ++r) {
+      double lhs = e.L[r] + e.M.row(r).dot(u.Q);
+      if (r == acuav::kRowJerkZ) lhs += kd * e.Gz.dot(u.Q);
+      const double scale = std::max({std::abs(e.L[r]), e.M.row(r).cwiseAbs().dot(u.Q.cwiseAbs()),
+                                     std::abs(u.v[r]), 1.0});
+      const double err = std::abs(lhs - u.v[r]) / scale;
+      worst = std::max(worst, err);
+      INFO("state " << n << ", row " << r << ": L + M Q = " << lhs << ", v = " << u.v[r]);
+      REQUIRE(err <= 1e-12);
+    }
+  }
+  WARN("L + M Q = v: worst relative residual " << worst);
+}
+
+TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd = G Q + h from "
+          "the controller's pass, equal to the plant's reduced solve at that Q (independent "
+          "formulation) to 1e-12, another model or other loads take the plant's solve",
+          "[control][structured]") {
+  const acuav::Model m;
+  acuav::Model heavier = m;
+  heavier.m1 *= 1.1;
+  acuav::ComputedTorqueController ctrl(m, movingReference());
+  const acuav::LoadOptions all = acuav::LoadOptions::all();
+  std::mt19937 rng(4471);
+  acuav::DynamicsWorkspaceTpl<double> ws;
+  double worst = 0;
+  for (int n = 0; n < kStates; ++n) {
+    const RandomState s = flightState(rng);
+    const double t = 0.029 * n;
+    acuav::VecX x;
+    x << s.q, s.qd;
+    const acuav::VecTau<double> Q = ctrl(t, s.q, s.qd);
+    REQUIRE(ctrl.lastSplitFor(m, all) != nullptr);
+    CHECK(ctrl.lastSplitFor(heavier, all) == nullptr);
+    CHECK(ctrl.lastSplitFor(m, acuav::LoadOptions::none()) == nullptr);
+    acuav::VecX xd;
+    acuav::detail::evaluateRhs(m, all, ctrl, t, x, xd, ws);
+    const acuav::VecQ<double> ref_qdd = acuav::reducedDynamics(m, s.q, s.qd, Q, all);
+    CHECK((xd.head<acuav::kNq>() - s.qd).cwiseAbs().maxCoeff() == 0.0);
+    const double err = relGroup(xd.tail<acuav::kNq>(), ref_qdd);
+    worst = std::max(worst, err);
+    INFO("state " << n << ": G Q + h " << xd.tail<acuav::kNq>().transpose() << " vs "
+                  << ref_qdd.transpose());
+    REQUIRE(err <= 1e-12);
+    // Another plant: its own reduced solve, bit for bit.
+    acuav::detail::evaluateRhs(heavier, all, ctrl, t, x, xd, ws);
+    const acuav::VecQ<double> heavy_qdd = acuav::reducedDynamics(heavier, s.q, s.qd, Q, all);
+    CHECK((xd.tail<acuav::kNq>() - heavy_qdd).cwiseAbs().maxCoeff() == 0.0);
+  }
+  WARN("G Q + h vs the plant's reduced solve: worst relative difference " << worst);
 }

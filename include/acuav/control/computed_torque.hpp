@@ -211,6 +211,15 @@ class ComputedTorqueController {
   Eigen::Vector2d horizontalAcceleration(const VecQ<double>& q, const VecQ<double>& qd,
                                          Eigen::Vector3d* other = nullptr) const;
 
+  /// The affine split qdd = G Q + h (ExtendedControlMatrices::split) of the controller's model
+  /// at the (q, qd) of the last evaluation, if `plant` and `loads` are that model and its loads,
+  /// else nullptr. Then the plant's qdd at those (q, qd) and the returned Q is G Q + h (to
+  /// rounding), and the integrators' right-hand side uses it instead of a second pass of the same
+  /// dynamics (detail::evaluateRhs()). Compares the parameters on every call (about 50 doubles).
+  const ReducedSplit* lastSplitFor(const Model& plant, const LoadOptions& loads) const {
+    return loads == opt_.loads && plant == model_ ? &ws_->e.split : nullptr;
+  }
+
   const FlightReference& reference() const { return ref_; }
   const ComputedTorqueOptions& options() const { return opt_; }
   const Model& model() const { return model_; }
@@ -261,9 +270,10 @@ class ComputedTorqueController {
                           ControlOutput& out, bool with_condition) const;
 
   /// The control law of the file comment from the extended system e and the horizontal
-  /// acceleration a_c (with f_other) at (t, q, qd).
+  /// acceleration a_c (with f_other) at (t, q, qd); C01 = rotationZYX(roll, pitch, yaw), from
+  /// the caller's kinematics pass.
   void controlLaw(double t, const VecQ<double>& q, const VecQ<double>& qd,
-                  const ExtendedControlMatrices& e, const Eigen::Vector2d& a_c,
+                  const ExtendedControlMatrices& e, const Mat3<double>& C01, const Eigen::Vector2d& a_c,
                   const Eigen::Vector3d& f_other, ControlOutput& out, bool with_condition) const;
 
   /// 2-norm condition number sqrt(lambda_max / lambda_min) of m^T m (adequate for the values
@@ -290,7 +300,7 @@ ACUAV_COMPILED_INLINE ControlOutput ComputedTorqueController::evaluateDense(doub
       extendedControlMatricesDense(*model_ext_, q, qd, opt_.loads);
   Eigen::Vector3d f_other;
   const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
-  controlLaw(t, q, qd, e, a_c, f_other, out, true);
+  controlLaw(t, q, qd, e, rotationZYX(q[kRoll], q[kPitch], q[kYaw]), a_c, f_other, out, true);
   return out;
 }
 
@@ -312,11 +322,12 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::evaluateStructured(double t
   const KinematicsTpl<double>& k = s.ext.value.kin;
   Eigen::Vector3d f_other;
   const Eigen::Vector2d a_c = horizontalFromLoads(k.C01, k.C02, s.ext.value.loads.force, &f_other);
-  controlLaw(t, q, qd, s.e, a_c, f_other, out, with_condition);
+  controlLaw(t, q, qd, s.e, k.C01, a_c, f_other, out, with_condition);
 }
 
 ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const VecQ<double>& q, const VecQ<double>& qd,
                                                                const ExtendedControlMatrices& e,
+                                                               const Mat3<double>& C01,
                                                                const Eigen::Vector2d& a_c,
                                                                const Eigen::Vector3d& f_other, ControlOutput& out,
                                                                bool with_condition) const {
@@ -345,7 +356,7 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const 
   if (opt_.compensate_drag) d0 -= f_other;  // the thrust must also cancel drag and fin loads
   Eigen::Vector3d d1;
   if (opt_.compensate_base_tilt) {
-    d1 = rotationZYX(q[kRoll], q[kPitch], q[kYaw]).transpose() * d0;
+    d1.noalias() = C01.transpose() * d0;
   } else {
     d1 = Rz(q[kYaw]).transpose() * d0;
   }
@@ -370,8 +381,11 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const 
   out.v << rhs[0] + e.L[0], v_yaw, v_tilt, v_azimuth;
 
   if (opt_.tilt_mode == TiltServoMode::kAcceleration) {
-    Eigen::PartialPivLU<Eigen::Matrix4d> lu(Msys);
-    out.Q = lu.solve(rhs);
+    // Eigen's closed-form 4x4 inverse (cofactors, vectorized): 0.23 k instructions against
+    // 1.07 k for PartialPivLU (compute and solve), callgrind. Its error is cond * eps as the
+    // LU's at the condition numbers here (about 10, metric condition_max); a singular matrix
+    // gives non-finite torques, caught below.
+    out.Q.noalias() = Msys.inverse() * rhs;
     if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(Msys);
   } else {
     // Tc22 from the literal torque PD; the other three rows solve for T1c3, T233, T243.
@@ -384,7 +398,7 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const 
       for (int j = 0; j < 3; ++j) M3(i, j) = Msys.coeff(rows[i], cols[j]);
       b3[i] = rhs.coeff(rows[i]) - Msys.coeff(rows[i], kTc22) * tc22;
     }
-    const Eigen::Vector3d s = M3.partialPivLu().solve(b3);
+    const Eigen::Vector3d s = M3.inverse() * b3;  // closed form, as the 4x4 above
     out.Q << s[0], tc22, s[1], s[2];
     out.v[kRowTiltAcc] = e.L[kRowTiltAcc] + Msys.row(kRowTiltAcc) * out.Q;
     if (with_condition || !out.Q.allFinite()) out.condition = conditionNumber(M3);

@@ -21,6 +21,11 @@ struct LoadOptions {
   /// Every aerodynamic load off: only gravity and actuation remain (mechanics checks).
   static constexpr LoadOptions none() { return {false, false, false, false, false}; }
   static constexpr LoadOptions all() { return {}; }
+  constexpr bool operator==(const LoadOptions& o) const {
+    return lift == o.lift && drag_moment == o.drag_moment && downwash == o.downwash &&
+           damping == o.damping && translational_drag == o.translational_drag;
+  }
+  constexpr bool operator!=(const LoadOptions& o) const { return !(*this == o); }
 };
 
 /// The resultant external loads (without gravity) on each body, at its mass centre and in its

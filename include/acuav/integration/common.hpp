@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "acuav/dynamics/direct_dynamics.hpp"
+#include "acuav/dynamics/reduced_split.hpp"
 #include "acuav/state.hpp"
 
 namespace acuav {
@@ -335,11 +336,21 @@ void scaledDifferenceJacobian(Rhs&& rhs, VecX& x, const F0& f0, VecX& work, Jac&
   }
 }
 
+/// An actuation that solved the plant's own dynamics for its torques (the computed-torque
+/// controller with the plant's model) says so with `const ReducedSplit* lastSplitFor(model,
+/// loads)`: then qdd = G Q + h from its pass, without a second pass of the same dynamics.
+template <typename A, typename = void> struct HasLastSplit : std::false_type {};
+template <typename A>
+struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFor(
+                           std::declval<const Model&>(), std::declval<const LoadOptions&>()))>>
+    : std::true_type {};
+
 /// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (the
 /// same qdd as forwardDynamics(), bit for bit, without the reactions, which the integrators do
 /// not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
-/// positive definite).
+/// positive definite). With an actuation of HasLastSplit whose model and loads are the plant's,
+/// qdd = G Q + h from the actuation's own pass (the same qdd to rounding).
 template <typename Actuation>
 void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
                  const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {
@@ -348,6 +359,17 @@ void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuat
   const VecTau<double> Q = actuation(t, q, qd);
   xd.head<kNq>() = qd;
   try {
+    if constexpr (HasLastSplit<Actuation>::value) {
+      // The actuation's pass checked q and qd as reducedDynamics() does (gimbal lock, positive
+      // definiteness); G Q + h is that qdd to rounding (tests/test_sim_runner.cpp).
+      if (const ReducedSplit* s = actuation.lastSplitFor(model, loads)) {
+        VecQ<double> qdd = s->h;
+        qdd.noalias() += s->G * Q;
+        requireFiniteResult(qdd, "reducedDynamics");
+        xd.tail<kNq>() = qdd;
+        return;
+      }
+    }
     // The constructors of the integrators checked `model` (their own copy): no check per call.
     xd.tail<kNq>() = reducedDynamicsImpl(model, q, qd, Q, loads, ws.reduced, false);
   } catch (const SingularConfigurationError& e) {  // name the time (the cold path only)
