@@ -167,38 +167,52 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
 }
 
 TEST_CASE("Computed torque: Q solves the rows of (ext), L + M Q = v (identity, the altitude row "
-          "with its kd Gz Q term), to 1e-12 relative on 200 random flight states",
+          "with its kd Gz Q term), to 1e-12 relative on 200 random flight states, both tilt-servo "
+          "modes (the 4x4 and the 3x3 solve)",
           "[control][structured]") {
   ControllerAtTableValues f;
-  const acuav::ComputedTorqueController& ctrl = f.ctrl;
   acuav::ExtendedControlMatrices& e = f.e;
-  const double kd = ctrl.options().altitude.kd;
-  std::mt19937 rng(2716);
-  double worst = 0;
-  for (int n = 0; n < kStates; ++n) {
-    const RandomState s = flightState(rng);
-    const double t = 0.041 * n;
-    const acuav::ControlOutput u = ctrl.evaluate(t, s.q, s.qd);
-    acuav::extendedControlMatrices(f.mad, s.q, s.qd, ctrl.options().loads, f.ws, e);
-    // The controller solves (M + kd e_0 Gz) Q = v - L (the altitude row carries z'' = hz + Gz Q
-    // in its kd term, computed_torque.hpp) and reports v: so L + M Q (+ kd Gz Q in row 0) = v.
-    for (int r = 0; r < 4; ++r) {
-      double lhs = e.L[r] + e.M.row(r).dot(u.Q);
-      if (r == acuav::kRowJerkZ) lhs += kd * e.Gz.dot(u.Q);
-      const double scale = std::max({std::abs(e.L[r]), e.M.row(r).cwiseAbs().dot(u.Q.cwiseAbs()),
-                                     std::abs(u.v[r]), 1.0});
-      const double err = std::abs(lhs - u.v[r]) / scale;
-      worst = std::max(worst, err);
-      INFO("state " << n << ", row " << r << ": L + M Q = " << lhs << ", v = " << u.v[r]);
-      REQUIRE(err <= 1e-12);
+  for (const acuav::TiltServoMode mode : {acuav::TiltServoMode::kAcceleration, acuav::TiltServoMode::kTorque}) {
+    acuav::ComputedTorqueOptions opt;
+    opt.tilt_mode = mode;
+    const acuav::ComputedTorqueController ctrl(f.m, movingReference(), opt);
+    const double kd = ctrl.options().altitude.kd;
+    // kTorque sets Tc22 by its PD and solves the other three rows (3x3); its row kRowTiltAcc is
+    // then the resulting acceleration (v[2] = L[2] + M.row(2) Q by definition), not a solved row.
+    const bool torque = mode == acuav::TiltServoMode::kTorque;
+    std::mt19937 rng(2716);
+    double worst = 0;
+    for (int n = 0; n < kStates; ++n) {
+      const RandomState s = flightState(rng);
+      const double t = 0.041 * n;
+      const acuav::ControlOutput u = ctrl.evaluate(t, s.q, s.qd);
+      acuav::extendedControlMatrices(f.mad, s.q, s.qd, ctrl.options().loads, f.ws, e);
+      // The controller solves (M + kd e_0 Gz) Q = v - L (the altitude row carries z'' = hz + Gz Q
+      // in its kd term, computed_torque.hpp) and reports v: so L + M Q (+ kd Gz Q in row 0) = v.
+      for (int r = 0; r < 4; ++r) {
+        if (torque && r == acuav::kRowTiltAcc) continue;
+        double lhs = e.L[r] + e.M.row(r).dot(u.Q);
+        if (r == acuav::kRowJerkZ) lhs += kd * e.Gz.dot(u.Q);
+        const double scale = std::max({std::abs(e.L[r]), e.M.row(r).cwiseAbs().dot(u.Q.cwiseAbs()),
+                                       std::abs(u.v[r]), 1.0});
+        const double err = std::abs(lhs - u.v[r]) / scale;
+        worst = std::max(worst, err);
+        INFO((torque ? "torque" : "acceleration") << " mode, state " << n << ", row " << r
+                                                  << ": L + M Q = " << lhs << ", v = " << u.v[r]);
+        REQUIRE(err <= 1e-12);
+      }
     }
+    WARN((torque ? "torque" : "acceleration") << " mode: L + M Q = v, worst relative residual " << worst);
   }
-  WARN("L + M Q = v: worst relative residual " << worst);
 }
 
+// The trait that lets detail::evaluateRhs take the controller's split.
+static_assert(acuav::detail::HasLastSplit<acuav::ComputedTorqueController>::value,
+              "the computed-torque controller offers its split to the integrators' right-hand side");
+
 TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd = G Q + h from "
-          "the controller's pass, equal to the plant's reduced solve at that Q (independent "
-          "formulation) to 1e-12, another model or other loads take the plant's solve",
+          "the controller's pass at that state (identity: equal to the plant's direct reduced "
+          "solve at that Q to 1e-12), another model or other loads take the plant's solve",
           "[control][structured]") {
   const acuav::Model m;
   acuav::Model heavier = m;
@@ -208,28 +222,40 @@ TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd 
   std::mt19937 rng(4471);
   acuav::DynamicsWorkspaceTpl<double> ws;
   double worst = 0;
+  RandomState previous = flightState(rng);
   for (int n = 0; n < kStates; ++n) {
     const RandomState s = flightState(rng);
     const double t = 0.029 * n;
     acuav::VecX x;
     x << s.q, s.qd;
-    const acuav::VecTau<double> Q = ctrl(t, s.q, s.qd);
-    REQUIRE(ctrl.lastSplitFor(m, all) != nullptr);
-    CHECK(ctrl.lastSplitFor(heavier, all) == nullptr);
-    CHECK(ctrl.lastSplitFor(m, acuav::LoadOptions::none()) == nullptr);
+    // The controller's last evaluation is at another state: the right-hand side must use the
+    // split of its own call at s, not a stale one.
+    (void)ctrl(t, previous.q, previous.qd);
     acuav::VecX xd;
     acuav::detail::evaluateRhs(m, all, ctrl, t, x, xd, ws);
+    const acuav::VecX xd_shared = xd;
+    const acuav::VecTau<double> Q = ctrl(t, s.q, s.qd);
+    const acuav::ReducedSplit* split = ctrl.lastSplitFor(m, all);
+    REQUIRE(split != nullptr);
+    CHECK(ctrl.lastSplitFor(heavier, all) == nullptr);
+    CHECK(ctrl.lastSplitFor(m, acuav::LoadOptions::none()) == nullptr);
+    // The path taken: G Q + h of this state's split, bit for bit.
+    acuav::VecQ<double> gqh = split->h;
+    gqh.noalias() += split->G * Q;
+    CHECK((xd_shared.tail<acuav::kNq>() - gqh).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((xd_shared.head<acuav::kNq>() - s.qd).cwiseAbs().maxCoeff() == 0.0);
+    // The identity qdd(Q) = G Q + h against the plant's direct reduced solve.
     const acuav::VecQ<double> ref_qdd = acuav::reducedDynamics(m, s.q, s.qd, Q, all);
-    CHECK((xd.head<acuav::kNq>() - s.qd).cwiseAbs().maxCoeff() == 0.0);
-    const double err = relGroup(xd.tail<acuav::kNq>(), ref_qdd);
+    const double err = relGroup(xd_shared.tail<acuav::kNq>(), ref_qdd);
     worst = std::max(worst, err);
-    INFO("state " << n << ": G Q + h " << xd.tail<acuav::kNq>().transpose() << " vs "
+    INFO("state " << n << ": G Q + h " << xd_shared.tail<acuav::kNq>().transpose() << " vs "
                   << ref_qdd.transpose());
     REQUIRE(err <= 1e-12);
     // Another plant: its own reduced solve, bit for bit.
     acuav::detail::evaluateRhs(heavier, all, ctrl, t, x, xd, ws);
     const acuav::VecQ<double> heavy_qdd = acuav::reducedDynamics(heavier, s.q, s.qd, Q, all);
     CHECK((xd.tail<acuav::kNq>() - heavy_qdd).cwiseAbs().maxCoeff() == 0.0);
+    previous = s;
   }
   WARN("G Q + h vs the plant's reduced solve: worst relative difference " << worst);
 }

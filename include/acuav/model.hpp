@@ -101,7 +101,7 @@ struct ModelTpl {
   Mat3<S> J3() const { return Vec3<S>(J31, J32, J33).asDiagonal(); }
   Mat3<S> J4() const { return Vec3<S>(J41, J42, J43).asDiagonal(); }
 
-  /// Every parameter equal (bitwise as doubles compare: -0 == +0, NaN != NaN).
+  /// Every parameter equal, as doubles compare (-0 == +0, NaN != NaN).
   bool operator==(const ModelTpl& o) const {
     bool same = true;
 #define ACUAV_COMPARE_FIELD(name, def, kind) same = same && name == o.name;

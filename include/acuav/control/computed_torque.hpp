@@ -215,7 +215,8 @@ class ComputedTorqueController {
   /// at the (q, qd) of the last evaluation, if `plant` and `loads` are that model and its loads,
   /// else nullptr. Then the plant's qdd at those (q, qd) and the returned Q is G Q + h (to
   /// rounding), and the integrators' right-hand side uses it instead of a second pass of the same
-  /// dynamics (detail::evaluateRhs()). Compares the parameters on every call (about 50 doubles).
+  /// dynamics (detail::evaluateRhs()). Compares the parameters on every call (42 doubles and the
+  /// 5 load flags, about 30 instructions).
   const ReducedSplit* lastSplitFor(const Model& plant, const LoadOptions& loads) const {
     return loads == opt_.loads && plant == model_ ? &ws_->e.split : nullptr;
   }
