@@ -347,7 +347,7 @@ struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFo
                            std::declval<const Model&>(), std::declval<const LoadOptions&>()))>>
     : std::true_type {};
 
-/// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (without
+/// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (with
 /// the plant's own pass, the same qdd as forwardDynamics(), bit for bit, without the reactions,
 /// which the integrators do not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
