@@ -104,7 +104,7 @@ struct ModelTpl {
   /// Every parameter equal, as doubles compare (-0 == +0, NaN != NaN).
   bool operator==(const ModelTpl& o) const {
     bool same = true;
-#define ACUAV_COMPARE_FIELD(name, def, kind) same = same && name == o.name;
+#define ACUAV_COMPARE_FIELD(name, def, kind) same = same && this->name == o.name;
     ACUAV_MODEL_PARAMETERS(ACUAV_COMPARE_FIELD)
 #undef ACUAV_COMPARE_FIELD
     return same;
