@@ -22,6 +22,41 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# ---- ACUAV_ARCH: the instruction set of the project's own binaries --------------------------
+# Empty (the default): the compiler's portable x86-64 baseline, which runs on any x86-64 CPU.
+# x86-64-v2, x86-64-v3 or x86-64-v4 (the psABI levels; v3 = AVX2, FMA, BMI2): every target of
+# this build gets -march=<level> (the CLI, the Python module, the tests, the benchmarks and the
+# installed acuav::compiled), and the CLI and the module refuse to start on a CPU without it
+# (src/arch_check.cpp) instead of dying of SIGILL. For a cluster whose nodes share one level;
+# FMA contraction rounds differently, so the outputs of two builds differ in the last digits
+# (docs/cluster.md, docs/performance.md "ACUAV_ARCH"). The header-only targets carry no flag:
+# a consumer chooses its own.
+set(ACUAV_ARCH "" CACHE STRING
+    "Instruction set of the project's binaries: empty (portable default), x86-64-v2, x86-64-v3 or x86-64-v4")
+if(NOT ACUAV_ARCH STREQUAL "")
+  if(NOT ACUAV_ARCH MATCHES "^x86-64-v[234]$")
+    message(FATAL_ERROR "ACUAV_ARCH=${ACUAV_ARCH}: expected empty, x86-64-v2, x86-64-v3 or x86-64-v4 "
+                        "(the x86-64 levels that the binaries can check at start-up)")
+  endif()
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=${ACUAV_ARCH} ACUAV_HAVE_MARCH_${ACUAV_ARCH})
+  if(NOT ACUAV_HAVE_MARCH_${ACUAV_ARCH})
+    message(FATAL_ERROR "ACUAV_ARCH=${ACUAV_ARCH}: the compiler rejects -march=${ACUAV_ARCH} "
+                        "(GCC >= 11 or Clang >= 12 on x86-64 accept it)")
+  endif()
+  add_compile_options(-march=${ACUAV_ARCH})
+  message(STATUS "acuav: binaries built for ${ACUAV_ARCH} (-march=${ACUAV_ARCH})")
+endif()
+# The start-up check of that level, compiled for the baseline so that it runs on any x86-64 CPU
+# (an OBJECT library: its constructor is linked even though nothing calls it).
+add_library(acuav_arch_check OBJECT src/arch_check.cpp)
+set_target_properties(acuav_arch_check PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(NOT ACUAV_ARCH STREQUAL "")
+  target_compile_options(acuav_arch_check PRIVATE -march=x86-64)
+  string(REGEX REPLACE "^x86-64-v" "" _acuav_arch_level "${ACUAV_ARCH}")
+  target_compile_definitions(acuav_arch_check PRIVATE ACUAV_ARCH_LEVEL=${_acuav_arch_level})
+endif()
+
 # ---- acuav::acuav : header-only core, needs Eigen only -------------------------------------
 add_library(acuav INTERFACE)
 add_library(acuav::acuav ALIAS acuav)

@@ -6,7 +6,7 @@ find_package(benchmark REQUIRED)
 find_package(mujoco CONFIG QUIET)
 
 add_executable(acuav_bench bench_main.cpp)
-target_link_libraries(acuav_bench PRIVATE acuav acuav_warnings benchmark::benchmark)
+target_link_libraries(acuav_bench PRIVATE acuav acuav_warnings benchmark::benchmark acuav_arch_check)
 
 # A plain driver (no timing loop of its own) for valgrind --tool=callgrind instruction counts.
 add_executable(acuav_callgrind_driver callgrind_driver.cpp)

@@ -38,7 +38,7 @@ set_target_properties(acuav_python PROPERTIES
 # The project's warning flags, but not acuav_warnings itself: that target carries the sanitizer
 # flags, and an instrumented module does not import.
 target_compile_options(acuav_python PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${ACUAV_WERROR}>:-Werror>)
-target_link_libraries(acuav_python PRIVATE acuav acuav_io Python3::NumPy)
+target_link_libraries(acuav_python PRIVATE acuav acuav_io Python3::NumPy acuav_arch_check)
 target_include_directories(acuav_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # acuav.simulate("mission") finds the scenario NAMEs of this source tree (and of $ACUAV_SCENARIO_PATH).
 set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/simulate.cpp APPEND PROPERTY COMPILE_DEFINITIONS

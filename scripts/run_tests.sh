@@ -45,7 +45,7 @@ if [ "$mode" = release ]; then
 fi
 
 # 1. Packages, with the compilers and analysers of the checks below.
-ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build chromium slurm-wlm munge" \
+ACUAV_EXTRA_PACKAGES="clang clang-tidy cppcheck libclang-rt-14-dev ninja-build chromium slurm-wlm munge valgrind" \
   bash scripts/install_deps.sh
 phase "packages present"
 

@@ -4,7 +4,11 @@ find_package(CLI11 REQUIRED)
 file(GLOB ACUAV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(acuav_cli ${ACUAV_CLI_SOURCES})
 set_target_properties(acuav_cli PROPERTIES OUTPUT_NAME acuav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(acuav_cli PRIVATE acuav acuav_compiled acuav_runner acuav_io CLI11::CLI11 acuav_warnings)
+target_link_libraries(acuav_cli PRIVATE acuav acuav_compiled acuav_runner acuav_io CLI11::CLI11 acuav_warnings
+                      acuav_arch_check)
+if(NOT ACUAV_ARCH STREQUAL "")
+  target_compile_definitions(acuav_cli PRIVATE ACUAV_BUILD_ARCH="${ACUAV_ARCH}")  # `acuav --version`
+endif()
 if(TARGET acuav_cvode)
   target_link_libraries(acuav_cli PRIVATE acuav_cvode)
 endif()

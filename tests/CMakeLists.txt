@@ -122,6 +122,16 @@ else()
   message(STATUS "sweep_report_py: /usr/bin/python3 lacks numpy, scipy or matplotlib; test skipped")
 endif()
 
+# src/arch_check.cpp, the start-up check of -DACUAV_ARCH builds: a probe with the check for
+# x86-64-v4, refused under valgrind (whose CPU has no AVX-512) and natively as /proc/cpuinfo says
+# (tests/arch_check_test.sh). Compiled for the baseline like acuav_arch_check.
+add_executable(acuav_arch_check_probe arch_check_probe.cpp ${PROJECT_SOURCE_DIR}/src/arch_check.cpp)
+target_compile_definitions(acuav_arch_check_probe PRIVATE ACUAV_ARCH_LEVEL=4)
+target_compile_options(acuav_arch_check_probe PRIVATE -march=x86-64)
+add_test(NAME arch_check_probe COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arch_check_test.sh
+         $<TARGET_FILE:acuav_arch_check_probe>)
+set_tests_properties(arch_check_probe PROPERTIES SKIP_RETURN_CODE 77)
+
 # No TEST_CASE name may contain a ';': catch_discover_tests passes the names as a CMake list, so
 # such a case would be split into pieces that run nothing and "pass" (scripts/check_test_names.py).
 add_test(NAME test_case_names COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_test_names.py

@@ -163,10 +163,14 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   const Model m;
   VecQ<double> q, qd;
   genericState(q, qd);
-  const VecQ<double> q1 = (q + 0.1 * qd).eval();
+  // The expression is a plain sum: an FMA-contracting build (-DACUAV_ARCH=x86-64-v3) may fuse a
+  // q + 0.1 * qd differently where the caller evaluates it and where the entry point does, and
+  // that rounding is the expression's, not the binding's.
+  const VecQ<double> d = 0.1 * qd;
+  const VecQ<double> q1 = (q + d).eval();
   const VecTau<double> Z = VecTau<double>::Zero();
 
-  const DynamicsResult a = forwardDynamics(m, q + 0.1 * qd, qd, VecTau<double>::Zero());
+  const DynamicsResult a = forwardDynamics(m, q + d, qd, VecTau<double>::Zero());
   const DynamicsResult b = forwardDynamics(m, q1, qd, Z);
   CHECK(a.qdd == b.qdd);
   CHECK(a.R == b.R);
@@ -178,7 +182,7 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(forwardDynamics(m, qdyn, qddyn, Z).qdd == forwardDynamics(m, q, qd, Z).qdd);
   CHECK(forwardDynamicsDense(m, x.head<kNq>(), qd, Z).qdd == forwardDynamicsDense(m, q, qd, Z).qdd);
   DynamicsWorkspaceTpl<double> ws;
-  CHECK(forwardDynamics(m, q + 0.1 * qd, qd, Z, LoadOptions{}, ws).qdd == b.qdd);
+  CHECK(forwardDynamics(m, q + d, qd, Z, LoadOptions{}, ws).qdd == b.qdd);
   const AffineSplitTpl<double> s1 = affineSplit(m, x.head<kNq>(), x.tail<kNq>());
   const AffineSplitTpl<double> s2 = affineSplit(m, q, qd);
   CHECK(s1.G == s2.G);

@@ -308,6 +308,47 @@ TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (do
   }
 }
 
+// Until session 12 only sigma_min(J) / d0 >= 1e-9 decided, and whether lengths within rounding
+// of this double root were refused depended on the start and on the last bit of s: 281-354 of
+// these 476 cases per phi3'' came back as a pose, and an -march=x86-64-v3 build (FMA) changed
+// which ones.
+TEST_CASE("Forward kinematics: lengths within rounding of the double root at the fold of the pure-yaw line "
+          "(0, -phi3'') are singular from every start and every rounding of s (closed form: "
+          "s_k^2 = K - 2 b0 d0 cos(phi3 + phi3'') on phi2 = 0)",
+          "[stewart]") {
+  for (const double pp : {0.0, 0.3, -0.7}) {
+    CAPTURE(pp);
+    const st::Geometry g = geometry(pp);
+    const Vector3d s0 = st::computeLegs(g, 0.0, -pp).s;
+    const double K = g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0;
+    for (int k = 0; k < 3; ++k) CHECK(std::abs(s0[k] - std::sqrt(K - 2 * g.b0 * g.d0)) < 1e-15);
+    int refused = 0, cases = 0;
+    for (const double p3 : {0.0, 1e-9, -1e-8, 1e-6, 1e-4, 0.01, -0.05})
+      for (const double p2 : {0.0, 1e-10, 1e-6, 0.01})
+        for (int ulp = -8; ulp <= 8; ++ulp) {
+          Vector3d s = s0;  // leg k moved by |ulp| (k + 1) / 2 units in the last place
+          for (int k = 0; k < 3; ++k)
+            for (int u = 0; u < std::abs(ulp) * (k + 1) / 2; ++u) s[k] = std::nextafter(s[k], ulp > 0 ? 1.0 : 0.0);
+          st::ForwardOptions o;
+          o.initial_phi2 = p2;
+          o.initial_phi3 = p3 - pp;
+          ++cases;
+          try {
+            (void)st::forwardKinematics(g, s, o);
+          } catch (const acuav::SingularConfigurationError&) {
+            ++refused;
+          }
+        }
+    CHECK(refused == cases);
+    CHECK(cases == 476);
+    // The floor refuses only the root's neighbourhood: a tilt of 1e-7 rad elsewhere on the
+    // small-tilt circle (sigma_min 0.03-0.07 m) comes back to rounding.
+    const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, 1e-7, 0.4).s);
+    CHECK(std::abs(r.phi2 - 1e-7) < 1e-12);
+    CHECK(std::abs(r.phi3 - 0.4) < 1e-6);
+  }
+}
+
 TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (documented errors)",
           "[stewart]") {
   using Reason = st::ForwardKinematicsError::Reason;
@@ -465,13 +506,15 @@ TEST_CASE("Forward kinematics: the fold phi3 = -phi3'' of the length map (closed
     CHECK(std::abs(a.phi2 - 0.3) < 1e-12);  // the error after a step of h is O(h^2)
     CHECK(std::abs(b.phi2 - 0.3) < 1e-14);
   }
-  SECTION("min_singular_value: phi3'' = 0, neutral lengths: rank-deficient J (sigma_min ~ 1e-17 "
-          "d0) is refused by default and accepted with a bound below it") {
+  SECTION("min_singular_value, double_root_margin: phi3'' = 0, neutral lengths: rank-deficient J "
+          "(sigma_min ~ 1e-17 d0) is refused by default and accepted with both bounds below it") {
     const st::Geometry g0 = geometry(0.0);
     const Vector3d s = st::computeLegs(g0, 0.0, 0.0).s;
     CHECK_THROWS_WITH(st::forwardKinematics(g0, s), Catch::Contains("rank-deficient"));
     st::ForwardOptions lax;
     lax.min_singular_value = 1e-30;
+    CHECK_THROWS_WITH(st::forwardKinematics(g0, s, lax), Catch::Contains("rank-deficient"));  // the margin
+    lax.double_root_margin = 0;
     const st::ForwardResult r = st::forwardKinematics(g0, s, lax);
     CHECK(std::abs(r.phi2) < 1e-12);
     CHECK(std::abs(r.phi3) < 1e-12);

@@ -346,6 +346,12 @@ struct ForwardOptions {
   double step_tolerance = 1e-14;       ///< converged when the step is below this [rad]
   double max_step = 0.25;              ///< largest step per iteration [rad] (keeps to one branch)
   double min_singular_value = 1e-9;    ///< sigma_min(J) / d0 below this is a singular pose
+  /// Also singular: a solution within rounding of the double root at the fold of the pure-yaw
+  /// line, (0, -phi3'') (with phi3'' = 0 the neutral pose). Lengths rounded by about eps |s| are
+  /// fitted anywhere within |delta| <= sqrt(noise / c) of it, where sigma_min(J) = 2 sqrt(3) c |delta|
+  /// is small but not zero (c = b0 d0 / (2 s)); sigma_min up to this factor times that bound is
+  /// refused (forwardKinematics()). 0: only min_singular_value decides.
+  double double_root_margin = 2.0;
   double initial_phi2 = 0.0;           ///< the first start of the iteration (default: neutral)
   double initial_phi3 = 0.0;
   /// Two solutions whose angles differ by more than this are two poses (an ambiguity) [rad].
@@ -629,11 +635,22 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
             (met_singular ? "; it passed a singular pose, so another start may find a tilt" : ""));
   }
   const double sigma_end = detail::minSingularValue(legJacobian(g, best.L));
-  if (!(sigma_end >= opt.min_singular_value * detail::value(g.d0)))
+  // The double root at the fold of the pure-yaw line (0, -phi3''): on phi2 = 0 every leg has
+  // s^2 = K - 2 b0 d0 cos(phi3 + phi3''), so s = s_bar + c delta^2 with c = b0 d0 / (2 s_bar) in
+  // delta = phi3 + phi3''. Lengths that carry `noise` are fitted for c delta^2 <= noise, where the
+  // phi3 column of J has norm 2 sqrt(3) c |delta|: up to 2 sqrt(3 c noise), which exceeds
+  // min_singular_value d0 (here 2.7e-8 m against 7.5e-11 m), so the rounding of s decided
+  // whether such lengths were called singular (tests/test_stewart.cpp; docs/stewart.md).
+  const double s_bar = detail::value(s.mean());
+  const double c_fold = detail::value(g.b0) * detail::value(g.d0) / (2 * s_bar);
+  const double sigma_root = opt.double_root_margin * 2 * std::sqrt(3 * c_fold * noise);
+  if (!(sigma_end >= opt.min_singular_value * detail::value(g.d0)) ||
+      (opt.double_root_margin > 0 && !(sigma_end > sigma_root)))
     throw SingularConfigurationError(
         "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at the solution " +
         detail::pose(detail::value(best.x(0)), detail::value(best.x(1)), pp) +
         " (sigma_min = " + detail::fmt(sigma_end) +
+        " m; refused below " + detail::fmt(std::max(opt.min_singular_value * detail::value(g.d0), sigma_root)) +
         " m): the lengths do not determine the tilt there (with phi3'' = 0: the neutral pose, "
         "and phi3 -> -phi3 at phi2 = 0 gives the same lengths; use phi3'' != 0)");
   res.phi2 = best.x(0);
