@@ -29,8 +29,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # installed acuav::compiled), and the CLI and the module refuse to start on a CPU without it
 # (src/arch_check.cpp) instead of dying of SIGILL. For a cluster whose nodes share one level;
 # FMA contraction rounds differently, so the outputs of two builds differ in the last digits
-# (docs/cluster.md, docs/performance.md "ACUAV_ARCH"). The header-only targets carry no flag:
-# a consumer chooses its own.
+# (docs/cluster.md, docs/performance.md "Session 12"). acuav::compiled passes the flag on to
+# its consumers: Eigen aligns its fixed-size types to 32 bytes under AVX and to 16 without, so a
+# consumer compiled for the baseline would not agree on the layout of the types it exchanges
+# with the compiled instantiations. The header-only targets carry no flag.
 set(ACUAV_ARCH "" CACHE STRING
     "Instruction set of the project's binaries: empty (portable default), x86-64-v2, x86-64-v3 or x86-64-v4")
 if(NOT ACUAV_ARCH STREQUAL "")
@@ -39,8 +41,9 @@ if(NOT ACUAV_ARCH STREQUAL "")
                         "(the x86-64 levels that the binaries can check at start-up)")
   endif()
   include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=${ACUAV_ARCH} ACUAV_HAVE_MARCH_${ACUAV_ARCH})
-  if(NOT ACUAV_HAVE_MARCH_${ACUAV_ARCH})
+  string(REGEX REPLACE "^x86-64-v" "" _acuav_arch_level "${ACUAV_ARCH}")
+  check_cxx_compiler_flag(-march=${ACUAV_ARCH} ACUAV_HAVE_MARCH_V${_acuav_arch_level})
+  if(NOT ACUAV_HAVE_MARCH_V${_acuav_arch_level})
     message(FATAL_ERROR "ACUAV_ARCH=${ACUAV_ARCH}: the compiler rejects -march=${ACUAV_ARCH} "
                         "(GCC >= 11 or Clang >= 12 on x86-64 accept it)")
   endif()
@@ -53,7 +56,6 @@ add_library(acuav_arch_check OBJECT src/arch_check.cpp)
 set_target_properties(acuav_arch_check PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(NOT ACUAV_ARCH STREQUAL "")
   target_compile_options(acuav_arch_check PRIVATE -march=x86-64)
-  string(REGEX REPLACE "^x86-64-v" "" _acuav_arch_level "${ACUAV_ARCH}")
   target_compile_definitions(acuav_arch_check PRIVATE ACUAV_ARCH_LEVEL=${_acuav_arch_level})
 endif()
 
@@ -77,6 +79,9 @@ add_library(acuav::compiled ALIAS acuav_compiled)
 set_target_properties(acuav_compiled PROPERTIES EXPORT_NAME compiled POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(acuav_compiled PUBLIC acuav PRIVATE $<BUILD_INTERFACE:acuav_warnings>)
 target_compile_definitions(acuav_compiled INTERFACE ACUAV_COMPILED)
+if(NOT ACUAV_ARCH STREQUAL "")
+  target_compile_options(acuav_compiled INTERFACE -march=${ACUAV_ARCH})  # the layout (ACUAV_ARCH above)
+endif()
 
 # ---- acuav::cvode : the CVODE integrator (SUNDIALS 6.4) ------------------------------------
 find_package(SUNDIALS 6.4 QUIET COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)

@@ -125,12 +125,16 @@ endif()
 # src/arch_check.cpp, the start-up check of -DACUAV_ARCH builds: a probe with the check for
 # x86-64-v4, refused under valgrind (whose CPU has no AVX-512) and natively as /proc/cpuinfo says
 # (tests/arch_check_test.sh). Compiled for the baseline like acuav_arch_check.
-add_executable(acuav_arch_check_probe arch_check_probe.cpp ${PROJECT_SOURCE_DIR}/src/arch_check.cpp)
-target_compile_definitions(acuav_arch_check_probe PRIVATE ACUAV_ARCH_LEVEL=4)
-target_compile_options(acuav_arch_check_probe PRIVATE -march=x86-64)
-add_test(NAME arch_check_probe COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arch_check_test.sh
-         $<TARGET_FILE:acuav_arch_check_probe>)
-set_tests_properties(arch_check_probe PROPERTIES SKIP_RETURN_CODE 77)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  foreach(_level 3 4)
+    add_executable(acuav_arch_check_probe_v${_level} arch_check_probe.cpp ${PROJECT_SOURCE_DIR}/src/arch_check.cpp)
+    target_compile_definitions(acuav_arch_check_probe_v${_level} PRIVATE ACUAV_ARCH_LEVEL=${_level})
+    target_compile_options(acuav_arch_check_probe_v${_level} PRIVATE -march=x86-64)
+  endforeach()
+  add_test(NAME arch_check_probe COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/arch_check_test.sh
+           $<TARGET_FILE:acuav_arch_check_probe_v3> $<TARGET_FILE:acuav_arch_check_probe_v4>)
+  set_tests_properties(arch_check_probe PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 # No TEST_CASE name may contain a ';': catch_discover_tests passes the names as a CMake list, so
 # such a case would be split into pieces that run nothing and "pass" (scripts/check_test_names.py).

@@ -309,43 +309,64 @@ TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (do
 }
 
 // Until session 12 only sigma_min(J) / d0 >= 1e-9 decided, and whether lengths within rounding
-// of this double root were refused depended on the start and on the last bit of s: 281-354 of
-// these 476 cases per phi3'' came back as a pose, and an -march=x86-64-v3 build (FMA) changed
-// which ones.
-TEST_CASE("Forward kinematics: lengths within rounding of the double root at the fold of the pure-yaw line "
-          "(0, -phi3'') are singular from every start and every rounding of s (closed form: "
-          "s_k^2 = K - 2 b0 d0 cos(phi3 + phi3'') on phi2 = 0)",
+// of these double roots were refused depended on the start and on the last bit of s: 281-358 of
+// these 476 cases per root and phi3'' came back as a pose, and an -march=x86-64-v3 build (FMA)
+// changed which ones.
+TEST_CASE("Forward kinematics: lengths within rounding of the double roots at the pure yaws (0, -phi3'') and "
+          "(0, pi - phi3'') are singular from every start and every rounding of s, and the fold line's small "
+          "tilts still come back (closed form: s_k^2 = K - 2 b0 d0 cos(phi3 + phi3'') on phi2 = 0)",
           "[stewart]") {
+  for (const double pp : {0.0, 0.3, -0.7}) {
+    for (const double root : {-pp, kPi - pp}) {
+      CAPTURE(pp, root);
+      const st::Geometry g = geometry(pp);
+      const Vector3d s0 = st::computeLegs(g, 0.0, root).s;
+      const double K = g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0;
+      const double s_root = std::sqrt(K - 2 * g.b0 * g.d0 * std::cos(root + pp));
+      for (int k = 0; k < 3; ++k) CHECK(std::abs(s0[k] - s_root) < 1e-15);
+      int refused = 0, cases = 0;
+      for (const double p3 : {0.0, 1e-9, -1e-8, 1e-6, 1e-4, 0.01, -0.05})
+        for (const double p2 : {0.0, 1e-10, 1e-6, 0.01})
+          for (int ulp = -8; ulp <= 8; ++ulp) {
+            Vector3d s = s0;  // leg k moved by |ulp| (k + 1) / 2 units in the last place
+            for (int k = 0; k < 3; ++k)
+              for (int u = 0; u < std::abs(ulp) * (k + 1) / 2; ++u) s[k] = std::nextafter(s[k], ulp > 0 ? 1.0 : 0.0);
+            st::ForwardOptions o;
+            o.initial_phi2 = p2;
+            o.initial_phi3 = p3 + root;
+            ++cases;
+            try {
+              (void)st::forwardKinematics(g, s, o);
+            } catch (const acuav::SingularConfigurationError&) {
+              ++refused;
+            }
+          }
+      CHECK(refused == cases);
+      CHECK(cases == 476);
+    }
+  }
   for (const double pp : {0.0, 0.3, -0.7}) {
     CAPTURE(pp);
     const st::Geometry g = geometry(pp);
-    const Vector3d s0 = st::computeLegs(g, 0.0, -pp).s;
-    const double K = g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0;
-    for (int k = 0; k < 3; ++k) CHECK(std::abs(s0[k] - std::sqrt(K - 2 * g.b0 * g.d0)) < 1e-15);
-    int refused = 0, cases = 0;
-    for (const double p3 : {0.0, 1e-9, -1e-8, 1e-6, 1e-4, 0.01, -0.05})
-      for (const double p2 : {0.0, 1e-10, 1e-6, 0.01})
-        for (int ulp = -8; ulp <= 8; ++ulp) {
-          Vector3d s = s0;  // leg k moved by |ulp| (k + 1) / 2 units in the last place
-          for (int k = 0; k < 3; ++k)
-            for (int u = 0; u < std::abs(ulp) * (k + 1) / 2; ++u) s[k] = std::nextafter(s[k], ulp > 0 ? 1.0 : 0.0);
-          st::ForwardOptions o;
-          o.initial_phi2 = p2;
-          o.initial_phi3 = p3 - pp;
-          ++cases;
-          try {
-            (void)st::forwardKinematics(g, s, o);
-          } catch (const acuav::SingularConfigurationError&) {
-            ++refused;
-          }
-        }
-    CHECK(refused == cases);
-    CHECK(cases == 476);
-    // The floor refuses only the root's neighbourhood: a tilt of 1e-7 rad elsewhere on the
-    // small-tilt circle (sigma_min 0.03-0.07 m) comes back to rounding.
+    // The test is local to the roots: a tilt of 1e-7 rad elsewhere on the small-tilt circle
+    // (sigma_min 0.03-0.07 m) comes back to rounding, and so do tilts of 1e-4 and 1e-3 rad on the
+    // fold line phi3 = -phi3'' itself, where sigma_min is only 0.02 phi2^2 (1e-10 to 2e-8 m).
     const st::ForwardResult r = st::forwardKinematics(g, st::computeLegs(g, 1e-7, 0.4).s);
     CHECK(std::abs(r.phi2 - 1e-7) < 1e-12);
     CHECK(std::abs(r.phi3 - 0.4) < 1e-6);
+    for (const double tilt : {1e-4, 1e-3}) {
+      const st::ForwardResult f = st::forwardKinematics(g, st::computeLegs(g, tilt, -pp).s);
+      CHECK(std::abs(f.phi2 - tilt) < 1e-12);
+      CHECK(std::abs(std::remainder(f.phi3 + pp, 2 * kPi)) < 1e-6);
+    }
+  }
+  // The option: finite and >= 0.
+  const st::Geometry g = geometry(0.3);
+  const Vector3d s = st::computeLegs(g, 0.2, 0.1).s;
+  for (const double bad : {-1.0, std::nan(""), HUGE_VAL}) {
+    st::ForwardOptions o;
+    o.double_root_margin = bad;
+    CHECK_THROWS_WITH(st::forwardKinematics(g, s, o), Catch::Contains("double_root_margin"));
   }
 }
 
@@ -513,7 +534,7 @@ TEST_CASE("Forward kinematics: the fold phi3 = -phi3'' of the length map (closed
     CHECK_THROWS_WITH(st::forwardKinematics(g0, s), Catch::Contains("rank-deficient"));
     st::ForwardOptions lax;
     lax.min_singular_value = 1e-30;
-    CHECK_THROWS_WITH(st::forwardKinematics(g0, s, lax), Catch::Contains("rank-deficient"));  // the margin
+    CHECK_THROWS_WITH(st::forwardKinematics(g0, s, lax), Catch::Contains("double root of the lengths at the pure yaw (0, 0)"));
     lax.double_root_margin = 0;
     const st::ForwardResult r = st::forwardKinematics(g0, s, lax);
     CHECK(std::abs(r.phi2) < 1e-12);

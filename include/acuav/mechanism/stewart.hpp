@@ -346,12 +346,6 @@ struct ForwardOptions {
   double step_tolerance = 1e-14;       ///< converged when the step is below this [rad]
   double max_step = 0.25;              ///< largest step per iteration [rad] (keeps to one branch)
   double min_singular_value = 1e-9;    ///< sigma_min(J) / d0 below this is a singular pose
-  /// Also singular: a solution within rounding of the double root at the fold of the pure-yaw
-  /// line, (0, -phi3'') (with phi3'' = 0 the neutral pose). Lengths rounded by about eps |s| are
-  /// fitted anywhere within |delta| <= sqrt(noise / c) of it, where sigma_min(J) = 2 sqrt(3) c |delta|
-  /// is small but not zero (c = b0 d0 / (2 s)); sigma_min up to this factor times that bound is
-  /// refused (forwardKinematics()). 0: only min_singular_value decides.
-  double double_root_margin = 2.0;
   double initial_phi2 = 0.0;           ///< the first start of the iteration (default: neutral)
   double initial_phi3 = 0.0;
   /// Two solutions whose angles differ by more than this are two poses (an ambiguity) [rad].
@@ -359,6 +353,14 @@ struct ForwardOptions {
   /// Also start on both sides of the fold phi3 = -phi3'' (and from the mirror images). false:
   /// only initial_phi2/3, which misses about half of all poses when phi3'' != 0 (a diagnostic).
   bool both_sides = true;
+  /// Also singular: a solution within rounding of a double root of the lengths, the pure yaws
+  /// (0, -phi3'') and (0, pi - phi3'') (with phi3'' = 0 the neutral pose). Lengths rounded by
+  /// `noise` (64 eps |s|) are fitted anywhere within |delta| <= r = sqrt(noise / c) of such a
+  /// root (c = b0 d0 / (2 s_bar)), where sigma_min(J) = 2 sqrt(3) c |delta| is small but not zero.
+  /// A solution within this factor times r of a root, whose sigma_min is at most this factor
+  /// times 2 sqrt(3 c noise), is refused (forwardKinematics()). 0: only min_singular_value
+  /// decides. Must be finite and >= 0.
+  double double_root_margin = 2.0;
 };
 
 /// Result of forwardKinematics().
@@ -525,6 +527,9 @@ GaussNewtonRun<S> gaussNewton(const GeometryTpl<S>& g, const Vec3<S>& s, double 
 template <typename S>
 ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
                                       ForwardOptions opt = {}) {
+  if (!(opt.double_root_margin >= 0) || !std::isfinite(opt.double_root_margin))
+    throw std::invalid_argument("Stewart: ForwardOptions::double_root_margin: expected a finite number >= 0 "
+                                "(0: off), got " + detail::fmt(opt.double_root_margin));
   const Vec2<S> range = g.lengthRange();
   for (int k = 0; k < 3; ++k) {
     const double sk = detail::value(s(k));
@@ -641,18 +646,32 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
   // phi3 column of J has norm 2 sqrt(3) c |delta|: up to 2 sqrt(3 c noise), which exceeds
   // min_singular_value d0 (here 2.7e-8 m against 7.5e-11 m), so the rounding of s decided
   // whether such lengths were called singular (tests/test_stewart.cpp; docs/stewart.md).
+  // The same holds at (0, pi - phi3''), the other extremum of the mean length. The test is local:
+  // along the fold line phi3 = -phi3'' sigma_min grows like phi2^2, so a floor on sigma_min alone
+  // would refuse well-determined tilts up to about 2e-3 rad there.
   const double s_bar = detail::value(s.mean());
   const double c_fold = detail::value(g.b0) * detail::value(g.d0) / (2 * s_bar);
-  const double sigma_root = opt.double_root_margin * 2 * std::sqrt(3 * c_fold * noise);
-  if (!(sigma_end >= opt.min_singular_value * detail::value(g.d0)) ||
-      (opt.double_root_margin > 0 && !(sigma_end > sigma_root)))
+  const double margin = opt.double_root_margin;
+  const double r_root = margin * std::sqrt(noise / c_fold);
+  const double sigma_root = margin * 2 * std::sqrt(3 * c_fold * noise);
+  const double x2 = detail::value(best.x(0)), x3 = detail::value(best.x(1));
+  const bool near_root = std::abs(x2) <= r_root && std::abs(std::remainder(x3 + pp, pi)) <= r_root;
+  if (!(sigma_end >= opt.min_singular_value * detail::value(g.d0)))
     throw SingularConfigurationError(
         "Stewart: forward kinematics: ds/d(phi2, phi3) is rank-deficient at the solution " +
-        detail::pose(detail::value(best.x(0)), detail::value(best.x(1)), pp) +
-        " (sigma_min = " + detail::fmt(sigma_end) +
-        " m; refused below " + detail::fmt(std::max(opt.min_singular_value * detail::value(g.d0), sigma_root)) +
+        detail::pose(x2, x3, pp) + " (sigma_min = " + detail::fmt(sigma_end) + " m, below " +
+        detail::fmt(opt.min_singular_value * detail::value(g.d0)) +
         " m): the lengths do not determine the tilt there (with phi3'' = 0: the neutral pose, "
         "and phi3 -> -phi3 at phi2 = 0 gives the same lengths; use phi3'' != 0)");
+  if (margin > 0 && near_root && !(sigma_end > sigma_root))
+    throw SingularConfigurationError(
+        "Stewart: forward kinematics: the solution " + detail::pose(x2, x3, pp) +
+        " lies within rounding of the double root of the lengths at the pure yaw (0, " +
+        detail::fmt(std::abs(std::remainder(x3 + pp, 2 * pi)) <= r_root ? 0.0 - pp : pi - pp) +
+        ") (sigma_min = " + detail::fmt(sigma_end) + " m, at or below " + detail::fmt(sigma_root) +
+        " m; double_root_margin " + detail::fmt(margin) +
+        "): lengths this close to it do not determine the tilt (its mirror image "
+        "phi3 -> -2 phi3'' - phi3 fits them as well)");
   res.phi2 = best.x(0);
   res.phi3 = detail::wrapAngle(best.x(1));
   res.iterations = best.iterations;
