@@ -122,9 +122,9 @@ else()
   message(STATUS "sweep_report_py: /usr/bin/python3 lacks numpy, scipy or matplotlib; test skipped")
 endif()
 
-# src/arch_check.cpp, the start-up check of -DACUAV_ARCH builds: a probe with the check for
-# x86-64-v4, refused under valgrind (whose CPU has no AVX-512) and natively as /proc/cpuinfo says
-# (tests/arch_check_test.sh). Compiled for the baseline like acuav_arch_check.
+# src/arch_check.cpp, the start-up check of -DACUAV_ARCH builds: probes with the check for
+# x86-64-v3 and -v4; under valgrind (AVX2, no AVX-512) v3 runs and v4 is refused, natively as
+# /proc/cpuinfo says (tests/arch_check_test.sh). Compiled for the baseline like acuav_arch_check.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   foreach(_level 3 4)
     add_executable(acuav_arch_check_probe_v${_level} arch_check_probe.cpp ${PROJECT_SOURCE_DIR}/src/arch_check.cpp)

@@ -36,10 +36,11 @@ int main(int argc, char** argv) {
   using namespace acuav::cli;
   CLI::App app{"acuav: multibody dynamics of an articulated coaxial-rotor UAV (thesis model)."};
 #if defined(ACUAV_BUILD_ARCH)
-  app.set_version_flag("--version", std::string("acuav ") + ACUAV_VERSION + " (built for " ACUAV_BUILD_ARCH ")");
+  const char* const arch = " (built for " ACUAV_BUILD_ARCH ")";  // -DACUAV_ARCH (CMakeLists.txt)
 #else
-  app.set_version_flag("--version", std::string("acuav ") + ACUAV_VERSION);
+  const char* const arch = "";
 #endif
+  app.set_version_flag("--version", std::string("acuav ") + ACUAV_VERSION + arch);
   app.require_subcommand(1);
   auto& cmds = registry();
   std::sort(cmds.begin(), cmds.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
