@@ -168,7 +168,7 @@ inline const CvodeSetting* findCvodeSetting(const std::string& name) {
   return nullptr;
 }
 
-constexpr double kOpenLoopRtol = 1e-8;  ///< the tolerance of the issue's target
+constexpr double kOpenLoopRtol = 1e-8;  ///< the tolerance of the target (docs/performance.md)
 
 /// The open-loop scenario (examples/scenarios/open_loop.json, io::loadScenario) with t_end
 /// overridden and rtol 1e-8 in place of the file's 1e-10; atol stays the file's 1e-12. The

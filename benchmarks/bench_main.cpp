@@ -136,8 +136,8 @@ void BM_AutodiffJacobian(benchmark::State& st) {
 BENCHMARK(BM_AutodiffJacobian);
 
 // One A (20x20) and B (20x4) at the state (analysis/linearize.hpp): 14 AutoDiff directions
-// through reducedDynamics (the yaw column by symmetry), G from the double solve. Target of issue
-// #14: <= 50 x BM_ReducedDynamics in the same run. With dR/dx and dR/du as well (the AutoDiff
+// through reducedDynamics (the yaw column by symmetry), G from the double solve. Target:
+// <= 50 x BM_ReducedDynamics in the same run. With dR/dx and dR/du as well (the AutoDiff
 // reactions of recoverReactions and four linear solves): BM_LinearizeWithReactions.
 void linearizeLoop(benchmark::State& st, bool reactions) {
   BenchState s;

@@ -5,7 +5,7 @@
     PYTHONPATH=build/python /usr/bin/python3 benchmarks/bench_python.py [--build build] [--quick]
         [--only dynamics|rollout|step]
 
-Targets of issue 15, each a ratio from one run of this script (medians of repeated runs):
+Targets, each a ratio from one run of this script (medians of repeated runs):
   1. forward_dynamics of 100 000 states in one batched call <= 1.3 x the C++ loop over the same
      states (benchmarks/python_reference.cpp, same workspace and output layout);
   2. rollout of 1000 trajectories x 1000 RK4 steps: jobs=2 >= 1.8 x faster than jobs=1;

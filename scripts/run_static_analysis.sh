@@ -32,7 +32,7 @@ groups=("-bugprone-*,-clang-analyzer-*" "-performance-*,-modernize-*,-readabilit
 # The CLI links acuav_runner and acuav::compiled, whose functions (the run of scenario/run.hpp;
 # the controller's evaluation, linearize() and the modal analysis: ACUAV_COMPILED_BODY in fwd.hpp)
 # its sources then only declare. -UACUAV_COMPILED_RUNNER and -DACUAV_COMPILED_SOURCE give
-# clang-tidy their definitions, so that they are analysed with the CLI as before.
+# clang-tidy their definitions, so that they are analysed with the CLI.
 # cppcheck runs beside the clang-tidy groups (three processes on CI's two cores: the shorter
 # group leaves a core free for it).
 pids=()

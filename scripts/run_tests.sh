@@ -52,12 +52,10 @@ phase "packages present"
 # 2. The whole suite under ASan + UBSan (every report is fatal: halt_on_error, abort_on_error).
 #    Build time is most of CI's time on 2 cores, hence: Ninja (one job pool for all
 #    targets), the shared precompiled header and explicit instantiations of the test files
-#    (ACUAV_TEST_PCH), and the six CLI sources compiled as one unity translation unit (they
-#    instantiate the same integrators). Measured 2026-12-13 on 2 cores: 624 s with these, 811 s
-#    (Makefiles, no unity, precompiled header only) and 895 s (none) before. The suite has grown
-#    since; on 2026-12-15 the scenario runner, the controller, linearize() and the modal analysis
-#    went into compiled libraries (acuav_runner, acuav::compiled): 1374 s -> 891 s on this shared
-#    machine (docs/performance.md, "The CI's sanitizer build").
+#    (ACUAV_TEST_PCH), the CLI sources compiled as one unity translation unit (they
+#    instantiate the same integrators), and the scenario runner, the controller, linearize()
+#    and the modal analysis in compiled libraries (acuav_runner, acuav::compiled), so that
+#    each is compiled once (docs/performance.md, "The CI's sanitizer build").
 if [ -f build-asan/CMakeCache.txt ] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' build-asan/CMakeCache.txt; then
   rm -rf build-asan  # configured earlier with another generator
 fi

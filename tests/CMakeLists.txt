@@ -80,7 +80,7 @@ if(ACUAV_TEST_PCH)
   endforeach()
 endif()
 
-# The soak test of issue #7 (examples/soak.cpp): 600 s of the closed-loop hover, about 25 s of
+# The soak test (examples/soak.cpp): 600 s of the closed-loop hover, about 25 s of
 # wall time in Release; it fails on a NaN, a z error above its bounds or VmRSS growth above 10 %.
 # `ctest -L soak` runs it alone, `ctest -LE soak` everything else. Not under the sanitizers
 # (several times slower, and they change the memory picture it measures).

@@ -1,4 +1,4 @@
-// The API boundary of the core (issue #18, items 6 and 7): every entry point checks the model
+// The API boundary of the core: every entry point checks the model
 // and names the parameter; Eigen expressions bind to the entry points and give the same result
 // as the evaluated vectors; messages about q, qd and Q name the coordinate.
 //

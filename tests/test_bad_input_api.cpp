@@ -1,4 +1,4 @@
-// The bad-input battery of issue #7 at the C++ API, part 1: parameter files and parameters,
+// The bad-input battery at the C++ API, part 1: parameter files and parameters,
 // open-loop scenario files (io::loadScenario), the dynamics, the Stewart mechanism and output
 // files. One table; each case must end in the documented exception type (checked by type) with a
 // one-line message that names the offending file, key, field, component or value. Never a
@@ -185,7 +185,7 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                  [=] { dynamicsAt(qWith(kPitch, pitch), hoverQd(), Q0); }, kSingular, {"gimbal lock", "phi2'"}});
   c.push_back({"forwardDynamicsDense: gimbal lock", [=] { forwardDynamicsDense(Model(), qWith(kPitch, -kHalfPi), z, Q0); },
                kSingular, {"gimbal lock"}});
-  // Every entry point checks the model (issue #18 item 6): the parameter is named.
+  // Every entry point checks the model: the parameter is named.
   c.push_back({"forwardDynamics: a NaN parameter the caller did not validate",
                [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, kNaN)); }, kParam,
                {"'m1'", "finite"}});

@@ -1,4 +1,4 @@
-// The bad-input battery of issue #7 at the command line: `acuav` (trim, stewart, dynamics,
+// The bad-input battery at the command line: `acuav` (trim, stewart, dynamics,
 // simulate, linearize) and `examples/closed_loop`, run as child processes under `timeout 60`, without a
 // shell. One table; for every case:
 //   - no crash or abort (the child is not killed by a signal) and no hang (no timeout);
@@ -222,7 +222,7 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"stewart: singular forward kinematics (neutral, phi3'' = 0)",
                stewart({"--lengths", "0.125,0.125,0.125"}), kBadInput, "Stewart"});
 
-  // linearize (issue #14): a singular state, non-finite numbers, unknown state names, bad gains.
+  // linearize: a singular state, non-finite numbers, unknown state names, bad gains.
   const std::string hover20 = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,-627.79,627.79";
   auto linearize = [&](std::vector<std::string> args) {
     std::vector<std::string> a = {kCli, "linearize"};

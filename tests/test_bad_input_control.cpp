@@ -1,4 +1,4 @@
-// The bad-input battery of issue #7 at the C++ API, part 2: closed-loop scenario files
+// The bad-input battery at the C++ API, part 2: closed-loop scenario files
 // (io::loadClosedLoopScenario) and the closed-loop writers (writeClosedLoopCsv,
 // writeMetricsJson). Each case must end in the documented exception type with a one-line message
 // naming the file and the field. See test_bad_input_api.cpp for the conventions.

@@ -1,4 +1,4 @@
-// The bad-input battery of issue #7 at the C++ API, part 3: the integrators. Forced CVODE
+// The bad-input battery at the C++ API, part 3: the integrators. Forced CVODE
 // failures (one step allowed, a tiny largest step, an impossible tolerance), NaN in the initial
 // state or from the actuation, gimbal lock, and bad options and output times. Each case must end
 // in the documented exception type with a message naming the value, the state component or the

@@ -78,7 +78,7 @@ TEST_CASE("The printed computed torque (4.13) is ill-posed: B-hat is singular at
   // couples to phi1'_dd: d(phi1'_dd)/dT1c3 = -1/J13 (= -322.58 1/(kg m^2), Table 6.1).
   CHECK(h.Bhat(3, acuav::kT1c3) == Approx(-1.0 / m.J13).epsilon(1e-9));
   // Regression value, not a closed form: d(x_dd)/dTc22 at hover = 7.656 (printed by this check
-  // at commit a24aa05 of acuav, Table 6.1 model). The entry itself is verified against central
+  // with the dense 30x30 controller path, Table 6.1 model). The entry itself is verified against central
   // differences of the direct dynamics by the first test case (k = 0 is the hover state).
   CHECK(h.Bhat(0, acuav::kTc22) == Approx(7.656).epsilon(1e-3));
   CHECK(!std::isfinite(h.condition));
@@ -155,8 +155,8 @@ TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition
   CHECK(std::abs(e.L[0] + e.M.row(0).dot(Tau(0, 0, t.T233, t.T243))) <= 1e-9);
   Eigen::JacobiSVD<Eigen::Matrix4d> svd(e.M);
   const double cond = svd.singularValues()[0] / svd.singularValues()[3];
-  // Regression value: cond = 11.39 for Table 6.1, printed by this check at commit a24aa05 of
-  // acuav (the extended scheme is acuav's, docs/control.md; the thesis prints no such number).
+  // Regression value: cond = 11.39 for Table 6.1, printed by this check with the dense
+  // 30x30 controller path (the extended scheme is acuav's, docs/control.md; the thesis prints no such number).
   // Its entries are verified above against differences of the direct dynamics.
   CHECK(cond == Approx(11.39).epsilon(1e-3));
 }
@@ -216,7 +216,7 @@ TEST_CASE("Azimuth map is continuous where the wanted azimuth is 90 deg from phi
     const auto r = acuav::tiltFromDirection(dir(0.1, phi3 + delta), phi3, thr, 0.0, width);
     return r.phi3 / r.weight - phi3;  // phi3* = w (phi3 + s) + (1 - w) (phi3 + s(0 - phi3)) = w (phi3 + s)
   };
-  // Identity outside the ramp: the nearest equivalent azimuth (as before the ramp).
+  // Identity outside the ramp: the nearest equivalent azimuth.
   for (double d : {-60.0, -30.0, 0.0, 45.0, 89.0, 120.0, 150.0})
     CHECK(s(d * deg) == Approx(std::remainder(d * deg, kPi)).margin(1e-7));
   // Across +-90 deg: the straight line through (-90 deg, +90 deg) and (-90 deg + ramp,

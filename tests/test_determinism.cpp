@@ -1,4 +1,4 @@
-// Determinism (issue #7): the same inputs give byte-identical output across two runs of a
+// Determinism: the same inputs give byte-identical output across two runs of a
 // program: `acuav simulate` on the open-loop scenario (CVODE BDF with the reactions, RK4, CVODE
 // Adams with the exact Jacobian and the Stewart columns) and on the closed-loop altitude-yaw
 // scenario, and examples/closed_loop on the

@@ -9,7 +9,7 @@
 #include "taylor_reference.hpp"
 
 namespace {
-constexpr double kRelTol = 1e-7;    // issue acceptance: relative error <= 1e-7
+constexpr double kRelTol = 1e-7;    // required: relative error <= 1e-7
 constexpr double kFdStep = 1e-6;    // central-difference step in q
 
 using Vq = acuav::VecQ<double>;

@@ -14,7 +14,7 @@ namespace {
 
 using namespace acuav;
 
-constexpr double kRelTol = 1e-7;    // issue #14: <= 1e-7 relative, row by row
+constexpr double kRelTol = 1e-7;    // required: <= 1e-7 relative, row by row
 constexpr double kAbsFloor = 1e-8;  // a row that is zero: the differences' rounding (eps |f| / h)
 
 using Stack = Eigen::Matrix<double, kNx + kNR, 1>;  // [xdot; R]

@@ -124,7 +124,7 @@ TEST_CASE("modal: hover with zero tilt torques has one real unstable mode near +
       if (m.re > 1e-9) {
         ++unstable;
         CHECK(m.im == 0.0);
-        CHECK(m.re == Approx(2.8).epsilon(0.05));  // issue #14's independent model: "near +2.8"
+        CHECK(m.re == Approx(2.8).epsilon(0.05));  // an independent model of the hover: "near +2.8"
         const auto& d = m.dominant;
         CHECK(std::find(d.begin(), d.end(), "phi2_dot") != d.end());
         CHECK(std::find(d.begin(), d.end(), "x_dot") != d.end());

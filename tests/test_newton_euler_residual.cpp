@@ -9,7 +9,7 @@
 #include "taylor_reference.hpp"
 
 namespace {
-constexpr double kResidualTol = 1e-10;  // issue acceptance: residual <= 1e-10
+constexpr double kResidualTol = 1e-10;  // required: residual <= 1e-10
 using Vq = acuav::VecQ<double>;
 using V3d = Eigen::Vector3d;
 using M3d = Eigen::Matrix3d;

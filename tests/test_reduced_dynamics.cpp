@@ -16,7 +16,7 @@
 #include "random_states.hpp"
 
 namespace {
-constexpr double kAgreeTol = 1e-10;       // issue acceptance: <= 1e-10 relative
+constexpr double kAgreeTol = 1e-10;       // required agreement: <= 1e-10 relative
 constexpr double kProjectionTol = 1e-12;  // P [N -D] = [M 0] etc., relative to the block's scale
 constexpr int kRandomStates = 200;
 
@@ -184,7 +184,7 @@ TEST_CASE("reduced dynamics has the input checks of forwardDynamics", "[reduced]
     q[kPitch] = 1.5707963267948966;
     REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), SingularConfigurationError);
   }
-  SECTION("a negative inertia: refused by the model check at the entry point, naming it (issue #18)") {
+  SECTION("a negative inertia: refused by the model check at the entry point, naming it") {
     Model bad;
     bad.J23 = -1.0;
     q[kPhi2] = 0.3;

@@ -1,6 +1,6 @@
 // `acuav simulate` on the closed-loop scenarios and with --stewart: the CSV and metrics.json the
 // CLI writes against the library run directly (recordScenario, an
-// independent path through the C++ API), the targets of the control issue, the Stewart columns
+// independent path through the C++ API), the scenarios' targets, the Stewart columns
 // against Eq. (5.39) in closed form and against the mechanism header, and the bad-input exits.
 #include <catch2/catch.hpp>
 
@@ -35,7 +35,7 @@ std::size_t lines(const std::string& s) {
 }  // namespace
 
 TEST_CASE("acuav simulate --scenario altitude-yaw: CSV rows and metrics.json equal the library's "
-          "own run, the issue's targets hold", "[sim][cli][control]") {
+          "own run, the scenario's targets hold", "[sim][cli][control]") {
   if (!acuav::test::haveCli()) return;
   const fs::path sub = dir() / "ay";
   fs::create_directories(sub);
@@ -69,7 +69,7 @@ TEST_CASE("acuav simulate --scenario altitude-yaw: CSV rows and metrics.json equ
   const nlohmann::json j = nlohmann::json::parse(jf);
   for (const char* k : {"z_rms", "yaw_rms_deg", "roll_max_deg", "pitch_max_deg", "omega3_min", "T233_max"})
     CHECK(j["metrics"][k].get<double>() == Approx(m.at(k)).epsilon(1e-12).margin(1e-300));
-  // Targets of the control issue: z RMS <= 1 mm, yaw RMS <= 0.05 deg, |phi1'|, |phi2'| <= 1 deg.
+  // The scenario's targets: z RMS <= 1 mm, yaw RMS <= 0.05 deg, |phi1'|, |phi2'| <= 1 deg.
   CHECK(m.at("z_rms") <= 1e-3);
   CHECK(m.at("yaw_rms_deg") <= 0.05);
   CHECK(m.at("roll_max_deg") <= 1.0);
@@ -154,7 +154,7 @@ TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one 
       {"simulate --scenario xy --t-end -1" + o, "--t-end"},
       {"simulate --scenario xy --dt-out 0" + o, "--dt-out"},
       {"simulate --scenario xy --metrics " + q(dir() / "no_such_dir" / "m.json") + o, "--metrics"},
-      // Options that the integrator that runs does not read (issue #18, item 4).
+      // Options that the integrator that runs does not read.
       {"simulate --scenario xy --integrator rk4 --rtol 1e-6" + o, "--rtol: only for the CVODE"},
       {"simulate --scenario xy --integrator rk4 --max-steps 10" + o, "--max-steps: only for the CVODE"},
       {"simulate --scenario xy --rk4-step 0.01" + o, "--rk4-step: only for --integrator rk4"},
@@ -162,7 +162,7 @@ TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one 
       {"simulate --scenario xy --set params.m9=1" + o, "unknown parameter 'm9'"},
       {"simulate --scenario xy --set 'controller.reference.yaw[3].to_deg=1'" + o, "--set"},
       {"simulate --scenario xy --set time.t_end" + o, "expected PATH=VALUE"},
-      // "did you mean" for options and subcommands (issue #18, item 5).
+      // "did you mean" for options and subcommands.
       {"simulate --scenario xy --rtl 1e-6" + o, "did you mean '--rtol'"},
       {"simulat --scenario xy" + o, "did you mean 'simulate'"},
   };
@@ -194,7 +194,7 @@ TEST_CASE("acuav simulate --check exits 3 when a closed-loop target is missed", 
   CHECK(fs::exists(sub / "t.metrics.json"));  // the run itself succeeded: its outputs are kept
 }
 
-TEST_CASE("acuav simulate: the metrics do not depend on --dt-out (issue #18: 0.01 and 1 give the same maxima "
+TEST_CASE("acuav simulate: the metrics do not depend on --dt-out (0.01 and 1 give the same maxima "
           "to 0.1 %), and --metrics - prints them on stdout", "[sim][cli][control]") {
   if (!acuav::test::haveCli()) return;
   nlohmann::json m[2];

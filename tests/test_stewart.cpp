@@ -28,14 +28,14 @@ namespace st = acuav::stewart;
 using Eigen::Vector3d;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kLoopTol = 1e-12;       // loop closure, metres (issue acceptance)
-constexpr double kRoundTripTol = 1e-12;  // IK -> FK, radians (issue acceptance)
+constexpr double kLoopTol = 1e-12;       // loop closure, metres (required)
+constexpr double kRoundTripTol = 1e-12;  // IK -> FK, radians (required)
 constexpr double kFdStep = 1e-6;         // central differences, radians
 constexpr double kFdTol = 1e-8;          // central differences: error ~ h^2 |s'''| ~ 1e-12 m
 constexpr double kAdTol = 1e-14;         // AutoDiff vs analytic Jacobian, metres per radian
-constexpr double kPowerTol = 1e-10;      // virtual power, watts (issue acceptance)
+constexpr double kPowerTol = 1e-10;      // virtual power, watts (required)
 constexpr double kActuationTol = 1e-12;  // (5.28)-(5.31) vs C12 Mc2, N m
-constexpr double kCoreTol = 1e-9;        // M1c from (5.29)-(5.31) vs from R, m2 = J2 = 0 (issue)
+constexpr double kCoreTol = 1e-9;        // M1c from (5.29)-(5.31) vs from R, m2 = J2 = 0 (required)
 constexpr double kRecommendedPhi3pp = kPi / 3;  // docs/stewart.md
 
 st::Geometry geometry(double phi3pp) {
@@ -308,10 +308,9 @@ TEST_CASE("Singular poses are reported as errors naming the pose and cond(H) (do
   }
 }
 
-// Until session 12 only sigma_min(J) / d0 >= 1e-9 decided, and whether lengths within rounding
-// of these double roots were refused depended on the start and on the last bit of s: 281-358 of
-// these 476 cases per root and phi3'' came back as a pose, and an -march=x86-64-v3 build (FMA)
-// changed which ones.
+// A test of sigma_min(J) / d0 >= 1e-9 alone would leave it to the start and to the last bit of s
+// whether lengths within rounding of these double roots are refused, and an -march=x86-64-v3
+// build (FMA) would change which ones; every case here must be refused.
 TEST_CASE("Forward kinematics: lengths within rounding of the double roots at the pure yaws (0, -phi3'') and "
           "(0, pi - phi3'') are singular from every start and every rounding of s, and the fold line's small "
           "tilts still come back (closed form: s_k^2 = K - 2 b0 d0 cos(phi3 + phi3'') on phi2 = 0)",
@@ -402,7 +401,7 @@ TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (document
 }
 
 TEST_CASE("Forward kinematics for every phi3'': 2000 random poses |phi2| <= 0.6, phi3 in "
-          "(-pi, pi] per phi3'' come back to 1e-10 rad (identity FK(IK(phi)) = phi, issue #12)",
+          "(-pi, pi] per phi3'' come back to 1e-10 rad (identity FK(IK(phi)) = phi)",
           "[stewart]") {
   constexpr double kRandomRoundTripTol = 1e-10;
   int seed = 1200;
@@ -472,10 +471,10 @@ TEST_CASE("Forward kinematics: the fold phi3 = -phi3'' of the length map (closed
       }
     }
   }
-  SECTION("both_sides = false (the neutral start only, the behaviour before issue #12) misses "
+  SECTION("both_sides = false (the neutral start only) misses "
           "the pose on the other side of the fold; the default finds it") {
     const st::Geometry g = geometry(0.3);
-    const Vector3d s = st::computeLegs(g, 0.2, -0.45).s;  // the example of issue #12
+    const Vector3d s = st::computeLegs(g, 0.2, -0.45).s;  // a pose beyond the fold
     st::ForwardOptions one_side;
     one_side.both_sides = false;
     CHECK(reason(g, s, one_side) == Reason::kInfeasible);
@@ -730,7 +729,7 @@ TEST_CASE("CLI `acuav stewart`: JSON equals the C++ API to 17 digits, exit 2 on 
     os << "--lengths " << s(0) << "," << s(1) << "," << s(2);
     return os.str();
   };
-  SECTION("--lengths on the other side of the fold (issue #12: phi3'' = 0.3, tilt 0.2,-0.45)") {
+  SECTION("--lengths on the other side of the fold (phi3'' = 0.3, tilt 0.2,-0.45)") {
     const std::string p03 = (acuav::test::cliWorkDir("test_stewart") / "p03.json").string();
     std::ofstream(p03) << "{\"phi3pp\": 0.3}";
     const acuav::test::CliRun r =

@@ -11,8 +11,8 @@
 #include "random_states.hpp"
 
 namespace {
-constexpr double kAgreeTol = 1e-10;     // issue acceptance: <= 1e-10 relative (qdd and R)
-constexpr double kResidualTol = 1e-10;  // issue acceptance: K x - (A Q + f) <= 1e-10
+constexpr double kAgreeTol = 1e-10;     // required agreement: <= 1e-10 relative (qdd and R)
+constexpr double kResidualTol = 1e-10;  // required residual: K x - (A Q + f) <= 1e-10
 constexpr int kRandomStates = 200;
 
 using Vq = acuav::VecQ<double>;
@@ -131,7 +131,7 @@ TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a n
     m.m1 = m.m2 = m.m3 = m.m4 = 0;
     m.J11 = m.J12 = m.J13 = m.J21 = m.J22 = m.J23 = 0;
     m.J31 = m.J32 = m.J33 = m.J41 = m.J42 = m.J43 = 0;
-    // The entry point refuses such a model by name (issue #18 item 6) ...
+    // The entry point refuses such a model by name ...
     CHECK_THROWS_AS(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
                     acuav::InvalidParameterError);
     CHECK_THROWS_WITH(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),

@@ -10,7 +10,7 @@
 // dynamics/velocity_gradient.hpp) is compiled once in acuav::compiled for the programs that link
 // it (ACUAV_COMPILED): they see declarations only. src/compiled/instantiations.cpp defines
 // ACUAV_COMPILED_SOURCE and so the one out-of-line definition; header-only use defines the
-// functions inline, as before.
+// functions inline.
 #if defined(ACUAV_COMPILED_SOURCE)
 #define ACUAV_COMPILED_BODY 1
 #define ACUAV_COMPILED_INLINE

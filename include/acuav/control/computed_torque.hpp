@@ -199,7 +199,7 @@ class ComputedTorqueController {
   }
 
   /// evaluate() on the dense reference: extendedControlMatricesDense() (30x30 LU) and a separate
-  /// kinematics pass for horizontalAcceleration(), the controller's path until a24aa05. For
+  /// kinematics pass for horizontalAcceleration(), an independent formulation. For
   /// tests (tests/test_control_structured.cpp); allocates.
   ControlOutput evaluateDense(double t, const VecQ<double>& q, const VecQ<double>& qd) const;
 

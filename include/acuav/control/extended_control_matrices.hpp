@@ -11,7 +11,7 @@
 ///    of math/dual.hpp: values and that derivative), then the gradient of z'' with respect to qd
 ///    in one reverse sweep of the velocity terms (dynamics/velocity_gradient.hpp); a workspace
 ///    held by the caller, no 30x30 matrix and no heap allocation;
-///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86) (the path until a24aa05)
+///  - extendedControlMatricesDense(): the dense 30x30 LU of Eq. (3.86)
 ///    in Eigen::AutoDiffScalar, kept as the independent reference of
 ///    tests/test_control_structured.cpp (another formulation and another AD implementation).
 #pragma once
@@ -213,9 +213,9 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
   return e;
 }
 
-/// The dense reference of extendedControlMatrices() (the controller's path until a24aa05, kept as
-/// an independent formulation for tests/test_control_structured.cpp): the 30x30 system of
-/// Eq. (3.86) and its LU. Computes (ext) at (q, qd) with the exact derivative of z'' along the
+/// The dense reference of extendedControlMatrices() (an independent formulation for
+/// tests/test_control_structured.cpp): the 30x30 system of Eq. (3.86) and its LU. Computes (ext)
+/// at (q, qd) with the exact derivative of z'' along the
 /// motion:
 ///   z''' = dz''/dq qd + dz''/dqd qdd + Gz Q',  qdd = G Q + h,
 /// i.e. L = D0[hz], M(0, j) = D0[Gz_j] + Dj[hz] with D0 the derivative along (qd, h) and Dj

@@ -68,8 +68,8 @@ enum class CvodeJacobian {
   /// acuav's forward differences from CVODE's f(t, y), column j with the increment
   /// sqrt(eps) max(|x_j|, 1) (20 extra RHS calls per J). CVODE's own increment falls to
   /// about 1000 |h| uround N ||f||_wrms / ewt_j where x_j is near zero, 1e-14 at atol 1e-10:
-  /// those columns are mostly rounding, and the closed-loop scenarios then took 11 % (mission)
-  /// to 47 % (altitude-yaw) more steps (docs/performance.md, session 10). The default of
+  /// those columns are mostly rounding, and the closed-loop scenarios then take more steps
+  /// (docs/performance.md, "The Newton matrix of closed-loop runs"). The default of
   /// closed-loop scenarios.
   kScaledDifferenceQuotient,
   /// automatic differentiation through ModelTpl<AutoDiffScalar>: installed by

@@ -1,7 +1,7 @@
 /// \file cvode_jacobian.hpp
 /// \brief The exact (AutoDiff) Jacobian for CvodeIntegrator, on request: cvode.hpp alone never
-///        compiles the AutoDiff dynamics (issue #18: a program with CvodeIntegrator built in
-///        13 s / 1.3 GB because of it; docs/performance.md has the times).
+///        compiles the AutoDiff dynamics, which would multiply the compile time and memory of
+///        every program with a CvodeIntegrator (docs/performance.md, "Compile times").
 ///
 /// \code
 ///   acuav::CvodeOptions opt;

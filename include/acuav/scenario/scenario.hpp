@@ -116,8 +116,8 @@ struct IntegratorSettings {
 };
 
 /// The Newton matrix a CVODE run uses: `jacobian`, or for kAuto the scaled difference
-/// quotients in closed loop (10 % fewer steps than CVODE's on the mission, docs/performance.md)
-/// and CVODE's own in open loop (its runs and outputs as before).
+/// quotients in closed loop (fewer steps than CVODE's, docs/performance.md "The Newton matrix of
+/// closed-loop runs") and CVODE's own in open loop.
 inline JacobianKind effectiveJacobian(const IntegratorSettings& s, bool closed_loop) {
   if (s.jacobian != JacobianKind::kAuto) return s.jacobian;
   return closed_loop ? JacobianKind::kScaledDifferenceQuotient : JacobianKind::kDifferenceQuotient;

@@ -38,7 +38,7 @@ const CASES = {
   mission_stewart: 'closed loop with --reactions --stewart (phi3pp = pi/3)',
 };
 const TABLE_6_1 = { l0: 0.12, h0: 0.11, h1: 0.11 };
-const POSE_TOL = 1e-9;            // the bound; the page keeps every double exactly
+const POSE_TOL = 1e-9;            // the required bound; the page keeps every double exactly
 const READY_MS = 2000;            // target: page ready within 2 s
 const PAGE_BYTES = 2 * 1024 * 1024;  // target: the 15 s mission page within 2 MB
 const BACKGROUND = [0x1d, 0x21, 0x28];  // scene.js BACKGROUND
