@@ -1,5 +1,5 @@
 // `acuav sweep-report sweep.csv --out-dir D`: the report of a sweep (pass rates with Wilson
-// intervals, metric quantiles, rank correlations, worst runs, PNG plots, report.md). The
+// intervals, metric quantiles, rank correlations, worst runs, PNG figures, report.md). The
 // statistics and plots are scripts/sweep_report.py (numpy, scipy, matplotlib); this command
 // finds that script and a Python that has them, and runs it with the same arguments
 // (docs/cli.md, "acuav sweep-report").
@@ -21,7 +21,7 @@ namespace acuav::cli {
 namespace {
 
 struct SweepReportArgs {
-  std::string csv, out_dir, worst, plots = "all";
+  std::string csv, out_dir, worst, plots = "summary";
   std::vector<std::string> worst_by, metric;
 };
 
@@ -89,7 +89,7 @@ const CommandRegistrar kSweepReport{Command{
     [](CLI::App& sub) -> std::function<int()> {
       auto a = std::make_shared<SweepReportArgs>();
       sub.add_option("csv", a->csv, "the output of acuav sweep or sweep-merge")->required()->type_name("sweep.csv");
-      sub.add_option("--out-dir", a->out_dir, "folder for report.md, report.json and the PNGs (created)")
+      sub.add_option("--out-dir", a->out_dir, "folder for report.md, report.json and the PNGs (created, with its parents)")
           ->required()
           ->type_name("D");
       sub.add_option("--worst", a->worst, "how many worst runs to list (default 10)")->type_name("N");
@@ -101,9 +101,10 @@ const CommandRegistrar kSweepReport{Command{
           ->type_name("METRIC")
           ->expected(1)
           ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-      sub.add_option("--plots", a->plots, "all (default) or none: write the PNG plots")
-          ->type_name("all|none")
-          ->check(CLI::IsMember({"all", "none"}));
+      sub.add_option("--plots", a->plots,
+                     "summary (default): the pass rates, the sensitivity and the --worst-by metrics; all: every metric that varies; none")
+          ->type_name("summary|all|none")
+          ->check(CLI::IsMember({"summary", "all", "none"}));
       sub.footer(
           "Columns: run, the parameters (--vary and --sample paths), status, reason, then the\n"
           "  results. A result column named pass:X (or pass_X, X_pass, X_passed, all_passed) holding\n"
@@ -112,16 +113,21 @@ const CommandRegistrar kSweepReport{Command{
           "report.md has, in this order:\n"
           "  - targets: the pass rate with its Wilson 95 % score interval;\n"
           "  - metrics: the 5, 50 and 95 % quantiles and the maximum (failed runs left out, counted);\n"
+          "    a metric with one value in every run says 'constant: VALUE' and gets no figure;\n"
           "  - sensitivity: Spearman's rank correlation of each metric with each parameter;\n"
           "  - the worst runs (largest values; failed runs first) with their parameters;\n"
-          "  - the plots: hist_<metric>.png, scatter_<metric>.png (one panel per parameter).\n"
-          "  report.json holds the same numbers.\n"
+          "  - the figures: pass_rates.png, sensitivity.png, and hist_<metric>.png and\n"
+          "    scatter_<metric>.png (one panel per parameter) of the --worst-by metrics\n"
+          "    (--plots all: of every metric that varies).\n"
+          "  report.json holds the same numbers. The input is checked before anything is drawn,\n"
+          "  and the files go into place only when all are written: a failed report leaves D as it\n"
+          "  was.\n"
           "Runs scripts/sweep_report.py (installed as share/acuav/sweep_report.py; or\n"
           "  $ACUAV_SWEEP_REPORT_PY) with $ACUAV_PYTHON, else /usr/bin/python3: it needs numpy,\n"
           "  scipy and matplotlib (Debian: python3-numpy python3-scipy python3-matplotlib).\n"
           "Example: acuav sweep-report sweep.csv --out-dir report\n"
-          "Exit status: 0 success; 2 bad input (not a sweep output, a missing column, no Python with\n"
-          "  those modules), one line on stderr.");
+          "Exit status: 0 success; 2 a failed report (not a sweep output, a bad field, an --out-dir\n"
+          "  that cannot be written, no Python with those modules), one line on stderr.");
       return [a]() { return runSweepReport(*a); };
     }}};
 
