@@ -29,7 +29,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # installed acuav::compiled), and the CLI and the module refuse to start on a CPU without it
 # (src/arch_check.cpp) instead of dying of SIGILL. For a cluster whose nodes share one level;
 # FMA contraction rounds differently, so the outputs of two builds differ in the last digits
-# (docs/cluster.md, docs/performance.md "Session 12"). acuav::compiled passes the flag on to
+# (docs/cluster.md, docs/performance.md "ACUAV_ARCH"). acuav::compiled passes the flag on to
 # its consumers: Eigen aligns its fixed-size types to 32 bytes under AVX and to 16 without, so a
 # consumer compiled for the baseline would not agree on the layout of the types it exchanges
 # with the compiled instantiations. The header-only targets carry no flag.
