@@ -24,6 +24,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -288,6 +289,26 @@ class ErrorPaths(unittest.TestCase):
         self.fails("argument --worst: invalid int value: 'abc'", args=("--worst", "abc"))
         self.fails("argument --plots: invalid choice: 'some'", args=("--plots", "some"))
         self.fails("--out-dir: expected a folder, got an empty path", out="")
+
+    def test_sigterm_while_drawing_leaves_nothing(self):
+        # 40 metrics that vary, --plots all: 81 figures, seconds of drawing; SIGTERM as soon as
+        # the temporary folder exists.
+        header = "run,p,status,reason," + ",".join(f"m{k}" for k in range(40))
+        rows = [f"{i},{i},ok,," + ",".join(str((i * (k + 3)) % 17) for k in range(40)) for i in range(30)]
+        csv_path = self.write("sweep.csv", "# acuav-sweep/1 runs=30\n" + header + "\n" + "\n".join(rows) + "\n")
+        out = os.path.join(self.d, "rep")
+        p = subprocess.Popen([sys.executable, SCRIPT, csv_path, "--out-dir", out, "--plots", "all"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        tmp = os.path.join(self.d, f".rep.tmp.{p.pid}")
+        for _ in range(6000):
+            if os.path.isdir(tmp) or p.poll() is not None:
+                break
+            time.sleep(0.01)
+        p.terminate()
+        out_text, err = p.communicate(timeout=120)
+        self.assertEqual(p.returncode, 2, err)
+        self.assertEqual((out_text, err), ("", "acuav: sweep-report: interrupted; nothing written\n"))
+        self.assertEqual(os.listdir(self.d), ["sweep.csv"])
 
     def test_a_failure_while_drawing_leaves_nothing(self):
         # The figures fail after the first one (a defect, simulated): one line, the temporary
