@@ -7,14 +7,15 @@
 #  1. installs the missing Debian packages (apt-get, as root or through sudo):
 #     libeigen3-dev libsundials-dev nlohmann-json3-dev libcli11-dev catch2 python3-matplotlib
 #     cmake g++
-#  2. configures a Release build in build/ and builds the `acuav` program,
+#  2. configures a Release build in build/ and builds the `acuav` program, with the page template
+#     of `acuav replay` when node and npm are on PATH (part of the program's target),
 #  3. runs `acuav simulate --scenario open-loop` (examples/scenarios/open_loop.json, Table 6.1
 #     parameters, all loads) with the reactions, writing open_loop.csv,
 #  4. plots it with scripts/plot_trajectory.py (inputs, two sets of position states, three sets
 #     of velocity states, reactions),
-#  5. writes replay.html, the 3D replay of the run (`acuav replay`, docs/replay.md; needs node and
-#     npm at configure time for the page template, skipped with a warning otherwise), prints its
-#     path,
+#  5. writes replay.html, the 3D replay of the run (`acuav replay`, docs/replay.md), prints its
+#     path; without node and npm at configure time there is no page template, and this step is
+#     skipped with a warning; any other failure of it fails the job,
 #  6. prints the output folder. Default: output/open_loop-YYYYmmdd-HHMMSS/ in the repository.
 #
 # Environment: ACUAV_BUILD_DIR (default <repo>/build), ACUAV_JOBS (default: nproc),
@@ -61,14 +62,11 @@ fi
 # ---- 2. build ----------------------------------------------------------------------------
 say "configuring a Release build in $BUILD"
 cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
-say "building the acuav program (-j$JOBS)"
+say "building the acuav program and its replay page template (-j$JOBS)"
 cmake --build "$BUILD" -j"$JOBS" --target acuav_cli >&2
-if cmake --build "$BUILD" --target help 2>/dev/null | grep -q acuav_replay_page; then
-  say "building the replay page template (npm ci + esbuild)"
-  cmake --build "$BUILD" --target acuav_replay_page >&2 || say "warning: the replay page template did not build"
-fi
 ACUAV="$BUILD/acuav"
 [[ -x "$ACUAV" ]] || die "the build did not produce $ACUAV"
+"$ACUAV" --version | sed 's/^/  /' >&2
 
 # ---- 3. simulate -------------------------------------------------------------------------
 mkdir -p "$OUT"
@@ -108,8 +106,13 @@ REPLAY="$OUT/replay.html"
 if "$ACUAV" replay "$CSV" --out "$REPLAY" \
      --title "acuav open-loop scenario (Table 6.1, all loads)" 2>"$OUT/replay.log"; then
   say "replay page: $REPLAY (open it in a browser; no network needed)"
-else
+elif [[ "$("$ACUAV" --version)" == *"replay page template: not available"* ]]; then
+  # Configured without node and npm: the CSV and the plots are the job's result, the page is not.
   say "warning: no replay page: $(tail -1 "$OUT/replay.log")"
+  say "warning: install node and npm, delete $BUILD/CMakeCache.txt and rerun to get it"
+else
+  cat "$OUT/replay.log" >&2
+  die "the replay page failed (log: $OUT/replay.log)"
 fi
 
 # ---- 6. report ---------------------------------------------------------------------------

@@ -9,6 +9,8 @@
 #     chromium (scripts/test_browser.sh build-asan: npm packages of web/replay, puppeteer-core);
 #     then the Python bindings (scripts/test_python.sh: a clang++ Release build without sanitizers
 #     in build-python/, pytest, the Python examples, compared with the sanitizer build's CLI);
+#     then the README's main-job command in a fresh `git clone` (scripts/test_main_job.sh: the CSV,
+#     the figures, replay.html loaded in headless chromium);
 #     then a Monte Carlo on a real single-node Slurm (scripts/test_slurm.sh: a 4-task job array + the merge job = the single-machine run),
 #  3. `cmake --install` into a prefix, then the separate find_package consumer (tests/consumer,
 #     a g++ Release build) configured, built and run against that prefix,
@@ -73,6 +75,8 @@ phase "replay page passed its browser tests (headless chromium)"
 # clang++ builds the module in about 60 % of g++'s time (measured 160 s against 268 s, same suite).
 ACUAV_PYTHON_CXX=clang++ ACUAV_CLI="$PWD/build-asan/acuav" bash scripts/test_python.sh
 phase "Python bindings passed (clang++ Release in build-python/, pytest, examples)"
+bash scripts/test_main_job.sh  # README's main-job command in a fresh clone: CSV, PNGs, replay.html
+phase "README main job passed in a fresh clone (CSV, figures, replay page)"
 bash scripts/test_slurm.sh build-asan  # a real single-node Slurm: 4-task array + merge = one process (docs/cluster.md)
 phase "Slurm job array + merge equal the single-machine sweep"
 

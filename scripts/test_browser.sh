@@ -20,7 +20,7 @@ die() { echo "test_browser.sh: $*" >&2; exit 1; }
 ACUAV="$BUILD/acuav"
 [ -x "$ACUAV" ] || die "no $ACUAV (build the acuav_cli target)"
 [ -f "$BUILD/replay/replay_template.html" ] ||
-  die "no $BUILD/replay/replay_template.html (configure with node and npm on PATH; target acuav_replay_page)"
+  die "no $BUILD/replay/replay_template.html (configure with node and npm on PATH; building acuav_cli builds it)"
 command -v node >/dev/null || die "node not found"
 CHROMIUM="${ACUAV_CHROMIUM:-/usr/bin/chromium}"
 [ -x "$CHROMIUM" ] || die "no chromium at $CHROMIUM (apt-get install chromium)"

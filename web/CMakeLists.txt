@@ -33,5 +33,10 @@ add_custom_command(OUTPUT ${ACUAV_REPLAY_TEMPLATE}
   COMMENT "esbuild: the replay page template"
   VERBATIM)
 add_custom_target(acuav_replay_page ALL DEPENDS ${ACUAV_REPLAY_TEMPLATE})
-# OPTIONAL: a build of selected targets (acuav_cli only) still installs.
+# Building the acuav program builds its page template too, so that a built `acuav` can always
+# `replay` and no second target has to be known (`acuav --version` says where it found it).
+if(TARGET acuav_cli)
+  add_dependencies(acuav_cli acuav_replay_page)
+endif()
+# OPTIONAL: an install from a build without node and npm still succeeds.
 install(FILES ${ACUAV_REPLAY_TEMPLATE} DESTINATION ${CMAKE_INSTALL_DATADIR}/acuav/replay OPTIONAL)

@@ -17,6 +17,7 @@
 #include "acuav/io/replay_page.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "common.hpp"
+#include "replay_template.hpp"
 
 namespace acuav::cli {
 namespace {
@@ -26,38 +27,18 @@ struct ReplayArgs {
   ModelOption model;
 };
 
-constexpr const char* kReplayTemplateName = "replay_template.html";
-constexpr const char* kReplayTemplateEnv = "ACUAV_REPLAY_TEMPLATE";
-
-/// The page template: $ACUAV_REPLAY_TEMPLATE, else beside the program (<dir>/replay/, the build
-/// tree) or in the installed share directory (<dir>/../share/acuav/replay/).
+/// The page template (src/cli/replay_template.hpp says where it is looked for).
 /// \throws std::runtime_error (exit 1) with one line naming the places looked at.
 std::string replayTemplatePath() {
-  namespace fs = std::filesystem;
-  if (const char* env = std::getenv(kReplayTemplateEnv); env && *env) {
-    std::error_code ec;
-    if (!fs::is_regular_file(env, ec))
-      throw std::runtime_error(std::string("replay: the page template $") + kReplayTemplateEnv +
-                               " = '" + env + "' is not a file");
-    return env;
-  }
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  std::vector<fs::path> candidates;
-  if (!ec) {
-    candidates.push_back(exe.parent_path() / "replay" / kReplayTemplateName);
-    candidates.push_back(exe.parent_path().parent_path() / "share" / "acuav" / "replay" / kReplayTemplateName);
-  }
-  std::string looked;
-  for (const fs::path& p : candidates) {
-    if (fs::is_regular_file(p, ec)) return p.string();
-    looked += (looked.empty() ? "" : ", ") + p.string();
-  }
+  const ReplayTemplateSearch s = findReplayTemplate();
+  if (!s.path.empty()) return s.path;
+  if (s.from_env)
+    throw std::runtime_error(std::string("replay: the page template $") + kReplayTemplateEnv + " = '" +
+                             s.looked.front() + "' is not a file");
   throw std::runtime_error(
-      "replay: the page template is not built (looked for " +
-      (looked.empty() ? std::string("the program's directory") : looked) +
-      "); configure with node and npm on PATH (-DACUAV_BUILD_REPLAY=ON) and build the target "
-      "acuav_replay_page, or set $" + kReplayTemplateEnv + " (docs/replay.md)");
+      "replay: the page template is not built (looked for " + replayTemplatePlaces(s) +
+      "); configure with node and npm on PATH (-DACUAV_BUILD_REPLAY=ON, the default at top level) "
+      "and rebuild the acuav program, or set $" + kReplayTemplateEnv + " (docs/replay.md)");
 }
 
 std::string replayReadText(const std::string& path) {

@@ -11,6 +11,7 @@
 #include "acuav/fwd.hpp"
 #include "acuav/io/json_reader.hpp"  // closestName(): the "did you mean" of the scenario keys
 #include "command.hpp"
+#include "replay_template.hpp"
 
 namespace {
 
@@ -40,7 +41,11 @@ int main(int argc, char** argv) {
 #else
   const char* const arch = "";
 #endif
-  app.set_version_flag("--version", std::string("acuav ") + ACUAV_VERSION + arch);
+  // The first line names the program and its CPU level; the second where the page template of
+  // `acuav replay` was found, or where it was looked for.
+  app.set_version_flag("--version", [arch]() {
+    return std::string("acuav ") + ACUAV_VERSION + arch + "\n" + replayTemplateStatus();
+  });
   app.require_subcommand(1);
   auto& cmds = registry();
   std::sort(cmds.begin(), cmds.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
