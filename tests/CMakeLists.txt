@@ -141,7 +141,7 @@ endif()
 add_test(NAME test_case_names COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_test_names.py
          ${ACUAV_TEST_SOURCES})
 
-# Docs, comments and tests describe the present: no numbered work periods, issue numbers, dates
+# Docs, comments and tests describe the present: no numbered periods of work, issue numbers, dates
 # of work or commit hashes of this repository in the tree (scripts/check_no_history.py).
 add_test(NAME no_development_history COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_no_history.py
          ${PROJECT_SOURCE_DIR})
