@@ -352,7 +352,7 @@ def draw(plt, sweep, res, what, m, path):
     elif what == "sensitivity":
         rows, cols = varying_metrics(sweep, res), res["varying"]
         rho = np.array([[res["spearman"][r][p] for p in cols] for r in rows], dtype=float)
-        fig, ax = plt.subplots(figsize=(2.5 + 0.45 * len(cols), 1.2 + 0.3 * len(rows)))
+        fig, ax = plt.subplots(figsize=(3.5 + 0.45 * len(cols), 1.2 + 0.3 * len(rows)))
         im = ax.imshow(np.ma.masked_invalid(rho), cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
         ax.set_xticks(np.arange(len(cols)), cols, rotation=90, fontsize=7)
         ax.set_yticks(np.arange(len(rows)), rows, fontsize=7)
