@@ -198,6 +198,25 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                  m.pF1 = 1e-3;
                  hoverTrim(m);
                }, kArgument, {"hoverTrim", "pF2"}});
+  // The weight (m1 + m2 + m3 + m4) g overflows a double (1e308 * 9.81 > DBL_MAX = 1.8e308): the
+  // mass is named, at every entry point, not the lift fit.
+  c.push_back({"hoverTrim: a mass whose weight overflows",
+               [] { hoverTrim(withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
+  c.push_back({"forwardDynamics: a mass whose weight overflows",
+               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
+  c.push_back({"forwardDynamics: a gravity whose weight overflows",
+               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::g, 1e308)); }, kParam, {"'g'", "weight"}});
+  // g = 0: the lift that balances the weight is zero, so there is no hover to trim.
+  c.push_back({"hoverTrim: no gravity", [] { hoverTrim(withParameter(&Model::g, 0.0)); }, kArgument,
+               {"'g'", "no hover trim exists without gravity"}});
+  // m2 > 0 with J21 = J22 = J23 = 0 at hover: M has the null vector phi3_dot = 1,
+  // theta3_dot = theta4_dot = -1 (B2 turns about its shaft, the rotors stand still in space;
+  // closed form in tests/test_stewart.cpp), so it is refused up front, naming J23 and m2.
+  c.push_back({"forwardDynamics: a platform with mass and no axial inertia", [=] {
+                 Model m;
+                 m.J21 = m.J22 = m.J23 = 0;
+                 dynamicsAt(z, hoverQd(), Q0, m);
+               }, kParam, {"'J23'", "m2 = ", "singular at phi2 = 0"}});
 }
 
 void addStewartCases(std::vector<BatteryCase>& c) {

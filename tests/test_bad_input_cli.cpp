@@ -221,6 +221,40 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"stewart: negative length", stewart({"--lengths", "0.15,-0.15,0.15"}), kBadInput, "s2"});
   c.push_back({"stewart: singular forward kinematics (neutral, phi3'' = 0)",
                stewart({"--lengths", "0.125,0.125,0.125"}), kBadInput, "Stewart"});
+  // Tilts outside the parametrisation C12 = Rz(phi3) Ry(phi2): |phi2| <= pi/2, |phi3| <= pi.
+  c.push_back({"stewart: --tilt 1e308,1e308", stewart({"--tilt", "1e308,1e308"}), kBadInput, "--tilt: phi2 = "});
+  c.push_back({"stewart: --tilt phi2 beyond pi/2", stewart({"--tilt", "1.6,0"}), kBadInput, "expected a tilt in [-pi/2, pi/2]"});
+  c.push_back({"stewart: --tilt phi3 beyond pi", stewart({"--tilt", "0.1,-3.2"}), kBadInput, "--tilt: phi3 = "});
+  // --batch: every error names the line; nothing is written.
+  const std::string batch_out = dir + "/stewart_batch.csv";
+  c.push_back({"stewart --batch: a bad number names the line",
+               stewart({"--batch", file("stewart_bad_number.csv", "phi2,phi3\n0.1,0.2\n\n0.1,x\n"), "--out", batch_out}),
+               kBadInput, "line 4: phi3: expected a number", "", batch_out});
+  c.push_back({"stewart --batch: a tilt out of range names the line",
+               stewart({"--batch", file("stewart_bad_tilt.csv", "phi2,phi3\n0.1,0.2\n2,0\n"), "--out", batch_out}),
+               kBadInput, "line 3: phi2 = 2 rad", "", batch_out});
+  c.push_back({"stewart --batch: infeasible lengths name the line",
+               stewart({"--batch", file("stewart_bad_lengths.csv", "s1,s2,s3\n1,1,1\n"), "--out", batch_out}),
+               kBadInput, "line 2: Stewart: leg length s1", "", batch_out});
+  c.push_back({"stewart --batch: a row of the wrong length",
+               stewart({"--batch", file("stewart_short_row.csv", "s1,s2,s3\n0.15,0.15\n")}), kBadInput,
+               "line 2: expected 3 comma-separated numbers, got 2"});
+  c.push_back({"stewart --batch: an unknown header", stewart({"--batch", file("stewart_header.csv", "a,b\n1,2\n")}),
+               kBadInput, "line 1: expected the header"});
+  c.push_back({"stewart --batch: a singular pose with moments (stdin)", stewart({"--batch", "-"}), kBadInput,
+               "stdin line 2: Stewart: singular pose", "phi2,phi3,M1c1,M1c2,T1c3\n0,0,0,0,0.01\n"});
+  c.push_back({"stewart --batch: the output is the input",
+               stewart({"--batch", file("stewart_same.csv", "phi2,phi3\n0.1,0.2\n"), "--out", dir + "/stewart_same.csv"}),
+               kBadInput, "the same file as the input"});
+  // The weight (m1 + ... + m4) g overflows: the mass is named (not the lift fit pF2).
+  const std::string heavy = file("params_heavy.json", R"({"m1": 1e308})");
+  c.push_back({"trim: a mass whose weight overflows", {kCli, "trim", "--params", heavy}, kBadInput, "parameter 'm1'"});
+  c.push_back({"simulate: a mass whose weight overflows", hoverWith({"--params", heavy}, out), kBadInput, "parameter 'm1'", "", out});
+  // g = 0: no hover trim exists without gravity (said before Newton's method runs).
+  const std::string weightless = file("params_weightless.json", R"({"g": 0})");
+  c.push_back({"trim: no gravity", {kCli, "trim", "--params", weightless}, kBadInput, "no hover trim exists without gravity"});
+  c.push_back({"linearize: no gravity", {kCli, "linearize", "--params", weightless}, kBadInput,
+               "no hover trim exists without gravity"});
 
   // linearize: a singular state, non-finite numbers, unknown state names, bad gains.
   const std::string hover20 = "0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,-627.79,627.79";

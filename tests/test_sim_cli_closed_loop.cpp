@@ -89,9 +89,10 @@ TEST_CASE("acuav simulate --stewart: legs equal Eq. (5.39) in closed form at the
   INFO(r.err);
   REQUIRE(r.status == 0);
   const acuav::io::CsvTable t = acuav::io::readCsv(out.string());
-  const std::size_t ns = t.header.size() - 6;
+  const std::size_t ns = t.header.size() - 7;
   REQUIRE(t.header[ns] == "s1");
-  REQUIRE(t.header.back() == "f3");
+  REQUIRE(t.header[ns + 5] == "f3");
+  REQUIRE(t.header.back() == "f_defined");
   REQUIRE(t.header[ns - 20] == "F1c1");
 
   acuav::Model model;
@@ -119,6 +120,7 @@ TEST_CASE("acuav simulate --stewart: legs equal Eq. (5.39) in closed form at the
       CHECK(row[ns + 3 + k] == Approx(f[k]).epsilon(1e-9).margin(1e-12));
       peak = std::max(peak, std::abs(row[ns + 3 + k]));
     }
+    CHECK(row[ns + 6] == 1);  // f_defined: phi3'' = pi/3 keeps every pose of the run regular
     // The reactions columns are those of the same solution (M1c1 is R index 12).
     CHECK(row[ns - 20 + 12] == Approx(dr.R[12]).epsilon(1e-9).margin(1e-14));
   }
@@ -144,8 +146,6 @@ TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one 
   std::ofstream(out) << "previous\n";
   const std::string o = " --out " + q(out);
   const std::pair<std::string, std::string> cases[] = {
-      // phi3'' = 0 (the default): the hover pose is on the singular line phi3 = 0.
-      {"simulate --scenario hover --stewart" + o, "singular"},
       {"simulate --scenario open-loop --metrics m.json" + o, "--metrics"},
       {"simulate --scenario open-loop --check" + o, "--check"},
       {"simulate --scenario xy --jacobian exact" + o, "--jacobian"},

@@ -5,6 +5,7 @@
 // cond(H) table of docs/stewart.md (and checks its closed-form and FK columns).
 #include <catch2/catch.hpp>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -12,6 +13,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "acuav/acuav.hpp"
+#include "acuav/dynamics/reduced_dynamics.hpp"
 #include "acuav/mechanism/stewart.hpp"
 #include "cli_run.hpp"
 
@@ -596,9 +600,9 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
   massless.m2 = 0;
   massless.J21 = massless.J22 = massless.J23 = 0;
   massless.validate(vopt);
-  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0: m2 does not enter (5.19)
+  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0: refused (singular at phi2 = 0, see below)
   no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
-  no_J2.validate(vopt);
+  CHECK_THROWS_AS(no_J2.validate(vopt), acuav::InvalidParameterError);
   acuav::Model no_m2;  // J2 of Table 6.1, m2 = 0
   no_m2.m2 = 0;
   no_m2.validate(vopt);
@@ -647,7 +651,6 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
                          -0.61009 + uniform(rng, -0.005, 0.005), 0.61009 + uniform(rng, -0.005, 0.005));
   }
   const Diff massless_d = compare(massless, q_rand, qd_rand, Q_rand);
-  const Diff no_J2_d = compare(no_J2, q_rand, qd_rand, Q_rand);
   const Diff no_m2_d = compare(no_m2, q_rand, qd_rand, Q_rand);
   const Diff real_d = compare(real, q_rand, qd_rand, Q_rand);
   const Diff real_hover = compare(real, q_hover, qd_hover, Q_hover);
@@ -659,15 +662,63 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
                         st::m1cFromReactions(res.R, Q_rand[i])).norm();
     CHECK(err == Approx(std::abs(delta) / std::abs(std::sin(q_rand[i](acuav::kPhi2)))).epsilon(1e-9).margin(1e-12));
   }
-  std::printf("[stewart] |M1c(5.29-5.31) - M1c(R)|: m2 = J2 = 0: %.3g N m; J2 = 0 only: %.3g N m; "
+  std::printf("[stewart] |M1c(5.29-5.31) - M1c(R)|: m2 = J2 = 0: %.3g N m; "
               "m2 = 0 only: %.3g N m; Table 6.1: %.3g N m (rel. %.3g); Table 6.1 near hover: "
               "%.3g N m (rel. %.3g)\n",
-              massless_d.abs, no_J2_d.abs, no_m2_d.abs, real_d.abs, real_d.rel, real_hover.abs,
-              real_hover.rel);
+              massless_d.abs, no_m2_d.abs, real_d.abs, real_d.rel, real_hover.abs, real_hover.rel);
   CHECK(massless_d.abs <= kCoreTol);
-  CHECK(no_J2_d.abs <= kCoreTol);  // (5.19) needs only J2 = 0 (the axial J23, in fact)
   CHECK(no_m2_d.abs > 1e-6);       // with the platform inertia the two differ measurably
   CHECK(real_d.abs > 1e-6);
+}
+
+TEST_CASE("The mass matrix at phi2 = 0 needs J23 > 0 and nothing else of B2 (closed form: v^T M v = J23 "
+          "for v = e_phi3 - e_theta3 - e_theta4); validate() refuses J23 = 0 unless the platform is "
+          "massless", "[stewart][model]") {
+  // With B1 at rest, phi3_dot = 1 and theta3_dot = theta4_dot = -1 turn B2 about its shaft while
+  // the rotors stand still in space; C2, P1, P2 lie on the shaft and do not move. The kinetic
+  // energy is then J23 / 2: 2 T = v^T M v = J23 exactly, whatever m2, J21 and J22.
+  const auto massMatrix = [](const acuav::Model& m, double phi2) {
+    acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
+    q[acuav::kPhi2] = phi2;
+    acuav::KinematicsTpl<double> k;
+    acuav::computeKinematics(m, q, qd, k);
+    acuav::MatQ<double> M;
+    acuav::computeMassMatrix(m, k, M);
+    return M;
+  };
+  acuav::VecQ<double> v = acuav::VecQ<double>::Zero();
+  v[acuav::kPhi3] = 1;
+  v[acuav::kTheta3] = v[acuav::kTheta4] = -1;
+  acuav::Model::ValidateOptions opt;
+  opt.allow_massless_platform = true;
+  const double eps = std::numeric_limits<double>::epsilon();
+
+  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0
+  no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
+  acuav::Model massless = no_J2;  // Section 5.1: m2 = 0, J2 = 0
+  massless.m2 = 0;
+  acuav::Model only_J23 = acuav::Model();  // J23 = 0, the rest Table 6.1
+  only_J23.J23 = 0;
+  for (const acuav::Model* m : {&no_J2, &massless, &only_J23}) {
+    const acuav::MatQ<double> M = massMatrix(*m, 0.0);
+    const double scale = M.cwiseAbs().maxCoeff();
+    CHECK((M * v).cwiseAbs().maxCoeff() <= 16 * eps * scale);  // v is a null vector of M
+    CHECK(Eigen::LLT<acuav::MatQ<double>>(massMatrix(*m, 0.2)).info() == Eigen::Success);  // regular off phi2 = 0
+  }
+  for (const double J23 : {6.7377e-4, 1e-7}) {  // J23 > 0, J21 = J22 = 0: positive definite
+    acuav::Model m = no_J2;
+    m.J23 = J23;
+    const acuav::MatQ<double> M = massMatrix(m, 0.0);
+    CHECK(v.dot(M * v) == Approx(J23).epsilon(1e-9));
+    CHECK(Eigen::LLT<acuav::MatQ<double>>(M).info() == Eigen::Success);
+    CHECK_NOTHROW(m.validate(opt));
+  }
+  // The parameter check refuses the singular models up front, naming J23 and m2; the massless
+  // platform is the opt-in's idealisation and is accepted (usable only away from phi2 = 0).
+  CHECK_THROWS_WITH(no_J2.validate(opt), Catch::Contains("'J23'") && Catch::Contains("m2 = 0.2566") &&
+                                             Catch::Contains("singular at phi2 = 0"));
+  CHECK_THROWS_AS(only_J23.validate(opt), acuav::InvalidParameterError);
+  CHECK_NOTHROW(massless.validate(opt));
 }
 
 namespace {
@@ -938,4 +989,110 @@ TEST_CASE("cond(H) over the tilt workspace for several phi3'' (table of docs/ste
                 pp, pp * 180 / kPi, c_neutral, w01, w025, w05, at2, at3, sig, fk.failures,
                 fk.singular, fk.ambiguous, smin * 1e3, smax * 1e3, r_ok);
   }
+}
+
+namespace {
+/// The rows of a CSV text (header first), split at commas; empty fields stay empty.
+std::vector<std::vector<std::string>> csvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    rows.emplace_back(1);
+    for (char c : line) {
+      if (c == ',') rows.back().emplace_back();
+      else rows.back().back() += c;
+    }
+  }
+  return rows;
+}
+}  // namespace
+
+TEST_CASE("CLI `acuav stewart --batch`: tilt -> lengths -> forward kinematics -> tilt is the identity "
+          "on every row, and each row equals the C++ API (src/cli/cmd_stewart.cpp)",
+          "[stewart][cli]") {
+  if (!acuav::test::haveCli()) return;
+  const std::filesystem::path dir = acuav::test::cliWorkDir("test_stewart");
+  const std::string params = (dir / "batch_params.json").string();
+  std::ofstream(params) << "{\"phi3pp\": 1.0471975511965976}";
+  const st::Geometry g = geometry(kRecommendedPhi3pp);
+  const double tilts[][2] = {{0.2, -0.1}, {-0.3, 0.4}, {0.05, 2.5}, {0.4, -2.0}, {-0.1, -0.5}, {0.25, 1.0}};
+  {
+    std::ofstream in(dir / "tilts.csv");
+    in << "phi2,phi3,M1c1,M1c2,T1c3\n";
+    for (const auto& t : tilts) in << t[0] << "," << t[1] << ",0.01,-0.02,0.003\n";
+  }
+  const acuav::test::CliRun ik = acuav::test::runCli(
+      "stewart --batch '" + (dir / "tilts.csv").string() + "' --out '" + (dir / "legs.csv").string() +
+          "' --params '" + params + "'", dir);
+  INFO(ik.err);
+  REQUIRE(ik.status == 0);
+  const auto legs = csvRows(acuav::test::readText(dir / "legs.csv"));
+  REQUIRE(legs.size() == 1 + std::size(tilts));
+  CHECK(legs[0] == std::vector<std::string>{"phi2", "phi3", "M1c1", "M1c2", "T1c3", "s1", "s2", "s3", "cond",
+                                            "f1", "f2", "f3"});
+  std::string lengths = "s1,s2,s3\n";
+  for (std::size_t i = 0; i < std::size(tilts); ++i) {
+    const auto& row = legs[i + 1];
+    REQUIRE(row.size() == 12);
+    const st::Legs L = st::computeLegs(g, tilts[i][0], tilts[i][1]);
+    const Vector3d f = st::legForces(g, L, Vector3d(0.01, -0.02, 0.003));
+    for (int k = 0; k < 3; ++k) {
+      CHECK(std::stod(row[5 + k]) == L.s(k));  // 17 digits read back to the same double
+      CHECK(std::stod(row[9 + k]) == Approx(f(k)).epsilon(1e-15));
+    }
+    lengths += row[5] + "," + row[6] + "," + row[7] + "\n";
+  }
+  std::ofstream(dir / "lengths.csv") << lengths;
+  const acuav::test::CliRun fk = acuav::test::runCli(
+      "stewart --batch - --params '" + params + "' < '" + (dir / "lengths.csv").string() + "'", dir);
+  INFO(fk.err);
+  REQUIRE(fk.status == 0);
+  const auto back = csvRows(fk.out);
+  REQUIRE(back.size() == 1 + std::size(tilts));
+  CHECK(back[0] == std::vector<std::string>{"s1", "s2", "s3", "phi2", "phi3", "iterations", "residual",
+                                            "ambiguous", "alternative_phi2", "alternative_phi3"});
+  for (std::size_t i = 0; i < std::size(tilts); ++i) {
+    const auto& row = back[i + 1];
+    REQUIRE(row.size() == 10);
+    INFO("row " << i + 1);
+    CHECK(std::abs(std::stod(row[3]) - tilts[i][0]) <= kRoundTripTol);
+    CHECK(std::abs(std::stod(row[4]) - tilts[i][1]) <= kRoundTripTol);
+    CHECK(row[7] == "0");  // off the pure-yaw line: unique
+    CHECK(row[8].empty());
+    CHECK(row[9].empty());
+  }
+}
+
+TEST_CASE("CLI `acuav simulate --stewart` with phi3'' = 0: the legs of Eq. (5.39) in closed form at the "
+          "hover pose, no forces (f_defined = 0, f = 0) and one note on stderr naming the rows",
+          "[stewart][cli]") {
+  if (!acuav::test::haveCli()) return;
+  const std::filesystem::path dir = acuav::test::cliWorkDir("test_stewart");
+  const std::filesystem::path out = dir / "hover_stewart.csv";
+  const acuav::test::CliRun r = acuav::test::runCli(
+      "simulate --scenario hover --t-end 0.05 --dt-out 0.01 --stewart --out '" + out.string() + "'", dir);
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  const auto rows = csvRows(acuav::test::readText(out));
+  REQUIRE(rows.size() == 1 + 6);  // t = 0, 0.01, ..., 0.05
+  const std::vector<std::string>& h = rows[0];
+  REQUIRE(h.size() >= 7);
+  const std::size_t ns = h.size() - 7;
+  CHECK(std::vector<std::string>(h.begin() + static_cast<long>(ns), h.end()) ==
+        std::vector<std::string>{"s1", "s2", "s3", "f1", "f2", "f3", "f_defined"});
+  // Hover with phi3'' = 0: s = sqrt(l0^2 + b0^2 + d0^2 - 2 b0 d0) for every leg (Eq. 5.39).
+  const st::Geometry g = geometry(0.0);
+  const double s0 = std::sqrt(g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0 - 2 * g.b0 * g.d0);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    INFO("row " << i);
+    REQUIRE(rows[i].size() == h.size());
+    for (int k = 0; k < 3; ++k) {
+      CHECK(std::stod(rows[i][ns + k]) == Approx(s0).epsilon(1e-12));
+      CHECK(rows[i][ns + 3 + k] == "0");
+    }
+    CHECK(rows[i][ns + 6] == "0");
+  }
+  CHECK_THAT(r.err, Catch::Contains("6 of 6 rows") && Catch::Contains("singular poses of the legs") &&
+                        Catch::Contains("f_defined = 0"));
 }

@@ -121,12 +121,15 @@ struct ModelTpl {
   }
 
   /// Validation options. The massless platform is an explicit opt-in for the thesis' Chapter-5
-  /// assumption (m2 = 0, J2 = 0); the CLI never sets it.
+  /// assumption (m2 = 0, J2 = 0); the CLI never sets it. With it m2, J21 and J22 may be 0, and
+  /// J23 = 0 only together with m2 = J21 = J22 = 0: the mass matrix needs J23 > 0 at phi2 = 0
+  /// (see validate()), so that idealisation is usable only away from phi2 = 0.
   struct ValidateOptions {
     bool allow_massless_platform = false;
   };
 
-  /// Checks every parameter; throws InvalidParameterError naming the key. Returns the warnings
+  /// Checks every parameter, and the derived weight (m1 + m2 + m3 + m4) g (finite); throws
+  /// InvalidParameterError naming the key. Returns the warnings
   /// (e.g. the rotor inertia of Table 6.1 violates the triangle inequality, erratum 5).
   std::vector<std::string> validate(ValidateOptions opt = {}) const {
     std::vector<std::string> warnings;
@@ -166,6 +169,46 @@ struct ModelTpl {
                            " violates the triangle inequality (no physical body has it; "
                            "erratum 5): kept as given");
     };
+    // The mass matrix at phi2 = 0 (hover). With B1 at rest the upper assembly turns about Q with
+    // omega_{2/1} = (-sin(phi2) phi3_dot, phi2_dot, cos(phi2) phi3_dot) in F2, and the rotors spin
+    // freely about u3^(2). Eliminating the spins leaves the kinetic energy
+    //   I1 (sin(phi2) phi3_dot)^2 + I2 phi2_dot^2 + J23 (cos(phi2) phi3_dot)^2,
+    // with I_k = J2k + J3k + J4k + m2 c2^2 + m3 h0^2 + m4 (h0 + h1)^2 > 0 (the rotors' transverse
+    // inertias and masses on the shaft), so M is positive definite at phi2 = 0 if and only if
+    // J23 > 0, whatever m2 (C2 lies on the shaft and does not move when B2 turns about it), and
+    // J21 = J22 = 0 never make it singular. The massless platform of Section 5.1 (m2 = 0, J2 = 0)
+    // is the opt-in's idealisation and is singular there by construction; a platform with mass
+    // or transverse inertia but J23 = 0 is not that idealisation and is refused.
+    if (opt.allow_massless_platform && toDouble(J23) == 0 &&
+        !(toDouble(m2) == 0 && toDouble(J21) == 0 && toDouble(J22) == 0)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "parameter 'J23': expected a positive axial inertia of the platform B2 unless the whole "
+            "platform is massless (m2 = J21 = J22 = J23 = 0, Section 5.1), got 0 with m2 = "
+         << toDouble(m2) << ", J21 = " << toDouble(J21) << ", J22 = " << toDouble(J22)
+         << ": the mass matrix is singular at phi2 = 0 (B2's turn about its shaft has no inertia)";
+      throw InvalidParameterError(os.str());
+    }
+    // Derived quantities: the weight (m1 + m2 + m3 + m4) g must be a finite double.
+    if (!std::isfinite(toDouble(totalMass()) * toDouble(g))) {
+      const char* mass_keys[] = {"m1", "m2", "m3", "m4"};
+      const double masses[] = {toDouble(m1), toDouble(m2), toDouble(m3), toDouble(m4)};
+      int big = 0;
+      for (int i = 1; i < 4; ++i)
+        if (masses[i] > masses[big]) big = i;
+      std::ostringstream os;
+      os.precision(17);
+      if (toDouble(g) > masses[big])
+        os << "parameter 'g': expected a gravity whose weight (m1 + m2 + m3 + m4) g is a finite "
+              "number, got "
+           << toDouble(g) << " (the weight overflows with a total mass of " << toDouble(totalMass())
+           << " kg)";
+      else
+        os << "parameter '" << mass_keys[big] << "': expected a mass whose weight (m1 + m2 + m3 + m4) "
+           << "g is a finite number, got " << masses[big] << " (the weight overflows with g = "
+           << toDouble(g) << ")";
+      throw InvalidParameterError(os.str());
+    }
     triangle("B1 (J11 J12 J13)", toDouble(J11), toDouble(J12), toDouble(J13));
     if (!(opt.allow_massless_platform && toDouble(m2) == 0))
       triangle("B2 (J21 J22 J23)", toDouble(J21), toDouble(J22), toDouble(J23));

@@ -68,16 +68,19 @@ struct Progress {
   }
 };
 
-/// The largest |f_k| of the Stewart legs over the rows written (--stewart).
+/// The largest |f_k| of the Stewart legs over the rows written with forces, and the rows at a
+/// singular pose without them (--stewart; f_defined = 0, io/stewart_columns.hpp).
 struct LegPeaks {
   double f[3] = {0, 0, 0};
+  long rows = 0, singular = 0;
+  double first_singular_t = 0, max_cond = 0;
 };
 
 /// Column groups after the base 25 (and, closed loop, the controller's columns): --reactions
-/// adds the twenty R (F1c1 ... M242), --stewart the legs s1 s2 s3 f1 f2 f3 (their peak forces
+/// adds the twenty R (F1c1 ... M242), --stewart the legs s1 s2 s3 f1 f2 f3 f_defined (their peak forces
 /// go to `peaks`).
 void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Model& model,
-                     const LoadOptions& loads, const VecX& x0, LegPeaks& peaks) {
+                     const LoadOptions& loads, LegPeaks& peaks) {
   if (a.reactions) io::addReactionColumns(w, model, loads);
   if (!a.stewart) return;
   stewart::Geometry g;
@@ -86,27 +89,38 @@ void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Mo
   } catch (const std::exception& e) {
     throw UsageError(std::string("--stewart: ") + e.what());
   }
-  // The forces need a regular pose from the first row on. With phi3'' = 0 the neutral pose (and
-  // the whole line phi3 = 0) is singular (docs/stewart.md): say so now, not after the run.
-  const double c = io::stewartCondition(model, x0);
-  if (!(c <= stewart::kDefaultMaxCondition))
-    throw UsageError("--stewart: the initial pose phi2 = " + formatNumber(x0[kPhi2]) + " rad, phi3 = " +
-                     formatNumber(x0[kPhi3]) + " rad is singular for the legs (cond(H) = " + formatNumber(c) +
-                     ", phi3'' = " + formatNumber(g.phi3pp) +
-                     " rad): the leg forces are undefined there; set \"phi3pp\" in the parameter file, e.g. "
-                     "1.0471975511965976 (pi/3, docs/stewart.md)");
+  // At a singular pose of the legs (with phi3'' = 0 the hover pose and the whole line phi3 = 0,
+  // docs/stewart.md) the row keeps its lengths and has no forces (f_defined = 0).
   auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
   w.addColumns(io::stewartColumnNames(), [model, g, loads, ws, &peaks](double t, const VecX& x,
                                                                        const VecTau<double>& Q, double* out) {
-    io::stewartColumnValues(model, g, loads, t, x, Q, *ws, out);
+    const double cond = io::stewartColumnValues(model, g, loads, t, x, Q, *ws, out);
+    ++peaks.rows;
+    if (out[6] == 0) {
+      if (peaks.singular++ == 0) peaks.first_singular_t = t;
+      peaks.max_cond = std::max(peaks.max_cond, cond);
+    }
     for (int k = 0; k < 3; ++k) peaks.f[k] = std::max(peaks.f[k], std::abs(out[3 + k]));
   });
+}
+
+/// The note on stderr about the rows without leg forces, or "" when every row has them.
+std::string legSingularNote(const LegPeaks& p, double phi3pp) {
+  if (p.singular == 0) return "";
+  const std::string cond = std::isfinite(p.max_cond) ? shortNum(p.max_cond, 4) : std::string("infinity");
+  return "acuav simulate: warning: --stewart: " + std::to_string(p.singular) + " of " +
+         std::to_string(p.rows) + " rows (from t = " + shortNum(p.first_singular_t, 6) +
+         " s) are at singular poses of the legs (cond(H) up to " + cond + " > " +
+         shortNum(stewart::kDefaultMaxCondition, 4) + ", phi3'' = " + shortNum(phi3pp, 6) +
+         " rad): their lengths are written, their forces are not defined (f1 f2 f3 = 0, f_defined = 0); "
+         "phi3pp = 1.0471975511965976 (pi/3) avoids this (docs/stewart.md)\n";
 }
 
 /// "peak leg forces |f1| 1.23, |f2| ..., |f3| ... N (over the rows)".
 std::string legPeaksLine(const LegPeaks& p) {
   return "peak leg forces |f1| " + shortNum(p.f[0], 4) + ", |f2| " + shortNum(p.f[1], 4) + ", |f3| " +
-         shortNum(p.f[2], 4) + " N (Stewart legs, over the rows written)";
+         shortNum(p.f[2], 4) + " N (Stewart legs, over the " + std::to_string(p.rows - p.singular) + " of " +
+         std::to_string(p.rows) + " rows with forces)";
 }
 
 /// The command-line overrides of the time span and the integrator, parsed once; options that do
@@ -300,7 +314,7 @@ int runSimulate(const SimulateArgs& a) {
   const std::unique_ptr<io::AtomicFile> mout = mpath.empty() ? nullptr : openSimulateOutput("--metrics", mpath);
   io::ScenarioCsvObserver csv(out->stream(), closed);
   LegPeaks peaks;
-  addExtraColumns(csv.writer(), a, s.model, s.loads, s.x0(), peaks);
+  addExtraColumns(csv.writer(), a, s.model, s.loads, peaks);
   csv.writeHeader();
 
   // 3. Run.
@@ -315,6 +329,7 @@ int runSimulate(const SimulateArgs& a) {
     failRun(s.name, label, e.stats(), e, out.get());
   }
   out->commit();
+  if (a.stewart) std::cerr << legSingularNote(peaks, s.model.phi3pp);
   if (!closed) {
     reportRun(s.name, label, s.t0, res.integration, a.out);
     if (a.stewart) std::cerr << "acuav simulate: " << legPeaksLine(peaks) << "\n";
@@ -386,8 +401,9 @@ const CommandRegistrar kSimulateRegistrar{Command{
       a->loads.add(sub);
       sub.add_flag("--reactions", a->reactions, "append the 20 reactions F1c1 ... M242 (Eq. 3.85)");
       sub.add_flag("--stewart", a->stewart,
-                   "append the Stewart legs s1 s2 s3 [m] and forces f1 f2 f3 [N] from R (docs/stewart.md); "
-                   "needs a regular initial pose: set phi3pp in --params (phi3'' = 0 makes hover singular)");
+                   "append the Stewart legs s1 s2 s3 [m], forces f1 f2 f3 [N] from R and f_defined (docs/stewart.md); "
+                   "rows at a singular pose of the legs (phi3'' = 0 makes hover singular) have f_defined = 0, "
+                   "f1 f2 f3 = 0 and a note on stderr");
       sub.add_option("--metrics", a->metrics,
                      "closed loop: the metrics file, '-' for stdout (default: <out>.metrics.json, --out without .csv)")
           ->type_name("FILE|-");
@@ -407,7 +423,7 @@ const CommandRegistrar kSimulateRegistrar{Command{
           "Output: CSV, header\n"
           "  t x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4 x_dot ... theta4_dot T1c3 Tc22 T233 T243\n"
           "  [closed loop: + x_ref ... condition, the controller's reference and commands]\n"
-          "  [+ F1c1 ... M242 with --reactions] [+ s1 s2 s3 f1 f2 f3 with --stewart],\n"
+          "  [+ F1c1 ... M242 with --reactions] [+ s1 s2 s3 f1 f2 f3 f_defined with --stewart],\n"
           "  comma-separated, SI units and radians, 17 significant digits, one row per output\n"
           "  time t0, t0 + DT, ..., t_end.\n"
           "Closed loop: also writes the metrics (tracking errors, reached values, maxima, rotor speeds,\n"
@@ -418,7 +434,7 @@ const CommandRegistrar kSimulateRegistrar{Command{
           "limit) ends the run early; its time is the last row.\n"
           "Exit status: 0 success; 2 bad input (unknown scenario, bad scenario field, negative or\n"
           "NaN --t-end, --dt-out <= 0, an option that does not apply (--rtol with rk4, --rk4-step\n"
-          "with CVODE), unwritable --out, --stewart at a singular pose) or a failed run (divergence,\n"
+          "with CVODE), unwritable --out) or a failed run (divergence,\n"
           "gimbal lock, CVODE error; the one line names t and the statistics): nothing is written\n"
           "then, a previous output stays intact; 3 with --check, a closed-loop target was missed.\n"
           "Example: acuav simulate --scenario mission --out mission.csv   (also mission.metrics.json)\n"

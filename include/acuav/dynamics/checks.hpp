@@ -48,8 +48,8 @@ template <typename Vec> void requireFinite(const Vec& v, const char* name) {
 
 /// The fast part of requireValidModel(): true only if every parameter is finite, those of kind
 /// mass, inertia, length and speed in ACUAV_MODEL_PARAMETERS are > 0, those of kind nonneg
-/// >= 0, and the rotors are axisymmetric. Two instructions per parameter: a sum (NaN or Inf
-/// unless all are finite) and a minimum per kind. It may refuse a valid model (a massless
+/// >= 0, the weight (m1 + m2 + m3 + m4) g is finite, and the rotors are axisymmetric. Two
+/// instructions per parameter: a sum (NaN or Inf unless all are finite) and a minimum per kind. It may refuse a valid model (a massless
 /// platform, m2 = 0 and J2* = 0; a sum that overflows), never accept an invalid one: a refusal
 /// only sends the model to the slow, exact check.
 template <typename S> bool modelParametersPlausible(const ModelTpl<S>& m) noexcept {
@@ -80,8 +80,10 @@ template <typename S> bool modelParametersPlausible(const ModelTpl<S>& m) noexce
   const double d3 = value(m.J31) - value(m.J32), d4 = value(m.J41) - value(m.J42);
   const double tol3 = 1e-12 * std::max(value(m.J31), value(m.J32));
   const double tol4 = 1e-12 * std::max(value(m.J41), value(m.J42));
-  return (sum - sum) == 0.0 && positive > 0.0 && nonneg >= 0.0 && std::abs(d3) <= tol3 &&
-         std::abs(d4) <= tol4;
+  // The weight (m1 + m2 + m3 + m4) g, which validate() requires to be finite.
+  const double weight = (value(m.m1) + value(m.m2) + value(m.m3) + value(m.m4)) * value(m.g);
+  return (sum - sum) == 0.0 && (weight - weight) == 0.0 && positive > 0.0 && nonneg >= 0.0 &&
+         std::abs(d3) <= tol3 && std::abs(d4) <= tol4;
 }
 
 /// The slow path: validate() with the massless platform allowed; throws InvalidParameterError
@@ -95,8 +97,8 @@ template <typename S> [[gnu::cold, gnu::noinline]] void validateModelSlow(const 
 /// The model check of every entry point (forwardDynamics, reducedDynamics, the dense path,
 /// affineSplit, hoverTrim, the integrators, the Simulator): accepts what
 /// `validate({allow_massless_platform = true})` accepts, and otherwise throws
-/// InvalidParameterError naming the parameter ("parameter 'J22': expected a positive principal
-/// inertia (positive definite), got -0.1"). Costs about 150 instructions, 2.5 % of
+/// InvalidParameterError naming the parameter ("parameter 'J22': expected a non-negative value
+/// (massless platform allowed), got -0.10000000000000001"). Costs about 150 instructions, 2.5 % of
 /// forwardDynamics, so the solves run it once per workspace (ModelCheckMemo below;
 /// docs/performance.md, "The model check at the entry points").
 template <typename S> void requireValidModel(const ModelTpl<S>& m) {
