@@ -250,6 +250,42 @@ std::vector<CliCase> acuavCases() {
   const std::string heavy = file("params_heavy.json", R"({"m1": 1e308})");
   c.push_back({"trim: a mass whose weight overflows", {kCli, "trim", "--params", heavy}, kBadInput, "parameter 'm1'"});
   c.push_back({"simulate: a mass whose weight overflows", hoverWith({"--params", heavy}, out), kBadInput, "parameter 'm1'", "", out});
+  // Step counts and budgets: a run of more steps than integrator.max_total_steps is refused before
+  // it starts where the count is known (RK4: duration / step), and fails fast where it is not
+  // (CVODE). Reference: the counts are duration / step; the table's 60 s timeout bounds the time.
+  const std::string rk4_file = file("rk4_scenario.json", "{" + t + R"(, "integrator": {"method": "rk4"}})");
+  c.push_back({"simulate: --rk4-step 1e-300 (2e298 steps) is refused up front",
+               hoverWith({"--integrator", "rk4", "--rk4-step", "1e-300"}, out), kBadInput, "makes 2e+298 steps", "", out});
+  c.push_back({"simulate: --set integrator.rk4_step=1e-300 is refused up front",
+               hoverWith({"--set", "integrator.method=rk4", "--set", "integrator.rk4_step=1e-300"}, out), kBadInput,
+               "integrator.rk4_step: a step of 1e-300 s", "", out});
+  c.push_back({"simulate: a scenario file with rk4_step 1e-300 is refused up front",
+               simulate({"--scenario", file("rk4_tiny.json", "{" + t + R"(, "integrator": {"method": "rk4", "rk4_step": 1e-300}})"),
+                         "--out", out}),
+               kBadInput, "step budget", "", out});
+  c.push_back({"sweep: --vary integrator.rk4_step=1e-300 is refused up front",
+               {kCli, "sweep", "--quiet", "--scenario", rk4_file, "--vary", "integrator.rk4_step=1e-300", "--out", out},
+               kBadInput, "makes 2e+298 steps", "", out});
+  c.push_back({"simulate: --max-total-steps 0", hoverWith({"--max-total-steps", "0"}, out), kBadInput, "--max-total-steps", "", out});
+  c.push_back({"simulate: a budget of 10 steps is exhausted", hoverWith({"--max-total-steps", "10"}, out), kRunFailed,
+               "step budget of 10 steps exhausted at t = ", "", out});
+  // Torques of 1e3 N m on both joints: the motion diverges and CVODE's steps shrink. max_steps
+  // counts per output interval, so without a budget of the whole run this took minutes.
+  c.push_back({"simulate: a diverging run (1e3 N m) exhausts the default step budget in seconds",
+               simulate({"--scenario",
+                         file("torque_1e3.json", R"({"time": {"t_end": 5, "dt_out": 0.01}, "initial": {"from": "hover"},
+                               "torques": {"T1c3": 1000, "Tc22": 1000, "T233": "hover", "T243": "hover"}})"),
+                         "--out", out}),
+               kRunFailed, "step budget of 200000 steps exhausted at t = ", "", out});
+  // Pitch rotating at 2 rad/s from 1.3 rad, nothing else moving, no loads: it crosses 90 deg at
+  // t* = (acos(1e-6) - 1.3) / 2 = 0.135398 s (closed form), which both integrators step across.
+  const std::string spin = file("pitch_spin.json", R"({"time": {"t_end": 1, "dt_out": 0.01}, "loads": "none",
+      "initial": {"q": {"z": 10, "phi2p": 1.3}, "qd": {"phi2p_dot": 2}}})");
+  for (const char* method : {"cvode-bdf", "rk4"})
+    c.push_back({std::string("simulate: ") + method + " stops where the pitch crosses 90 deg",
+                 simulate({"--scenario", spin, "--integrator", method, "--out", out}), kRunFailed,
+                 "gimbal lock of the base at t = 0.13539", "", out});
+
   // g = 0: no hover trim exists without gravity (said before Newton's method runs).
   const std::string weightless = file("params_weightless.json", R"({"g": 0})");
   c.push_back({"trim: no gravity", {kCli, "trim", "--params", weightless}, kBadInput, "no hover trim exists without gravity"});

@@ -131,6 +131,41 @@ TEST_CASE("A forced CVODE failure (max_steps 5) throws CvodeError naming CV_TOO_
   CHECK(sim.stats().steps == 5);
 }
 
+TEST_CASE("Step budget: a budget of exactly the steps a run takes gives the same rows bit for bit; one step less "
+          "stops it with StepBudgetError (counting identity)",
+          "[sim][cvode][errors]") {
+  const Model m;
+  const ConstantTorque Q{VecTau<double>(0.01, 0.01, -0.6, 0.6)};
+  const VecX x0 = test::randomState(11u, 0.1);
+  const std::vector<double> times = outputTimes(0, 0.5, 0.01);
+  auto run = [&](long budget, Trajectory& rows) {
+    CvodeOptions opt;
+    opt.max_total_steps = budget;
+    CvodeIntegrator<ConstantTorque> sim(m, Q, LoadOptions::all(), opt);
+    try {
+      sim.integrate(0.0, x0, times, rows);
+    } catch (const StepBudgetError& e) {
+      CHECK_THAT(std::string(e.what()), Contains("step budget of " + std::to_string(budget) + " steps exhausted at t = "));
+      CHECK(e.budget() == budget);
+      CHECK(e.time() == sim.stats().t_reached);
+      CHECK(sim.stats().steps == budget);
+      return false;
+    }
+    return true;
+  };
+  Trajectory full;
+  REQUIRE(run(kDefaultMaxTotalSteps, full));
+  CvodeIntegrator<ConstantTorque> probe(m, Q, LoadOptions::all());
+  const long n = probe.integrate(0.0, x0, times, [](double, const VecX&) {}).stats.steps;
+  REQUIRE(n > 50);  // several output intervals need steps: the remainder is set more than once
+  Trajectory exact, short_of_one;
+  CHECK(run(n, exact));
+  REQUIRE(exact.size() == full.size());
+  for (std::size_t i = 0; i < full.size(); ++i) CHECK((exact.x[i].array() == full.x[i].array()).all());
+  CHECK_FALSE(run(n - 1, short_of_one));
+  CHECK(short_of_one.size() < full.size());
+}
+
 TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t and the component, no NaN row is observed",
           "[sim][cvode][errors]") {
   const Model m;

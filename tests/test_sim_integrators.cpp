@@ -1,6 +1,7 @@
 // Integrators against each other and against closed forms: CVODE (BDF, Adams) vs RK4 on a
 // free flight, RK4's cost per step (four RHS calls, no heap allocation), output times,
-// breakpoints, and events against the free-fall time sqrt(2 h / g).
+// breakpoints, events against the free-fall time sqrt(2 h / g), and the gimbal-lock stop
+// against the crossing time of a constant-rate pitch rotation.
 #if defined(__GNUC__) && !defined(__clang__)
 // The replaced global operator new/delete below pair malloc with free; GCC's inliner cannot
 // see that and warns at every inlined delete.
@@ -13,11 +14,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <string>
 
 #include <Eigen/Geometry>
 
 #include "acuav/integration/cvode.hpp"
 #include "acuav/integration/rk4.hpp"
+#include "acuav/integration/simulator.hpp"
 #include "sim_helpers.hpp"
 
 // ---- heap allocation counter (this test executable only) --------------------------------------
@@ -265,4 +268,122 @@ TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end, bad arguments are re
   CHECK_THROWS_AS(outputTimes(0.0, -1.0, 0.1), std::invalid_argument);
   CHECK_THROWS_AS(outputTimes(0.0, 1.0, 0.0), std::invalid_argument);
   CHECK_THROWS_AS(outputTimes(0.0, std::nan(""), 0.1), std::invalid_argument);
+}
+
+// ---- gimbal lock as an event ----------------------------------------------------------------
+// A rigid rotation at a constant pitch rate omega: every body at rest relative to the base, the
+// rotors stopped, no aerodynamic loads and no torques. The rotation axis u2 is a principal axis
+// of the vehicle (its bodies and joints lie in the x-z plane of the base), so the rotation stays
+// a pure pitch rotation, phi2'(t) = theta0 + omega t (checked on the rows), and it reaches the
+// gimbal-lock band |cos(phi2')| <= kGimbalLockTolerance at
+// t* = (acos(kGimbalLockTolerance) - theta0) / omega (closed form). Both integrators step across
+// +-90 deg between two evaluations of the dynamics; the root of detail::gimbalLockRoot() stops
+// them at t*.
+namespace {
+constexpr double kPitch0 = 1.3, kPitchRate = 2.0;   ///< theta0 [rad], omega [rad/s]
+constexpr double kLinearPitchTol = 1e-9;            ///< |phi2' - (theta0 + omega t)| on the rows [rad]
+constexpr double kCrossingTimeTol = 1e-7;           ///< |t_stop - t*| [s]
+
+VecX pitchSpin() {
+  VecX x = VecX::Zero();
+  x[kXz] = 10.0;
+  x[kXPitch] = kPitch0;
+  x[kXPitchDot] = kPitchRate;
+  return x;
+}
+
+/// t* of the comment above.
+double gimbalCrossingTime() { return (std::acos(kGimbalLockTolerance) - kPitch0) / kPitchRate; }
+
+/// Runs `sim` over 1 s (rows every 10 ms) and returns the time it stopped at, after checking
+/// that it threw SingularConfigurationError naming gimbal lock and that the rows followed the
+/// closed form up to there.
+template <typename Sim>
+double runIntoGimbalLock(Sim& sim) {
+  Trajectory rows;
+  bool threw = false;
+  try {
+    sim.integrate(0.0, pitchSpin(), outputTimes(0, 1, 0.01), rows);
+  } catch (const SingularConfigurationError& e) {
+    threw = true;
+    CHECK(std::string(e.what()).find("gimbal lock of the base at t = ") != std::string::npos);
+  }
+  CHECK(threw);
+  REQUIRE(rows.size() > 5);
+  double worst = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    worst = std::max(worst, std::abs(rows.x[i][kXPitch] - (kPitch0 + kPitchRate * rows.t[i])));
+  CHECK(worst < kLinearPitchTol);
+  CHECK(rows.t.back() < gimbalCrossingTime());  // no row at or beyond the singular attitude
+  return sim.stats().t_reached;
+}
+}  // namespace
+
+TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops at t* = (acos(1e-6) - theta0) / omega in RK4 and "
+          "CVODE, not beyond (closed form)",
+          "[sim][events][errors]") {
+  const Model model;
+  const double t_star = gimbalCrossingTime();
+  SECTION("RK4") {
+    Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+    CHECK(std::abs(runIntoGimbalLock(rk4) - t_star) < kCrossingTimeTol);
+  }
+  SECTION("CVODE") {
+    CvodeOptions opt;
+    opt.rtol = 1e-10;
+    opt.atol = 1e-12;
+    CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::none(), opt);
+    CHECK(std::abs(runIntoGimbalLock(cvode) - t_star) < kCrossingTimeTol);
+  }
+  SECTION("Simulator (RK4, step(0.01) at a time)") {
+    const VecX x0 = pitchSpin();
+    Simulator sim(model, x0.head<kNq>(), x0.tail<kNq>(), SimulatorOptions{SimulatorMethod::kRk4, LoadOptions::none()});
+    bool threw = false;
+    try {
+      while (sim.t() < 1.0) sim.step(0.01);
+    } catch (const SingularConfigurationError& e) {
+      threw = true;
+      CHECK(std::string(e.what()).find("gimbal lock of the base at t = ") != std::string::npos);
+    }
+    CHECK(threw);
+    CHECK(sim.t() < t_star);
+    CHECK(sim.t() > t_star - 0.01);  // the last good state is the step before the crossing
+  }
+}
+
+TEST_CASE("The gimbal-lock root changes no step: RK4 integrate() ends where the same steps by step() end, bit for "
+          "bit (identity)",
+          "[sim][rk4][events]") {
+  const Model model;
+  const ConstantTorque Q{VecTau<double>(0, 0, -0.6, 0.6)};
+  const double h = 1e-3;
+  const long n = 300;
+  const VecX x0 = test::randomState(11u, 0.1);
+  Rk4Integrator<ConstantTorque> by_integrate(model, Q, LoadOptions::all(), Rk4Options{h});
+  const IntegrationResult r = by_integrate.integrate(0.0, x0, {0.0, static_cast<double>(n) * h}, [](double, const VecX&) {});
+  Rk4Integrator<ConstantTorque> by_step(model, Q, LoadOptions::all(), Rk4Options{h});
+  VecX x = x0;
+  double t = 0;
+  for (long k = 0; k < n; ++k) {  // the grid of integrate(): t0 + (k + 1) h
+    const double next = static_cast<double>(k + 1) * h;
+    by_step.step(t, x, next - t);
+    t = next;
+  }
+  CHECK(r.stats.steps == n);
+  CHECK(r.stats.root_evals == n + 1);
+  CHECK((r.x_final.array() == x.array()).all());
+}
+
+TEST_CASE("formatStats of an RK4 run names only RK4's counters; of a CVODE run, CVODE's as well", "[sim][rk4]") {
+  const Model model;
+  const VecX x0 = test::randomState(2u, 0.1);
+  Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::all(), Rk4Options{1e-3});
+  const std::string a = formatStats(rk4.integrate(0.0, x0, {0.0, 0.01}, [](double, const VecX&) {}).stats);
+  CHECK(a.find("steps 10, rhs evals 40") == 0);
+  CHECK(a.find("Jacobian") == std::string::npos);
+  CHECK(a.find("nonlinear") == std::string::npos);
+  CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::all());
+  const std::string b = formatStats(cvode.integrate(0.0, x0, {0.0, 0.01}, [](double, const VecX&) {}).stats);
+  CHECK(b.find("Jacobian evals") != std::string::npos);
+  CHECK(b.find("nonlinear iterations") != std::string::npos);
 }

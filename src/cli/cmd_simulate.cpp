@@ -28,7 +28,7 @@ namespace {
 
 struct SimulateArgs {
   std::string scenario, out;
-  std::string t_end, dt_out, rtol, atol, integrator, rk4_step, jacobian, max_steps;
+  std::string t_end, dt_out, rtol, atol, integrator, rk4_step, jacobian, max_steps, max_total_steps;
   std::string metrics, mass_scale, controller_params;
   std::vector<std::string> sets;
   ModelOption model;
@@ -127,7 +127,7 @@ std::string legPeaksLine(const LegPeaks& p) {
 /// not apply to the integrator that runs are refused (one line, exit 2).
 struct RunOverrides {
   std::optional<double> t_end, dt_out, rtol, atol, rk4_step;
-  std::optional<long> max_steps;
+  std::optional<long> max_steps, max_total_steps;
   std::optional<IntegratorKind> kind;
   std::optional<JacobianKind> jacobian;
 
@@ -145,11 +145,13 @@ struct RunOverrides {
     if (!a.rtol.empty()) rtol = positive("--rtol", a.rtol);
     if (!a.atol.empty()) atol = positive("--atol", a.atol);
     if (!a.rk4_step.empty()) rk4_step = positive("--rk4-step", a.rk4_step);
-    if (!a.max_steps.empty()) {
-      const double v = positive("--max-steps", a.max_steps);
-      if (v != std::floor(v) || v > 1e15) throw UsageError("--max-steps: expected a positive integer, got " + a.max_steps);
-      max_steps = static_cast<long>(v);
-    }
+    auto count = [&](const char* flag, const std::string& text) {
+      const double v = positive(flag, text);
+      if (v != std::floor(v) || v > 1e15) throw UsageError(std::string(flag) + ": expected a positive integer, got " + text);
+      return static_cast<long>(v);
+    };
+    if (!a.max_steps.empty()) max_steps = count("--max-steps", a.max_steps);
+    if (!a.max_total_steps.empty()) max_total_steps = count("--max-total-steps", a.max_total_steps);
     if (!a.integrator.empty()) {
       if (a.integrator == "cvode-bdf") kind = IntegratorKind::kCvodeBdf;
       else if (a.integrator == "cvode-adams") kind = IntegratorKind::kCvodeAdams;
@@ -178,6 +180,7 @@ struct RunOverrides {
     const std::string method = std::string(integratorName(I.kind)) + (kind ? " (--integrator)" : " (the scenario's integrator.method)");
     auto cvodeOnly = [&](const char* flag, bool given) {
       if (given && rk4) throw UsageError(std::string(flag) + ": only for the CVODE integrators; the integrator is " + method);
+    if (max_total_steps) I.max_total_steps = *max_total_steps;
     };
     cvodeOnly("--rtol", rtol.has_value());
     cvodeOnly("--atol", atol.has_value());
@@ -390,6 +393,12 @@ const CommandRegistrar kSimulateRegistrar{Command{
       sub.add_option("--jacobian", a->jacobian,
                      "CVODE only: Newton matrix (default: the scenario's integrator.jacobian, else scaled-dq "
                      "in closed loop and dq in open loop); dq = CVODE's difference quotients, scaled-dq = "
+      sub.add_option("--max-total-steps", a->max_total_steps,
+                     "step budget of the whole run (default: the scenario's integrator.max_total_steps, else " +
+                         std::to_string(kDefaultMaxTotalSteps) +
+                         "): a run that needs more fails with 'step budget of N steps exhausted at t = ...'; RK4 "
+                         "(duration / step) is refused before it starts")
+          ->type_name("N");
                      "acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = automatic "
                      "differentiation (open loop only)")
           ->type_name("dq|scaled-dq|exact");
@@ -434,8 +443,10 @@ const CommandRegistrar kSimulateRegistrar{Command{
           "limit) ends the run early; its time is the last row.\n"
           "Exit status: 0 success; 2 bad input (unknown scenario, bad scenario field, negative or\n"
           "NaN --t-end, --dt-out <= 0, an option that does not apply (--rtol with rk4, --rk4-step\n"
-          "with CVODE), unwritable --out) or a failed run (divergence,\n"
-          "gimbal lock, CVODE error; the one line names t and the statistics): nothing is written\n"
+          "with CVODE), unwritable --out, an RK4 run of more steps than\n"
+          "--max-total-steps) or a failed run (divergence, gimbal lock: pitch phi2' crossing +-90 deg,\n"
+          "the step budget exhausted, CVODE error; the one line names t and the statistics of the\n"
+          "integrator that ran): nothing is written\n"
           "then, a previous output stays intact; 3 with --check, a closed-loop target was missed.\n"
           "Example: acuav simulate --scenario mission --out mission.csv   (also mission.metrics.json)\n"
           "         acuav simulate --scenario mission --set params.m1=0.65 --metrics - --out m.csv");

@@ -88,6 +88,32 @@ class IntegrationError : public std::runtime_error {
   double t_;
 };
 
+/// The default step budget of one run (CvodeOptions, Rk4Options, IntegratorSettings::
+/// max_total_steps): the steps allowed over the whole run, whatever the output interval. The
+/// largest count of a shipped scenario is 15 000 (RK4 at 1 ms over 15 s; CVODE: 1 001,
+/// docs/scenarios.md, "Step budget"), so a run that needs 13 times that has diverged or was
+/// given a step far too small: it fails (StepBudgetError), or, where the count is known before
+/// the run (RK4: duration / step; CVODE with max_step: duration / max_step), it is refused up
+/// front.
+constexpr long kDefaultMaxTotalSteps = 200000;
+
+/// A run used up its step budget (max_total_steps): it stops there with this error.
+class StepBudgetError : public IntegrationError {
+ public:
+  StepBudgetError(long budget, double t) : IntegrationError(message(budget, t), t), budget_(budget) {}
+  long budget() const { return budget_; }  ///< the budget [steps]
+
+ private:
+  static std::string message(long budget, double t) {
+    std::ostringstream os;
+    os.precision(17);
+    os << "step budget of " << budget << " steps exhausted at t = " << t
+       << " s (integrator.max_total_steps); the motion has likely diverged";
+    return os.str();
+  }
+  long budget_;
+};
+
 namespace detail {
 /// Shortest round-trip-free formatting for messages ("0", "1.2", "1e-08").
 inline std::string shortNumber(double v) {
@@ -108,6 +134,27 @@ inline void requireOption(double v, const char* name, bool positive) {
     os << name << ": expected a " << (positive ? "positive " : "") << "finite number, got " << v;
     throw std::invalid_argument(os.str());
   }
+}
+
+/// Throws std::invalid_argument unless `budget` (a max_total_steps) is positive.
+inline void requireStepBudget(long budget, const char* name) {
+  if (budget <= 0)
+    throw std::invalid_argument(std::string(name) + ": expected a positive count of steps, got " + std::to_string(budget));
+}
+
+/// Refuses, before any work, a run of `duration` [s] whose steps are at least `step` [s] long
+/// only at the end (RK4's fixed step, CVODE's max_step) and that therefore needs
+/// duration / step steps, when that is more than `budget`. The message names `step_name`, the
+/// count and the budget.
+inline void requireStepCount(double duration, double step, long budget, const std::string& step_name) {
+  const double steps = duration / step;
+  if (steps <= static_cast<double>(budget)) return;
+  std::ostringstream os;
+  os.precision(6);
+  os << step_name << ": a step of " << step << " s over the run of " << duration << " s makes " << steps
+     << " steps, more than the step budget of " << budget
+     << " steps (integrator.max_total_steps); choose a larger step or raise the budget";
+  throw std::invalid_argument(os.str());
 }
 
 /// Checks the arguments of integrate(): t0 finite, x0 finite, t_out finite, sorted, >= t0.
@@ -204,6 +251,36 @@ inline void addPlatformTiltEvent(Events& ev, double max_rad) {
          }, -1);
 }
 
+namespace detail {
+/// The root function of the gimbal-lock check that every integrate() carries after the
+/// scenario's events. phi2' (the pitch, x[kXPitch]) is the middle angle of the RFB-321
+/// sequence of Eq. (2.9); at cos(phi2') = 0 (+-90 deg) the base angles are singular.
+/// reducedDynamics() refuses a state with |cos(phi2')| < kGimbalLockTolerance, but only where
+/// it is evaluated, and a step can cross the band between two evaluations. The root function
+/// g = sign(c) max(|c| - kGimbalLockTolerance, 0) of c = cos(phi2') is continuous and monotone
+/// in c, zero on the band and of the sign of c outside it, so every crossing of +-90 deg is a
+/// sign change over the step that crosses it (|c| alone would not change sign), and its root
+/// is the band's edge, where the integrator stops.
+inline double gimbalLockRoot(const VecX& x) {
+  using std::cos;
+  const double c = cos(x[kXPitch]);
+  if (c > kGimbalLockTolerance) return c - kGimbalLockTolerance;
+  if (c < -kGimbalLockTolerance) return c + kGimbalLockTolerance;
+  return 0.0;
+}
+constexpr int kGimbalLockDirection = 0;  ///< gimbalLockRoot(): crossings of both signs
+
+/// The failure at a root of gimbalLockRoot() at time t with pitch `pitch` [rad].
+inline SingularConfigurationError gimbalLockError(double t, double pitch) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "singular configuration: gimbal lock of the base at t = " << t << " s: the pitch phi2' = " << pitch
+     << " rad reached |cos(phi2')| <= " << kGimbalLockTolerance
+     << " (+-90 deg); the RFB-321 angles of Eq. (2.9) cannot represent this attitude, the run is stopped";
+  return SingularConfigurationError(os.str());
+}
+}  // namespace detail
+
 /// A zero crossing that stopped the run.
 struct EventHit {
   double t;          ///< time of the root [s]
@@ -213,8 +290,10 @@ struct EventHit {
 
 // ---- statistics and result -------------------------------------------------------------------
 
-/// Counters of one integrate() call (CVODE's own counters for CVODE; RK4 counts its own).
+/// Counters of one integrate() call (CVODE's own counters for CVODE; RK4 counts its own, and
+/// leaves the counters of an implicit method at 0).
 struct IntegratorStats {
+  bool fixed_step = false;           ///< set by RK4: only steps, rhs_evals, root_evals apply
   long steps = 0;                    ///< internal steps taken
   long rhs_evals = 0;                ///< RHS evaluations by the integrator proper
   long rhs_evals_jacobian = 0;       ///< RHS evaluations for difference-quotient Jacobians
@@ -222,7 +301,7 @@ struct IntegratorStats {
   long jacobian_evals = 0;           ///< Jacobian evaluations (exact or difference quotient)
   long nonlinear_iterations = 0;     ///< Newton (or fixed-point) iterations
   long nonlinear_conv_failures = 0;  ///< nonlinear convergence failures
-  long root_evals = 0;               ///< root-function evaluations
+  long root_evals = 0;               ///< root-function evaluations (the events and the gimbal-lock check)
   long restarts = 0;                 ///< restarts at breakpoints (discontinuities of Q)
   double last_step = 0;              ///< size of the last step [s]
   double t_reached = 0;              ///< time reached [s]
@@ -239,13 +318,15 @@ struct IntegrationResult {
   IntegratorStats stats;
 };
 
-/// Multi-line human-readable statistics.
+/// Human-readable statistics on one line: the counters of the integrator that ran (RK4:
+/// steps and RHS evaluations; CVODE: also Jacobians, error tests and nonlinear iterations).
 inline std::string formatStats(const IntegratorStats& s) {
   std::ostringstream os;
-  os << "steps " << s.steps << ", rhs evals " << s.rhs_evals << " (+" << s.rhs_evals_jacobian
-     << " for difference-quotient Jacobians), error-test failures " << s.error_test_failures
-     << ", Jacobian evals " << s.jacobian_evals << ", nonlinear iterations "
-     << s.nonlinear_iterations << " (" << s.nonlinear_conv_failures << " convergence failures)";
+  os << "steps " << s.steps << ", rhs evals " << s.rhs_evals;
+  if (!s.fixed_step)
+    os << " (+" << s.rhs_evals_jacobian << " for difference-quotient Jacobians), error-test failures "
+       << s.error_test_failures << ", Jacobian evals " << s.jacobian_evals << ", nonlinear iterations "
+       << s.nonlinear_iterations << " (" << s.nonlinear_conv_failures << " convergence failures)";
   if (s.root_evals) os << ", root evals " << s.root_evals;
   if (s.restarts) os << ", restarts " << s.restarts;
   os.precision(6);

@@ -29,6 +29,14 @@
 ///  - A non-finite state stops the run with NonFiniteStateError (names t and the component).
 ///  - Every CVODE failure flag becomes a CvodeError naming the flag (e.g. CV_TOO_MUCH_WORK),
 ///    the time it happened and CVODE's own message (captured; nothing is printed on stderr).
+///  - Step budget: a run (one integrate() call, one advance() call) stops with StepBudgetError
+///    when its steps reach CvodeOptions::max_total_steps (CVodeSetMaxNumSteps is set to the
+///    budget's remainder before each CVode() call when that is below max_steps; the limit
+///    only ends a run, it never changes a step). With max_step > 0, integrate() refuses up
+///    front a run of more than max_total_steps * max_step seconds.
+///  - Gimbal lock: every run carries the root function detail::gimbalLockRoot() after the
+///    events (CVODE's rootfinding, on the steps CVODE takes anyway: it changes no step), and a
+///    crossing of pitch = +-90 deg stops it with SingularConfigurationError at the root's time.
 /// After any of these, stats() still gives the counters up to the failure.
 #pragma once
 
@@ -89,6 +97,7 @@ struct CvodeOptions {
   double rtol = 1e-8;       ///< relative tolerance (> 0)
   double atol = 1e-10;      ///< absolute tolerance, every component (> 0)
   long max_steps = 500000;  ///< steps allowed per output interval (CVodeSetMaxNumSteps)
+  long max_total_steps = kDefaultMaxTotalSteps;  ///< steps allowed over one run (> 0), see above
   double max_step = 0;      ///< largest step [s]; 0: no limit
   double initial_step = 0;  ///< first step [s]; 0: CVODE's estimate
   int max_order = 0;        ///< 0: the method's maximum (5 BDF, 12 Adams)
@@ -174,6 +183,7 @@ class CvodeIntegrator {
     if (opts.max_steps <= 0)
       throw std::invalid_argument("max_steps: expected a positive count, got " +
                                   std::to_string(opts.max_steps));
+    detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
     if (opts.max_step < 0 || opts.initial_step < 0)
       throw std::invalid_argument("max_step, initial_step: expected >= 0 (0 = default)");
     if (opts.max_order < 0)
@@ -194,7 +204,7 @@ class CvodeIntegrator {
     check(CVodeInit(mem_.get(), &CvodeIntegrator::rhsTrampoline, 0.0, y_.get()), "CVodeInit");
     check(CVodeSetUserData(mem_.get(), this), "CVodeSetUserData");
     check(CVodeSStolerances(mem_.get(), opts.rtol, opts.atol), "CVodeSStolerances");
-    check(CVodeSetMaxNumSteps(mem_.get(), opts.max_steps), "CVodeSetMaxNumSteps");
+    limitSteps(opts.max_steps);
     if (opts.max_step > 0) check(CVodeSetMaxStep(mem_.get(), opts.max_step), "CVodeSetMaxStep");
     if (opts.initial_step > 0) check(CVodeSetInitStep(mem_.get(), opts.initial_step), "CVodeSetInitStep");
     if (opts.max_order > 0) check(CVodeSetMaxOrd(mem_.get(), opts.max_order), "CVodeSetMaxOrd");
@@ -272,19 +282,12 @@ class CvodeIntegrator {
     t_cur_ = t0;
     if (t_out.empty()) return res;
 
+    const double t_final = t_out.back();
+    if (opts_.max_step > 0) detail::requireStepCount(t_final - t0, opts_.max_step, opts_.max_total_steps, "max_step");
     Eigen::Map<VecX>(N_VGetArrayPointer(y_.get())) = x0;
     check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
-    const int nroots = events_.count();
-    check(CVodeRootInit(mem_.get(), nroots, nroots ? &CvodeIntegrator::rootTrampoline : nullptr),
-          "CVodeRootInit");
-    if (nroots) {
-      std::vector<int> dir(events_.roots.size());
-      for (std::size_t i = 0; i < dir.size(); ++i) dir[i] = events_.roots[i].direction;
-      check(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
-      check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
-    }
+    const int nroots = initRoots(events_.count());
 
-    const double t_final = t_out.back();
     auto bp = std::upper_bound(breakpoints_.begin(), breakpoints_.end(), t0);
     while (bp != breakpoints_.end() && *bp - t0 <= 1e-12 * std::max(1.0, std::abs(t0))) ++bp;
     double stop_set = std::numeric_limits<double>::quiet_NaN();
@@ -308,19 +311,25 @@ class CvodeIntegrator {
         }
         double t = t_cur_;
         segment_end_ = at_bp ? stop : kNoBreakpoint;
+        const long left = remainingBudget(totals_.steps);
+        if (left <= 0) failBudget();
+        limitSteps(std::min(opts_.max_steps, left));
         const int flag = CVode(mem_.get(), std::min(tout, stop), y_.get(), &t, CV_NORMAL);
         t_cur_ = t;
         fresh = false;
         if (pending_) fail();                  // an exception of a callback
+        if (flag == CV_TOO_MUCH_WORK && remainingBudget(totals_.steps) <= 0) failBudget();
         if (flag < 0) fail(flag, tout);      // a CVODE failure
         const VecX x = Eigen::Map<const VecX>(N_VGetArrayPointer(y_.get()));
         guard([&] { detail::requireFiniteState(t, x, "CVODE output"); });
         if (flag == CV_ROOT_RETURN) {
           std::vector<int> found(static_cast<std::size_t>(nroots), 0);
           CVodeGetRootInfo(mem_.get(), found.data());
+          if (found.back() != 0) failGimbalLock(t, x);
+          const int n_events = nroots - 1;  // a root of the events: one of the first nroots - 1
           int which = 0;
-          while (which < nroots && found[static_cast<std::size_t>(which)] == 0) ++which;
-          if (which == nroots) which = 0;
+          while (which < n_events && found[static_cast<std::size_t>(which)] == 0) ++which;
+          if (which == n_events) which = 0;
           res.event = EventHit{t, which, events_.roots[static_cast<std::size_t>(which)].name};
           emit(res, observer, t, x);
           finish(res);
@@ -362,7 +371,7 @@ class CvodeIntegrator {
     t_cur_ = t0;
     Eigen::Map<VecX>(N_VGetArrayPointer(y_.get())) = x0;
     check(CVodeReInit(mem_.get(), t0, y_.get()), "CVodeReInit");
-    check(CVodeRootInit(mem_.get(), 0, nullptr), "CVodeRootInit");
+    initRoots(0);  // no events in a stepping run; the gimbal-lock check
     stepping_ = true;
   }
 
@@ -384,7 +393,8 @@ class CvodeIntegrator {
   ///  - false: CVODE steps past t_target and interpolates the state there (CV_NORMAL), so the
   ///    RHS may be evaluated beyond t_target; call restart() before the next advance() if the
   ///    actuation changes at t_target (the restart is then from the interpolated state).
-  /// stats() accumulates over the run since start().
+  /// stats() accumulates over the run since start(). The step budget (max_total_steps) is per
+  /// call.
   /// \throws std::logic_error before start(); std::invalid_argument unless t_target is finite
   ///         and later than currentTime(); what integrate() throws. After a throw, call start()
   ///         again.
@@ -404,12 +414,15 @@ class CvodeIntegrator {
     check(CVodeSetStopTime(mem_.get(), stop_at_target ? t_target : std::numeric_limits<double>::max()),
           "CVodeSetStopTime");
     double t = t_cur_;
+    limitSteps(std::min(opts_.max_steps, opts_.max_total_steps));
     const int flag = CVode(mem_.get(), t_target, y_.get(), &t, CV_NORMAL);
     t_cur_ = t;
     if (pending_) fail();
+    if (flag == CV_TOO_MUCH_WORK && opts_.max_total_steps <= opts_.max_steps) failBudget();
     if (flag < 0) fail(flag, t_target);
     const Eigen::Map<const VecX> x(N_VGetArrayPointer(y_.get()));
     guard([&] { detail::requireFiniteState(t, x, "CVODE output"); });
+    if (flag == CV_ROOT_RETURN) failGimbalLock(t, x);  // the only root of a stepping run
     collect();
     stepping_ = true;
     return x;
@@ -484,8 +497,11 @@ class CvodeIntegrator {
     try {
       self->x_ = Eigen::Map<const VecX>(N_VGetArrayPointer(y));
       detail::requireFiniteState(t, self->x_, "event argument");
-      const VecQ<double> q = self->x_.template head<kNq>(), qd = self->x_.template tail<kNq>();
-      self->events_.evaluate(t, q, qd, g);
+      if (self->active_events_) {
+        const VecQ<double> q = self->x_.template head<kNq>(), qd = self->x_.template tail<kNq>();
+        self->events_.evaluate(t, q, qd, g);
+      }
+      g[self->active_events_] = detail::gimbalLockRoot(self->x_);
       return 0;
     } catch (...) {
       self->pending_ = std::current_exception();
@@ -529,7 +545,42 @@ class CvodeIntegrator {
     detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
   }
 
+  /// CVodeRootInit with `n_events` of the events, then the gimbal-lock check; returns the count.
+  int initRoots(int n_events) {
+    active_events_ = n_events;
+    const int n = n_events + 1;
+    check(CVodeRootInit(mem_.get(), n, &CvodeIntegrator::rootTrampoline), "CVodeRootInit");
+    std::vector<int> dir(static_cast<std::size_t>(n), detail::kGimbalLockDirection);
+    for (int i = 0; i < n_events; ++i) dir[static_cast<std::size_t>(i)] = events_.roots[static_cast<std::size_t>(i)].direction;
+    check(CVodeSetRootDirection(mem_.get(), dir.data()), "CVodeSetRootDirection");
+    check(CVodeSetNoInactiveRootWarn(mem_.get()), "CVodeSetNoInactiveRootWarn");
+    return n;
+  }
 
+  /// CVodeSetMaxNumSteps(n), when n differs from the value set.
+  void limitSteps(long n) {
+    if (n == max_steps_set_) return;
+    check(CVodeSetMaxNumSteps(mem_.get(), n), "CVodeSetMaxNumSteps");
+    max_steps_set_ = n;
+  }
+
+  /// The steps left in the budget of an integrate() run, with `done` steps before the last
+  /// CVodeReInit.
+  long remainingBudget(long done) const {
+    long v = 0;
+    CVodeGetNumSteps(mem_.get(), &v);
+    return opts_.max_total_steps - done - v;
+  }
+
+  [[noreturn]] void failBudget() {
+    collect();
+    throw StepBudgetError(opts_.max_total_steps, t_cur_);
+  }
+
+  [[noreturn]] void failGimbalLock(double t, const VecX& x) {
+    collect();
+    throw detail::gimbalLockError(t, x[kXPitch]);
+  }
 
   template <typename Observer>
   void emit(IntegrationResult& res, Observer& observer, double t, const VecX& x) {
@@ -596,7 +647,7 @@ class CvodeIntegrator {
       if (opts_.jacobian == CvodeJacobian::kScaledDifferenceQuotient && CVodeGetNumJacEvals(m, &v) == CV_SUCCESS)
         s.rhs_evals_jacobian += kNx * v;  // scaledDqTrampoline()
     }
-    if (events_.count() && CVodeGetNumGEvals(m, &v) == CV_SUCCESS) s.root_evals += v;
+    if (CVodeGetNumGEvals(m, &v) == CV_SUCCESS) s.root_evals += v;
   }
 
   void collect() {
@@ -631,6 +682,8 @@ class CvodeIntegrator {
   std::vector<std::string> warnings_;   ///< CVODE's warnings (at most 20)
   double t_cur_ = 0;
   bool stepping_ = false;  ///< a stepping run (start()/advance()) is active
+  int active_events_ = 0;  ///< events_ roots in the current run (0 in a stepping run)
+  long max_steps_set_ = 0; ///< the value of CVodeSetMaxNumSteps (limitSteps())
   static constexpr double kNoBreakpoint = std::numeric_limits<double>::infinity();
   double segment_end_ = kNoBreakpoint;  ///< breakpoint ending the current segment (left limits of Q)
   std::chrono::steady_clock::time_point wall0_;  ///< start of the current integrate()

@@ -8,7 +8,14 @@
 /// Events are detected by a sign change of g over a step. The event time is then found by
 /// regula falsi (Illinois variant) on g along the RK4 solution of that step, each trial
 /// re-taking the step from its start with the trial length (at most 30 trials, to
-/// |g| <= 1e-12 max(1, |g| at the step ends) or a bracket of 1e-14 s).
+/// |g| <= 1e-12 max(1, |g| at the step ends) or a bracket of 1e-14 s). The gimbal-lock check
+/// (detail::gimbalLockRoot) is such a root after the events: a step across pitch = +-90 deg
+/// stops the run at the located crossing with SingularConfigurationError. The roots are
+/// evaluated after the steps and never change them.
+///
+/// Step budget: integrate() refuses up front a run whose duration / step exceeds
+/// Rk4Options::max_total_steps, and stops with StepBudgetError when the steps taken (output
+/// times and breakpoints shorten some) reach it.
 #pragma once
 
 #include <chrono>
@@ -23,6 +30,7 @@ namespace acuav {
 
 struct Rk4Options {
   double step = 1e-3;  ///< fixed step h [s] (> 0); 1e-3 for a 1 kHz loop
+  long max_total_steps = kDefaultMaxTotalSteps;  ///< steps allowed over one integrate() (> 0)
 };
 
 /// \tparam Actuation callable `VecTau<double>(double t, const VecQ<double>& q, const VecQ<double>& qd)`.
@@ -30,12 +38,15 @@ template <typename Actuation>
 class Rk4Integrator {
  public:
   /// \throws InvalidParameterError naming the parameter for an invalid model;
-  ///         std::invalid_argument unless opts.step is positive and finite.
+  ///         std::invalid_argument unless opts.step is positive and finite and
+  ///         opts.max_total_steps positive.
   Rk4Integrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                 const Rk4Options& opts = {})
       : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
     detail::requireValidModel(model_);
     detail::requireOption(opts.step, "rk4 step", true);
+    detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
+    resetStats();
   }
 
   /// Terminal events (root functions), as for CvodeIntegrator.
@@ -68,13 +79,18 @@ class Rk4Integrator {
 
   /// Integrates from (t0, x0), calling `observer(t, x)` at every time of `t_out` (sorted,
   /// >= t0). Stops early at the first event (the event state is the last observer call).
+  /// \throws std::invalid_argument for bad arguments and for (t_out.back() - t0) / step >
+  ///         max_total_steps (before any step); StepBudgetError when the steps reach
+  ///         max_total_steps; SingularConfigurationError at a crossing of pitch = +-90 deg;
+  ///         what step() throws.
   template <typename Observer>
   IntegrationResult integrate(double t0, const VecX& x0, const std::vector<double>& t_out,
                               Observer&& observer) {
     const auto wall0 = std::chrono::steady_clock::now();
     detail::validateRequest(t0, x0, t_out);
+    if (!t_out.empty()) detail::requireStepCount(t_out.back() - t0, opts_.step, opts_.max_total_steps, "rk4 step");
     const detail::ResetOnExit reset{segment_end_, kNoBreakpoint};  // also when a step throws
-    stats_ = IntegratorStats{};
+    resetStats();
     stats_.t_reached = t0;
     IntegrationResult res;
     res.t_final = t0;
@@ -94,9 +110,9 @@ class Rk4Integrator {
     if (t_out.empty()) return res;
 
     const double h = opts_.step, eps = 1e-9 * opts_.step;
-    const int nroots = events_.count();
+    const int nroots = events_.count() + 1;  // the events, then the gimbal-lock check
     std::vector<double> g_prev(static_cast<std::size_t>(nroots)), g_new(g_prev.size());
-    if (nroots) evalRoots(t0, x0, g_prev.data());
+    evalRoots(t0, x0, g_prev.data());
 
     VecX x = x0, x_prev;
     double t = t0;
@@ -112,36 +128,44 @@ class Rk4Integrator {
         if (bp != breakpoints_.end() && *bp < target) target = *bp;
         if (t_grid - target <= eps) ++k;  // the grid point is reached (or within round-off)
         if (tout - target <= eps) target = tout;
+        if (stats_.steps >= opts_.max_total_steps) {
+          stats_.t_reached = t;
+          finish();
+          throw StepBudgetError(opts_.max_total_steps, t);
+        }
         x_prev = x;
         segment_end_ = bp != breakpoints_.end() ? *bp : kNoBreakpoint;
         step(t, x, target - t);
         const double t_prev = t;
         t = target;
         while (bp != breakpoints_.end() && *bp <= t + eps) ++bp;
-        if (nroots) {
-          evalRoots(t, x, g_new.data());
-          int hit = -1;  // the root whose linear interpolant crosses first
-          double first = 2.0;
-          for (int r = 0; r < nroots; ++r) {
-            const double a = g_prev[static_cast<std::size_t>(r)], b = g_new[static_cast<std::size_t>(r)];
-            const int dir = events_.roots[static_cast<std::size_t>(r)].direction;
-            const bool rising = a < 0 && b >= 0, falling = a > 0 && b <= 0;
-            if ((dir >= 0 && rising) || (dir <= 0 && falling)) {
-              const double theta = a / (a - b);
-              if (theta < first) first = theta, hit = r;
-            }
+        evalRoots(t, x, g_new.data());
+        int hit = -1;  // the root whose linear interpolant crosses first
+        double first = 2.0;
+        for (int r = 0; r < nroots; ++r) {
+          const double a = g_prev[static_cast<std::size_t>(r)], b = g_new[static_cast<std::size_t>(r)];
+          const int dir = r < events_.count() ? events_.roots[static_cast<std::size_t>(r)].direction
+                                              : detail::kGimbalLockDirection;
+          const bool rising = a < 0 && b >= 0, falling = a > 0 && b <= 0;
+          if ((dir >= 0 && rising) || (dir <= 0 && falling)) {
+            const double theta = a / (a - b);
+            if (theta < first) first = theta, hit = r;
           }
-          if (hit >= 0) {
-            const std::size_t h_ = static_cast<std::size_t>(hit);
-            const double t_ev = locateRoot(hit, t_prev, g_prev[h_], t, g_new[h_], x_prev, x);
-            res.event = EventHit{t_ev, hit, events_.roots[h_].name};
-            emit(t_ev, x);
-            stats_.t_reached = t_ev;
-            finish();
-            return res;
-          }
-          g_prev.swap(g_new);
         }
+        if (hit >= 0) {
+          const std::size_t h_ = static_cast<std::size_t>(hit);
+          const double t_ev = locateRoot(hit, t_prev, g_prev[h_], t, g_new[h_], x_prev, x);
+          stats_.t_reached = t_ev;
+          if (hit == events_.count()) {  // the gimbal-lock check: the coordinates are singular here
+            finish();
+            throw detail::gimbalLockError(t_ev, x[kXPitch]);
+          }
+          res.event = EventHit{t_ev, hit, events_.roots[h_].name};
+          emit(t_ev, x);
+          finish();
+          return res;
+        }
+        g_prev.swap(g_new);
       }
       emit(tout, x);
     }
@@ -151,7 +175,10 @@ class Rk4Integrator {
 
   /// Counters of the last integrate() call, or accumulated by step().
   const IntegratorStats& stats() const { return stats_; }
-  void resetStats() { stats_ = IntegratorStats{}; }
+  void resetStats() {
+    stats_ = IntegratorStats{};
+    stats_.fixed_step = true;
+  }
 
   const Model& model() const { return model_; }
   const LoadOptions& loads() const { return loads_; }
@@ -174,7 +201,7 @@ class Rk4Integrator {
   double locateRoot(int r, double ta, double ga, double tb, double gb, const VecX& x_a, VecX& x) {
     const double g_tol = 1e-12 * std::max({1.0, std::abs(ga), std::abs(gb)});
     std::vector<double>& g = g_scratch_;
-    g.resize(static_cast<std::size_t>(events_.count()));
+    g.resize(static_cast<std::size_t>(events_.count() + 1));
     const double t_left = ta;
     double t = tb;
     int side = 0;
@@ -199,13 +226,15 @@ class Rk4Integrator {
     return t;
   }
 
+  /// The events' root functions, then the gimbal-lock check: events_.count() + 1 values.
   void evalRoots(double t, const VecX& x, double* g) {
-    const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
-    events_.evaluate(t, q, qd, g);
+    if (!events_.empty()) {
+      const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
+      events_.evaluate(t, q, qd, g);
+    }
+    g[events_.count()] = detail::gimbalLockRoot(x);
     ++stats_.root_evals;
   }
-
-
 
   Model model_;
   Actuation actuation_;

@@ -32,8 +32,16 @@
 ///
 /// Errors: bad input throws std::invalid_argument naming the value (Q[2] (T233), dt, q[6]
 /// (phi2)); an invalid model throws InvalidParameterError naming the parameter; an integrator
-/// failure (NonFiniteStateError, CvodeError, SingularConfigurationError) propagates out of
-/// step() and leaves t(), q(), qd() at the last good state (the next step restarts CVODE).
+/// failure (NonFiniteStateError, CvodeError, StepBudgetError, SingularConfigurationError)
+/// propagates out of step() and leaves t(), q(), qd() at the last good state (the next step
+/// restarts CVODE).
+///
+/// Budgets and gimbal lock: each step(dt) is a run of duration dt with a step budget of
+/// SimulatorOptions::max_total_steps. RK4 refuses a dt that needs more substeps; CVODE stops
+/// with StepBudgetError. A step(dt) whose state crosses pitch = +-90 deg (the root of
+/// detail::gimbalLockRoot()) throws SingularConfigurationError at the crossing's time
+/// (CVODE: its rootfinding; RK4: a sign change over a substep, the time by linear
+/// interpolation of the root function over it).
 #pragma once
 
 #include <cmath>
@@ -62,7 +70,10 @@ struct SimulatorOptions {
   /// Largest RK4 substep [s]: step(dt) takes n = ceil(dt / rk4_step) equal substeps of dt / n
   /// (one substep when dt == rk4_step).
   double rk4_step = 1e-3;
-  CvodeOptions cvode{};     ///< CVODE's options (difference-quotient Jacobian only)
+  /// Steps allowed per step(dt) call (RK4 substeps, CVODE steps); > 0.
+  long max_total_steps = kDefaultMaxTotalSteps;
+  CvodeOptions cvode{};     ///< CVODE's options (difference-quotient Jacobian only; its
+                            ///< max_total_steps is replaced by the one above)
 };
 
 /// A plant simulation that is stepped by the caller. Movable, not copyable.
@@ -77,6 +88,7 @@ class Simulator {
     detail::requireValidModel(model);
     detail::requireOption(opts.t0, "t0", false);
     detail::requireOption(opts.rk4_step, "rk4_step", true);
+    detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
     detail::requireFinite(q0, "q0");
     detail::requireFinite(qd0, "qd0");
     if (opts.method == SimulatorMethod::kCvode && opts.cvode.jacobian == CvodeJacobian::kExact)
@@ -88,9 +100,11 @@ class Simulator {
     if (opts.method == SimulatorMethod::kRk4)
       rk4_ = std::make_unique<Rk4Integrator<ConstantTorque>>(model, ConstantTorque{}, opts.loads,
                                                              Rk4Options{opts.rk4_step});
-    else
-      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{}, opts.loads,
-                                                                 opts.cvode);
+    else {
+      CvodeOptions cvode = opts.cvode;
+      cvode.max_total_steps = opts.max_total_steps;
+      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{}, opts.loads, cvode);
+    }
   }
 
   /// The torques Q = [T1c3, Tc22, T233, T243] held over the next steps (default 0).
@@ -103,8 +117,10 @@ class Simulator {
   }
 
   /// Advances the state by dt > 0 with the held torques; t() becomes t() + dt.
-  /// \throws std::invalid_argument unless dt is positive and finite; what the integrator throws
-  ///         (the state then stays at its value before the call)
+  /// \throws std::invalid_argument unless dt is positive and finite, and (RK4) when dt needs
+  ///         more than max_total_steps substeps; what the integrator throws (the state then
+  ///         stays at its value before the call), SingularConfigurationError at a crossing of
+  ///         pitch = +-90 deg
   void step(double dt) {
     detail::requireOption(dt, "dt", true);
     const double t_end = t_ + dt;
@@ -115,14 +131,23 @@ class Simulator {
       throw std::invalid_argument(os.str());
     }
     if (rk4_) {
+      detail::requireStepCount(dt, opts_.rk4_step, opts_.max_total_steps, "rk4_step");
       rk4_->actuation().Q = Q_;
       const double n = std::ceil(dt / opts_.rk4_step * (1 - 1e-12));
-      const int substeps = n < 1 ? 1 : static_cast<int>(n);
+      const long substeps = n < 1 ? 1 : static_cast<long>(n);
       VecX x = x_;
       double t = t_;
-      for (int i = 1; i <= substeps; ++i) {
-        const double target = i == substeps ? t_end : t_ + static_cast<double>(i) * (dt / substeps);
+      double g = detail::gimbalLockRoot(x);
+      for (long i = 1; i <= substeps; ++i) {
+        const double target = i == substeps ? t_end : t_ + static_cast<double>(i) * (dt / static_cast<double>(substeps));
+        const double x_pitch = x[kXPitch];
         rk4_->step(t, x, target - t);
+        const double g_new = detail::gimbalLockRoot(x);
+        if ((g > 0 && g_new <= 0) || (g < 0 && g_new >= 0)) {  // crossed +-90 deg in this substep
+          const double theta = g / (g - g_new);
+          throw detail::gimbalLockError(t + theta * (target - t), x_pitch + theta * (x[kXPitch] - x_pitch));
+        }
+        g = g_new;
         t = target;
       }
       x_ = x;

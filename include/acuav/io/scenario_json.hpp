@@ -401,10 +401,11 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     }
   }
 
-  // integrator: { method, rtol, atol, max_steps, max_step, rk4_step, jacobian }
+  // integrator: { method, rtol, atol, max_steps, max_total_steps, max_step, rk4_step, jacobian }
   if (j.contains("integrator")) {
     const auto& in = r.object(j["integrator"], "integrator");
-    r.requireKnownKeys(in, "integrator", {"method", "rtol", "atol", "max_steps", "max_step", "rk4_step", "jacobian"});
+    r.requireKnownKeys(in, "integrator",
+                       {"method", "rtol", "atol", "max_steps", "max_total_steps", "max_step", "rk4_step", "jacobian"});
     auto& I = s.integrator;
     if (in.contains("method")) {
       const std::string m = r.choice(in["method"], "integrator.method", {"cvode-bdf", "cvode-adams", "rk4"});
@@ -429,6 +430,8 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   }
 
   // events: { z_min, base_tilt_max, platform_tilt_max }
+    if (in.contains("max_total_steps"))
+      I.max_total_steps = r.positiveInteger(in["max_total_steps"], "integrator.max_total_steps");
   if (j.contains("events")) {
     const auto& ev = r.object(j["events"], "events");
     r.requireKnownKeys(ev, "events", {"z_min", "base_tilt_max", "platform_tilt_max"});

@@ -75,6 +75,7 @@ inline CvodeOptions cvodeOptions(const IntegratorSettings& s, bool closed_loop) 
   o.rtol = s.rtol;
   o.atol = s.atol;
   o.max_steps = s.max_steps;
+  o.max_total_steps = s.max_total_steps;
   o.max_step = s.max_step;
   switch (effectiveJacobian(s, closed_loop)) {
     case JacobianKind::kExact: o.jacobian = CvodeJacobian::kExact; break;
@@ -89,6 +90,7 @@ inline CvodeOptions cvodeOptions(const IntegratorSettings& s, bool closed_loop) 
 inline Rk4Options rk4Options(const IntegratorSettings& s) {
   Rk4Options o;
   o.step = s.rk4_step;
+  o.max_total_steps = s.max_total_steps;
   return o;
 }
 
@@ -107,11 +109,24 @@ inline double metricsInterval(const Scenario& s) {
   return n * h;
 }
 
-/// Checks what runScenario() needs beyond the loader's checks (a Scenario built in code).
+/// Checks what runScenario() needs beyond the loader's checks (a Scenario built in code),
+/// among them the step count: an RK4 run takes (t_end - t0) / rk4StepUsed(s) steps, a CVODE run
+/// with max_step at least (t_end - t0) / max_step, and either is refused when that exceeds
+/// integrator.max_total_steps.
 /// \throws std::invalid_argument naming the setting.
 inline void validateScenario(const Scenario& s) {
   (void)outputTimes(s.t0, s.t_end, s.dt_out);  // t0, t_end finite, t_end >= t0, dt_out > 0
   detail::requireOption(s.metrics_dt, "metrics_dt", true);
+  const IntegratorSettings& I = s.integrator;
+  detail::requireStepBudget(I.max_total_steps, "integrator.max_total_steps");
+  if (I.kind == IntegratorKind::kRk4) {
+    detail::requireOption(I.rk4_step, "integrator.rk4_step", true);
+    const bool rows = s.dt_out < I.rk4_step;  // each step ends on an output time
+    detail::requireStepCount(s.t_end - s.t0, rk4StepUsed(s), I.max_total_steps,
+                             rows ? "time.dt_out (every RK4 step ends on an output time)" : "integrator.rk4_step");
+  } else if (I.max_step > 0) {
+    detail::requireStepCount(s.t_end - s.t0, I.max_step, I.max_total_steps, "integrator.max_step");
+  }
   if (s.controller) {
     if (!s.torques.empty())
       throw std::invalid_argument("scenario '" + s.name + "': torques: a closed-loop scenario takes its torques "
@@ -218,6 +233,7 @@ ScenarioResult runWith(const Scenario& s, const Actuation& actuation, std::vecto
   } catch (const std::exception& e) {  // the integrator's set-up
     IntegratorStats stats;
     stats.t_reached = s.t0;
+    stats.fixed_step = s.integrator.kind == IntegratorKind::kRk4;
     throw ScenarioRunError(std::current_exception(), e.what(), stats);
   }
   // Rows, not samples: the integrator counted every call.

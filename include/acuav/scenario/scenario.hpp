@@ -103,13 +103,16 @@ enum class JacobianKind {
 };
 
 /// The integrator block of a scenario. CVODE reads rtol, atol, max_steps, max_step and
-/// jacobian; RK4 reads rk4_step. runScenario() builds the integrator's options from it
-/// (scenario/run.hpp, the one place that does).
+/// jacobian; RK4 reads rk4_step; both read max_total_steps. runScenario() builds the
+/// integrator's options from it (scenario/run.hpp, the one place that does).
 struct IntegratorSettings {
   IntegratorKind kind = IntegratorKind::kCvodeBdf;
   double rtol = 1e-8;
   double atol = 1e-10;
   long max_steps = 500000;     ///< CVODE: steps per output interval
+  /// Both: steps over the whole run. RK4 (and CVODE with max_step) refuse a run that needs
+  /// more before it starts (validateScenario); otherwise the run fails with StepBudgetError.
+  long max_total_steps = kDefaultMaxTotalSteps;
   double max_step = 0;         ///< CVODE: largest step [s], 0 = no limit
   double rk4_step = 1e-3;      ///< RK4: fixed step [s]
   JacobianKind jacobian = JacobianKind::kAuto;  ///< CVODE's Newton matrix
