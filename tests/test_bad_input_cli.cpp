@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bad_input_helpers.hpp"
@@ -182,9 +183,57 @@ std::vector<CliCase> acuavCases() {
     c.push_back({"simulate " + flag + " " + value, hoverWith({flag, value}, out), kBadInput, needle, "", out});
 
   // Output paths that cannot be written (as root a read-only mode would not stop the write).
-  for (const std::string& bad : {dir + "/no_such_dir/out.csv", dir, std::string(""),
-                                 std::string("/proc/acuav_out.csv"), std::string("/proc/self/status")})
+  for (const std::string& bad : {dir, std::string(""), std::string("/proc/acuav_out.csv"), std::string("/proc/self/status")})
     c.push_back({"simulate --out '" + bad + "'", hoverWith({}, bad), kBadInput, "--out"});
+
+  // Outputs and inputs (docs/cli.md, "Output files"): missing folders are created, but not
+  // through a regular file; two outputs that are one file, or an output that is an input, are
+  // refused before anything is written. "One file" after resolving ./, ../, symbolic and hard links.
+  const std::string plain = file("plain_file.txt", kPrevious);
+  c.push_back({"simulate --out through a regular file", hoverWith({}, plain + "/sub/out.csv"), kBadInput,
+               "cannot create the folder '" + plain + "/sub': '" + plain + "' is a file, not a folder", "", "", plain});
+  const std::string same = file("same.csv", kPrevious);
+  fs::create_symlink(same, scratchDir() / "same_link.csv");
+  fs::create_hard_link(same, scratchDir() / "same_hard.csv");
+  for (const std::string& alias : {same, dir + "/./nowhere/../same.csv", dir + "/same_link.csv", dir + "/same_hard.csv"})
+    c.push_back({"simulate --metrics '" + alias + "' --out '" + same + "'",
+                 simulate({"--scenario", cl_ok, "--metrics", alias, "--out", same}), kBadInput,
+                 "--metrics '" + alias + "': the same file as --out '" + same + "'", "", "", same});
+  const std::string own = file("own_scenario.json", "{" + t + "}");
+  c.push_back({"simulate --out equal to --scenario", simulate({"--scenario", own, "--out", own}), kBadInput,
+               "--out '" + own + "': the same file as the input --scenario"});
+  const std::string own_params = file("own_params.json", "{}");
+  c.push_back({"simulate --out equal to --params", hoverWith({"--params", own_params}, own_params), kBadInput,
+               "the same file as the input --params"});
+  file("named_params.json", "{}");
+  const std::string naming = file("naming_scenario.json", "{" + t + R"(, "params": "named_params.json"})");
+  c.push_back({"simulate --out equal to the scenario's \"params\" file",
+               simulate({"--scenario", naming, "--out", dir + "/named_params.json"}), kBadInput,
+               "the same file as the input \"params\" of --scenario"});
+  c.push_back({"sweep --out equal to its scenario file",
+               {kCli, "sweep", "--quiet", "--scenario", own, "--vary", "time.t_end=0.01", "--out", own}, kBadInput,
+               "--out '" + own + "': the same file as the input --scenario"});
+  const std::string replayed = file("replayed.csv", "t,x,y,z,phi1p,phi2p,phi3p,phi2,phi3,theta3,theta4\n0,0,0,0,0,0,0,0,0,0,0\n");
+  c.push_back({"replay X.csv --out X.csv", {kCli, "replay", replayed, "--out", dir + "/../" + scratchDir().filename().string() + "/replayed.csv"},
+               kBadInput, "the same file as the input TRAJ.csv"});
+  // replay of a sweep output: recognised by its first line, or by its columns without it.
+  const std::string sweep_row = "run,status,reason,t_final,x\n0,ok,,1,0\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"sweep_out.csv", "# acuav-sweep/1 runs=1 vary=a=1,2,3\n" + sweep_row},
+                                   {"sweep_headless.csv", sweep_row}})
+    c.push_back({"replay of a sweep output (" + name + ")", {kCli, "replay", file(name, text), "--out", dir + "/page.html"},
+                 kBadInput, "is a sweep output (one summary row per run of `acuav sweep`), not a trajectory; summarize it with `acuav sweep-report",
+                 "", dir + "/page.html"});
+  // replay --title: bytes that are not UTF-8 (a lone continuation byte, an overlong '/', a
+  // surrogate, a truncated sequence; Unicode Table 3-7) never reach the page.
+  for (const std::string& bad : {std::string("a\x80"), std::string("\xC0\xAF"), std::string("x\xED\xA0\x80"), std::string("\xE2\x82")})
+    c.push_back({"replay --title not UTF-8", {kCli, "replay", replayed, "--title", bad, "--out", dir + "/page.html"}, kBadInput,
+                 "--title: not valid UTF-8", "", dir + "/page.html"});
+  // An unknown scenario NAME lists the names as --help and the docs spell them.
+  c.push_back({"simulate --scenario open-lop (unknown NAME)", simulate({"--scenario", "open-lop", "--out", out}), kBadInput,
+               "available: altitude-yaw ", "", out});
+  const std::string shard = file("shard.csv", "# acuav-sweep/1 runs=1 scenario=s\nrun,a\n0,1\n");
+  c.push_back({"sweep-merge --out equal to a shard", {kCli, "sweep-merge", "--out", shard, shard}, kBadInput,
+               "--out '" + shard + "': the same file as the input shard"});
 
   // Forced failures of the run: exit 1, nothing written, a previous output intact.
   const std::string prev = file("previous.csv", kPrevious);

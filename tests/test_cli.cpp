@@ -443,3 +443,81 @@ TEST_CASE("CLI --help of every subcommand describes units, the order of q and th
   CHECK(top.code == kExitOk);
   CHECK_THAT(top.out, Catch::Contains("dynamics") && Catch::Contains("trim"));
 }
+
+// docs/cli.md, "Output files": every output creates its missing folders (mkdir -p); an output
+// that names an input is refused (exit 2) and the input keeps every byte.
+TEST_CASE("CLI outputs: missing folders are created; an output never replaces an input", "[cli][files]") {
+  if (!cliAvailable()) return;
+  const std::filesystem::path dir = tempDir() / "files";
+  const std::string hover = " --scenario hover --t-end 0.02 --dt-out 0.01 --quiet";
+  const std::filesystem::path traj = dir / "a" / "b" / "traj.csv";
+  Run r = runCli("simulate" + hover + " --out '" + traj.string() + "'");
+  CHECK(r.code == kExitOk);
+  CHECK(countLines(readFile(traj)) == 4);  // the header and t = 0, 0.01, 0.02
+  const std::filesystem::path metrics = dir / "c" / "m.json", cl_traj = dir / "d" / "cl.csv";
+  r = runCli("simulate --scenario altitude-yaw --t-end 0.02 --quiet --metrics '" + metrics.string() + "' --out '" +
+             cl_traj.string() + "'");
+  CHECK(r.code == kExitOk);
+  CHECK(nlohmann::json::parse(readFile(metrics)).is_object());
+  CHECK(std::filesystem::is_regular_file(cl_traj));
+  const std::filesystem::path swept = dir / "e" / "sweep.csv";
+  r = runCli("sweep --scenario hover --t-end 0.01 --vary integrator.rtol=1e-8 --quiet --out '" + swept.string() + "'");
+  CHECK(r.code == kExitOk);
+  CHECK(readFile(swept).rfind("# acuav-sweep/1 runs=1 ", 0) == 0);
+  const std::filesystem::path merged = dir / "f" / "merged.csv";
+  r = runCli("sweep-merge --out '" + merged.string() + "' '" + swept.string() + "'");
+  CHECK(r.code == kExitOk);
+  CHECK(readFile(merged) == readFile(swept));  // one shard 1/1: the same bytes
+
+  const std::string scenario = writeTemp("own_scenario.json", "{\"time\": {\"t_end\": 0.02, \"dt_out\": 0.01}}\n");
+  const std::string before = readFile(scenario);
+  for (const std::string& cmd : {"simulate --scenario '" + scenario + "' --out '" + scenario + "'",
+                                 "sweep --scenario '" + scenario + "' --vary time.t_end=0.01 --out '" + scenario + "'"}) {
+    r = runCli(cmd);
+    INFO(cmd << "\n" << r.err);
+    CHECK(r.code == kExitBadInput);
+    CHECK(countLines(r.err) == 1);
+    CHECK(readFile(scenario) == before);
+  }
+}
+
+// The --help of simulate and sweep: "--quiet: print nothing but warnings and errors". The data
+// asked for on stdout (--metrics -) is still written, and is the whole of stdout.
+TEST_CASE("CLI --quiet: simulate (open and closed loop) and sweep print nothing", "[cli]") {
+  if (!cliAvailable()) return;
+  const std::string out = " --out '" + (tempDir() / "quiet.csv").string() + "'";
+  for (const std::string& cmd :
+       {"simulate --quiet --scenario hover --t-end 0.02" + out, "simulate --quiet --scenario altitude-yaw --t-end 0.02" + out,
+        "sweep --quiet --scenario hover --t-end 0.01 --vary integrator.rtol=1e-8" + out}) {
+    const Run r = runCli(cmd);
+    INFO(cmd);
+    CHECK(r.code == kExitOk);
+    CHECK(r.out == "");
+    CHECK(r.err == "");
+  }
+  const Run m = runCli("simulate --quiet --scenario altitude-yaw --t-end 0.02 --metrics -" + out);
+  CHECK(m.code == kExitOk);
+  CHECK(m.err == "");
+  CHECK(nlohmann::json::parse(m.out).is_object());
+}
+
+// docs/scenarios.md: a NAME may be written with '-' or '_' (open-loop = open_loop.json); the
+// messages list the names as the docs and --help write them, with '-'.
+TEST_CASE("CLI scenario names: both spellings load, an unknown NAME lists the documented spelling", "[cli]") {
+  if (!cliAvailable()) return;
+  std::string csv[2];
+  const char* names[2] = {"open-loop", "open_loop"};
+  for (int k = 0; k < 2; ++k) {
+    const std::filesystem::path p = tempDir() / ("names_" + std::to_string(k) + ".csv");
+    const Run r = runCli(std::string("simulate --quiet --scenario ") + names[k] + " --t-end 0.02 --out '" + p.string() + "'");
+    CHECK(r.code == kExitOk);
+    csv[k] = readFile(p);
+  }
+  CHECK(!csv[0].empty());
+  CHECK(csv[0] == csv[1]);
+  const Run bad = runCli("simulate --scenario no-such-name --out '" + (tempDir() / "names.csv").string() + "'");
+  CHECK(bad.code == kExitBadInput);
+  CHECK_THAT(bad.err, Catch::Contains(" open-loop") && Catch::Contains(" altitude-yaw"));
+  CHECK(bad.err.find("open_loop") == std::string::npos);
+  CHECK(bad.err.find("altitude_yaw") == std::string::npos);
+}

@@ -188,3 +188,38 @@ TEST_CASE("acuav replay: the page embeds every CSV number exactly and escapes th
   // nlohmann reads "-0" as the integer 0; the page's JSON.parse keeps the sign, so check the text.
   CHECK(data.find("\"z\":[-0,") != std::string::npos);
 }
+
+// Text in the page is UTF-8 (the page declares it): a non-ASCII title reaches the HTML and the
+// JSON byte for byte; a file name with a byte that is not UTF-8 (0xFF never occurs in UTF-8,
+// Unicode Table 3-7) is written with U+FFFD in its place, so the page stays valid UTF-8.
+TEST_CASE("acuav replay: a non-ASCII title survives; a non-UTF-8 file name becomes U+FFFD") {
+  if (!acuav::test::haveCli()) return;
+  const fs::path dir = cliWorkDir("replay_utf8") / "utf8";
+  fs::create_directories(dir);
+  const fs::path tmpl = dir / "template.html", out = dir / "page.html";
+  writeReplayFile(tmpl, kReplayTinyTemplate);
+  ReplayEnv env(tmpl.string());
+  const std::string rows = std::string(kReplayHeader) + "\n0,0,0,0,0,0,0,0,0,0,0\n";
+  const fs::path csv = dir / "traj.csv";
+  writeReplayFile(csv, rows);
+  const std::string title = "Flug \xC3\xBC" "ber M\xC3\xBCnchen \xE2\x80\x94 3 m/s\xC2\xB2 \xF0\x9F\x9A\x81";  // ü, —, ², U+1F681
+  auto r = runCli("replay '" + csv.string() + "' --out '" + out.string() + "' --title '" + title + "'", dir);
+  REQUIRE(r.status == 0);
+  std::string page = readText(out);
+  CHECK(page.rfind("<title>" + title + "</title>", 0) == 0);
+  const std::string open = "id=\"acuav-replay-data\">";
+  const std::size_t a = page.find(open) + open.size();
+  CHECK(nlohmann::json::parse(page.substr(a, page.rfind("</script>") - a)).at("title") == title);
+
+  const fs::path odd = dir / "odd\xFFname.csv";
+  writeReplayFile(odd, rows);
+  r = runCli("replay '" + odd.string() + "' --out '" + out.string() + "'", dir);
+  REQUIRE(r.status == 0);
+  page = readText(out);
+  CHECK(page.find('\xFF') == std::string::npos);
+  const std::string shown = "acuav replay: odd\xEF\xBF\xBDname.csv";
+  CHECK(page.rfind("<title>" + shown + "</title>", 0) == 0);
+  const std::size_t b = page.find(open) + open.size();
+  const nlohmann::json j = nlohmann::json::parse(page.substr(b, page.rfind("</script>") - b));  // throws on invalid UTF-8
+  CHECK(j.at("source") == "odd\xEF\xBF\xBDname.csv");
+}

@@ -153,7 +153,7 @@ TEST_CASE("acuav simulate: closed-loop and --stewart bad input exits 2 with one 
       {"simulate --scenario xy --mass-scale nan" + o, "--mass-scale"},
       {"simulate --scenario xy --t-end -1" + o, "--t-end"},
       {"simulate --scenario xy --dt-out 0" + o, "--dt-out"},
-      {"simulate --scenario xy --metrics " + q(dir() / "no_such_dir" / "m.json") + o, "--metrics"},
+      {"simulate --scenario xy --metrics " + q(out / "m.json") + o, "is a file, not a folder"},  // out: keep.csv
       // Options that the integrator that runs does not read.
       {"simulate --scenario xy --integrator rk4 --rtol 1e-6" + o, "--rtol: only for the CVODE"},
       {"simulate --scenario xy --integrator rk4 --max-steps 10" + o, "--max-steps: only for the CVODE"},

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "acuav/integration/cvode.hpp"
+#include "acuav/io/atomic_file.hpp"
 #include "acuav/io/scenario_json.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "sim_helpers.hpp"
@@ -29,6 +30,13 @@ std::string tempPath(const std::string& name) {
 }
 
 std::string scenarioDir() { return std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios/"; }
+
+std::string fileText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 /// Loads scenario text from a temporary file; returns the error message ("" if it loaded).
 std::string scenarioError(const std::string& text) {
@@ -162,4 +170,42 @@ TEST_CASE("A bad scenario file gets one error that names the file and the field"
   CHECK_THAT(scenarioError("{" + ok_time + R"(, "loads": "none", "initial": {"from": "hover"}})"),
              Contains("field 'initial.from'") && Contains("hover"));
   CHECK_THROWS_WITH(io::loadScenario("/nonexistent/x.json"), Contains("/nonexistent/x.json") && Contains("cannot open"));
+}
+
+// The contract of io::AtomicFile (atomic_file.hpp): every writer has its own temporary file, so
+// two writers of one path in one process never write into each other's content; each commit()
+// replaces the destination with that writer's complete content (the last one wins) and no
+// temporary file is left.
+TEST_CASE("AtomicFile: two writers of one path in one process have distinct temporary files",
+          "[sim][io][atomic]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = tempPath("atomic_dir");
+  fs::create_directories(dir);
+  const std::string path = (dir / "out.csv").string();
+  {
+    io::AtomicFile first(path), second(path);
+    CHECK(first.temporaryPath() != second.temporaryPath());
+    CHECK(fs::exists(first.temporaryPath()));
+    CHECK(fs::exists(second.temporaryPath()));
+    first.stream() << "first\n";
+    second.stream() << "second\n";
+    first.commit();
+    CHECK(fileText(path) == "first\n");
+    second.commit();
+    CHECK(fileText(path) == "second\n");
+  }
+  {
+    io::AtomicFile kept(path), dropped(path);  // `dropped` is never committed
+    kept.stream() << "kept\n";
+    dropped.stream() << "dropped\n";
+    kept.commit();
+  }
+  CHECK(fileText(path) == "kept\n");
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++files;
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+  }
+  CHECK(files == 1);
+  fs::remove_all(dir);
 }

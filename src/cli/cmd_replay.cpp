@@ -49,7 +49,31 @@ std::string replayReadText(const std::string& path) {
   return ss.str();
 }
 
+/// A sweep output given as TRAJ.csv: say what it is and what to do with it. Looks at the first
+/// 64 KiB of a regular file only (readCsv() names every other problem).
+void refuseSweepOutput(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return;
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(&head[0], static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (io::isSweepOutput(head))
+    throw UsageError("replay: '" + path + "' is a sweep output (one summary row per run of `acuav sweep`), "
+                     "not a trajectory; summarize it with `acuav sweep-report " + path +
+                     " --out-dir DIR`, or replay one run: `acuav simulate --scenario S --set PATH=VALUE "
+                     "--out run.csv` writes its trajectory");
+}
+
 int runReplay(const ReplayArgs& a) {
+  CommandFiles files;  // the page may not replace its CSV or --params
+  files.input("TRAJ.csv", a.csv);
+  files.input("--params", a.model.path);
+  files.output("--out", a.out);
+  files.check();
+  if (const std::size_t bad = io::invalidUtf8Offset(a.title); bad != std::string::npos)
+    throw UsageError("--title: not valid UTF-8 (byte " + std::to_string(bad + 1) + " of the title); give it in UTF-8");
+  refuseSweepOutput(a.csv);
   io::CsvTable table;
   try {
     table = io::readCsv(a.csv);
@@ -60,15 +84,15 @@ int runReplay(const ReplayArgs& a) {
     throw UsageError(std::string("replay: ") + e.what());
   }
   const Model model = a.model.load();
-  const std::string source = std::filesystem::path(a.csv).filename().string();
+  const std::string source = io::replaceInvalidUtf8(std::filesystem::path(a.csv).filename().string());
   const std::string title = a.title.empty() ? "acuav replay: " + source : a.title;
   const std::string data = io::replayDataJson(table, model, title, source);
   const std::string tmpl_path = replayTemplatePath();
   const std::string page = io::fillReplayTemplate(replayReadText(tmpl_path), tmpl_path, title, data);
 
-  io::AtomicFile out(a.out);  // std::invalid_argument (exit 2) for an unwritable path
-  out.stream() << page;
-  out.commit();
+  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
+  out->stream() << page;
+  out->commit();
   const double t0 = table.rows.front()[table.column("t")], t1 = table.rows.back()[table.column("t")];
   std::fprintf(stderr, "acuav replay: %zu rows, t = %s ... %s s -> %s (%.2f MB)\n", table.rows.size(),
                formatNumber(t0).c_str(), formatNumber(t1).c_str(), a.out.c_str(),
@@ -86,10 +110,10 @@ const CommandRegistrar kReplayRegistrar{Command{
                                     "with or without --reactions and --stewart)")
           ->required()
           ->type_name("TRAJ.csv");
-      sub.add_option("--out", a->out, "output HTML page (written to a temporary file, renamed on success)")
+      sub.add_option("--out", a->out, "output HTML page (written to a temporary file, renamed on success; missing folders are created); not the CSV")
           ->required()
           ->type_name("flight.html");
-      sub.add_option("--title", a->title, "title of the page (default: 'acuav replay: TRAJ.csv')")
+      sub.add_option("--title", a->title, "title of the page, UTF-8 (default: 'acuav replay: TRAJ.csv')")
           ->type_name("T");
       a->model.add(sub);
       sub.footer(
@@ -105,7 +129,8 @@ const CommandRegistrar kReplayRegistrar{Command{
           "Page template: $ACUAV_REPLAY_TEMPLATE, else <dir of acuav>/replay/replay_template.html\n"
           "(build tree), else <dir>/../share/acuav/replay/ (installed).\n"
           "Exit status: 0 success; 2 bad input (unreadable or bad CSV: missing columns, NaN, no\n"
-          "rows; bad --params; unwritable --out), nothing is written then; 1 the page template is\n"
+          "rows, a sweep output; bad --params; --title not UTF-8; unwritable --out, or --out the\n"
+          "same file as an input), nothing is written then; 1 the page template is\n"
           "missing (not built: node and npm were not found at configure time).");
       return [a]() { return runReplay(*a); };
     }}};

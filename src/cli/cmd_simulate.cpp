@@ -39,16 +39,6 @@ struct SimulateArgs {
   bool quiet = false;
 };
 
-/// Opens `path` through io::AtomicFile (temporary file, renamed on commit()); a path that cannot
-/// be written is bad input (exit 2), named with the flag.
-std::unique_ptr<io::AtomicFile> openSimulateOutput(const char* flag, const std::string& path) {
-  try {
-    return std::make_unique<io::AtomicFile>(path);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string(flag) + ": " + e.what());
-  }
-}
-
 std::string shortNum(double v, int digits = 6) { return io::formatShort(v, digits); }
 
 /// Prints progress on stderr once the run has taken a second of wall time, then every second.
@@ -287,6 +277,13 @@ Scenario loadSimulateScenario(const SimulateArgs& a) {
       throw UsageError(std::string(flag) + ": only for a closed-loop scenario (one with a \"controller\"); '" +
                        src.path + "' is open loop");
   }
+  CommandFiles files;  // no output may be another output or an input
+  addScenarioInputs(files, src);
+  files.input("--params", a.model.path);
+  files.input("--controller-params", a.controller_params);
+  files.output("--out", a.out);
+  if (closed && a.metrics != "-") files.output("--metrics", metricsPath(a));
+  files.check();
   Scenario s = src.load(ov);
   for (const auto& w : s.warnings) std::cerr << "acuav: warning: " << src.path << ": " << w << "\n";
   RunOverrides(a).apply(s);
@@ -311,10 +308,10 @@ int runSimulate(const SimulateArgs& a) {
 
   // 2. Outputs: opened (and checked) before the run, committed after it; the header now, the
   //    rows as they come.
-  const std::unique_ptr<io::AtomicFile> out = openSimulateOutput("--out", a.out);
+  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
   const bool metrics_stdout = a.metrics == "-";
   const std::string mpath = closed && !metrics_stdout ? metricsPath(a) : std::string();
-  const std::unique_ptr<io::AtomicFile> mout = mpath.empty() ? nullptr : openSimulateOutput("--metrics", mpath);
+  const std::unique_ptr<io::AtomicFile> mout = mpath.empty() ? nullptr : openOutput("--metrics", mpath);
   io::ScenarioCsvObserver csv(out->stream(), closed);
   LegPeaks peaks;
   addExtraColumns(csv.writer(), a, s.model, s.loads, peaks);
@@ -334,6 +331,7 @@ int runSimulate(const SimulateArgs& a) {
   out->commit();
   if (a.stewart) std::cerr << legSingularNote(peaks, s.model.phi3pp);
   if (!closed) {
+    if (a.quiet) return 0;
     reportRun(s.name, label, s.t0, res.integration, a.out);
     if (a.stewart) std::cerr << "acuav simulate: " << legPeaksLine(peaks) << "\n";
     return 0;
@@ -346,14 +344,16 @@ int runSimulate(const SimulateArgs& a) {
     mout->stream() << doc;
     mout->commit();
   }
+  if (metrics_stdout) std::cout << doc;  // the data asked for: also with --quiet
+  const int status = a.check && !res.allPassed() ? 3 : 0;
+  if (a.quiet) return status;
   std::ostream& summary = metrics_stdout ? std::cerr : std::cout;
   summary << io::formatSummary(s.name, res.metrics, res.targets, stats);
   if (a.stewart) summary << "  " << legPeaksLine(peaks) << "\n";
   summary << "  metrics every " << shortNum(res.metrics_dt) << " s of the integration; wrote " << a.out << " and "
           << (metrics_stdout ? std::string("the metrics to stdout") : mpath) << "\n";
-  if (metrics_stdout) std::cout << doc;
   reportRun(s.name, label, s.t0, res.integration, a.out);
-  return a.check && !res.allPassed() ? 3 : 0;
+  return status;
 }
 
 const CommandRegistrar kSimulateRegistrar{Command{
@@ -420,8 +420,8 @@ const CommandRegistrar kSimulateRegistrar{Command{
                      "closed loop: the CONTROLLER's model has every mass times S (robustness check); the plant is unchanged")
           ->type_name("S");
       sub.add_flag("--check", a->check, "closed loop: exit status 3 when a target of the scenario is missed");
-      sub.add_flag("--quiet", a->quiet, "no progress lines (the final statistics are still printed)");
-      sub.add_option("--out", a->out, "output CSV (written to a temporary file, renamed on success)")
+      sub.add_flag("--quiet", a->quiet, "print nothing but warnings and errors: no progress, statistics or closed-loop summary (--metrics - still writes the metrics to stdout)");
+      sub.add_option("--out", a->out, "output CSV (written to a temporary file, renamed on success; missing folders are created)")
           ->required()
           ->type_name("traj.csv");
       sub.footer(
@@ -438,6 +438,8 @@ const CommandRegistrar kSimulateRegistrar{Command{
           "Closed loop: also writes the metrics (tracking errors, reached values, maxima, rotor speeds,\n"
           "  targets; sampled every 10 ms of the integration, whatever --dt-out) and prints a\n"
           "  one-screen summary on stdout (lengths in mm).\n"
+          "Files: missing folders of --out and --metrics are created. Two outputs that are one file, or\n"
+          "  an output that is an input (--scenario, --params, ...), are refused before anything is written.\n"
           "A run that takes more than a second prints progress on stderr; at the end it prints the\n"
           "integrator statistics and the wall time (stderr). An event of the scenario (ground, tilt\n"
           "limit) ends the run early; its time is the last row.\n"

@@ -96,6 +96,10 @@ int runSweep(const SweepArgs& a) {
   // 1. The scenario, read once; the base must itself be a valid scenario.
   SweepPlan plan;
   plan.source = readScenarioSource(a.scenario);
+  CommandFiles files;  // --out may not be the scenario or a file it reads
+  addScenarioInputs(files, plan.source);
+  files.output("--out", a.out);
+  files.check();
   const Scenario base = plan.source.load();  // every check of the file, with its message
   for (const auto& w : base.warnings) std::cerr << "acuav: warning: " << plan.source.path << ": " << w << "\n";
   try {
@@ -128,7 +132,7 @@ int runSweep(const SweepArgs& a) {
   const unsigned jobs = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(jobs_wanted, count)));
 
   // 3. The output: fails now if it cannot be written.
-  const std::unique_ptr<io::AtomicFile> out = openSweepOut(a.out);
+  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
 
   // 4. The runs: this shard's are indices shard_k - 1, shard_k - 1 + shard_n, ...
   const auto start = std::chrono::steady_clock::now();
@@ -166,6 +170,7 @@ int runSweep(const SweepArgs& a) {
     event += r.status == RunSummary::Status::kEvent;
   }
   out->commit();
+  if (a.quiet) return 0;
   std::cerr << "acuav sweep: " << count << " of " << plan.runs << " runs";
   if (shard_n > 1) std::cerr << " (shard " << shard_k << "/" << shard_n << ")";
   std::cerr << " in " << sweepSeconds(wall()) << " s wall on " << jobs << (jobs == 1 ? " thread" : " threads") << ": "
@@ -222,8 +227,8 @@ const char* const kSweepFooter =
     "  acuav sweep --scenario mission --sample 'params.m1*=uniform(0.9,1.1)' --runs 1000 \\\n"
     "              --seed 1 --jobs 2 --out mc.csv\n"
     "Exit status: 0 success (also with failed runs); 2 bad input (scenario, --vary, --sample,\n"
-    "  --runs, --seed, --shard, --jobs, --t-end, unwritable --out), one line on stderr; the\n"
-    "  previous --out stays intact.";
+    "  --runs, --seed, --shard, --jobs, --t-end, unwritable --out, --out the same file as the\n"
+    "  scenario or a parameter file it reads), one line on stderr; the previous --out stays intact.";
 
 const CommandRegistrar kSweep{Command{
     "sweep",
@@ -247,8 +252,8 @@ const CommandRegistrar kSweep{Command{
       sub.add_option("--jobs", a->jobs, "threads (default 1; 0 = one per core)")->type_name("N");
       sub.add_option("--shard", a->shard, "run only the K-th of N round-robin slices of the grid (1-based)")
           ->type_name("K/N");
-      sub.add_flag("--quiet", a->quiet, "no progress lines");
-      sub.add_option("--out", a->out, "summary CSV (written to a temporary file, renamed on success)")
+      sub.add_flag("--quiet", a->quiet, "print nothing but warnings and errors (no progress, no final counts)");
+      sub.add_option("--out", a->out, "summary CSV (written to a temporary file, renamed on success; missing folders are created)")
           ->required()
           ->type_name("sweep.csv");
       sub.footer(kSweepFooter);

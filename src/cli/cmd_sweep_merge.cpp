@@ -24,6 +24,10 @@ struct MergeArgs {
 };
 
 int runMerge(const MergeArgs& a) {
+  CommandFiles files;  // --out may not be one of the shards
+  for (const std::string& name : a.inputs) files.input("shard", name);
+  files.output("--out", a.out);
+  files.check();
   struct Line {
     std::size_t index;
     std::size_t file, line;
@@ -88,7 +92,7 @@ int runMerge(const MergeArgs& a) {
                      " runs missing (runs " + missing + (runs - rows.size() > shown ? ", ..." : "") +
                      "); give the outputs of every shard 1/N ... N/N");
   }
-  const std::unique_ptr<io::AtomicFile> out = openSweepOut(a.out);
+  const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
   std::ostream& os = out->stream();
   os << first << '\n' << header << '\n';
   for (const Line& r : rows) os << r.text;
@@ -103,7 +107,7 @@ const CommandRegistrar kSweepMerge{Command{
     "Merge the outputs of `acuav sweep --shard K/N` (all N) into the output of the unsharded sweep",
     [](CLI::App& sub) -> std::function<int()> {
       auto a = std::make_shared<MergeArgs>();
-      sub.add_option("--out", a->out, "merged CSV (written to a temporary file, renamed on success)")
+      sub.add_option("--out", a->out, "merged CSV (written to a temporary file, renamed on success; missing folders are created); not one of the shards")
           ->required()
           ->type_name("sweep.csv");
       sub.add_option("shards", a->inputs, "the outputs of the shards, in any order")->required()->type_name("SHARD.csv");

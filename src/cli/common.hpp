@@ -1,7 +1,8 @@
 /// \file common.hpp
 /// \brief Helpers shared by the `acuav` subcommands: strict number and vector parsing, the
-///        `--params` option (with warnings on stderr), the load switches (`--no-aero`, ...) and
-///        17-significant-digit output that never prints NaN.
+///        `--params` option (with warnings on stderr), the load switches (`--no-aero`, ...),
+///        17-significant-digit output that never prints NaN, and the output files (distinct from
+///        each other and from the inputs, missing folders created, written atomically).
 ///
 /// Every parse error throws acuav::cli::UsageError with a one-line message that names the flag
 /// (or the input line) and says what was expected and what came; main() prints it and exits 2.
@@ -12,12 +13,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <utility>
 #include <vector>
 
 #include "acuav/dynamics/aerodynamics.hpp"
+#include "acuav/io/atomic_file.hpp"
 #include "acuav/io/number_format.hpp"
 #include "acuav/io/params_json.hpp"
 #include "acuav/model.hpp"
@@ -183,5 +189,98 @@ struct LoadFlags {
     return o;
   }
 };
+
+// ---- input and output files ------------------------------------------------------------------
+
+/// The files one subcommand reads and writes, each with the flag that names it. check() runs
+/// before any output is opened: it refuses two outputs that are one file, and an output that is
+/// one of the inputs (either would destroy data: the writers share the destination, or the
+/// input is replaced by the output). Two paths are one file when they resolve to the same
+/// absolute path (std::filesystem::weakly_canonical: "./", "../" and symbolic links), or when
+/// both exist and are the same file (a hard link). Outputs that are not regular files
+/// (/dev/null, a FIFO, a terminal) and "-" (stdout) are not compared; empty names are left to
+/// the checks of the subcommand.
+class CommandFiles {
+ public:
+  /// A file read, e.g. input("--scenario", path) or input("TRAJ.csv", path).
+  void input(const std::string& flag, const std::string& path) { add(inputs_, flag, path); }
+  /// A file written.
+  void output(const std::string& flag, const std::string& path) { add(outputs_, flag, path); }
+
+  /// \throws UsageError naming both flags and paths, e.g.
+  ///   "--metrics 'f.csv': the same file as --out 'f.csv'; give each output its own file".
+  void check() const {
+    for (std::size_t i = 0; i < outputs_.size(); ++i) {
+      const File& o = outputs_[i];
+      if (!o.compared) continue;
+      for (std::size_t j = 0; j < i; ++j)
+        if (outputs_[j].compared && sameFile(outputs_[j], o))
+          throw UsageError(o.label() + ": the same file as " + outputs_[j].label() + "; give each output its own file");
+      for (const File& in : inputs_)
+        if (in.compared && sameFile(in, o))
+          throw UsageError(o.label() + ": the same file as the input " + in.label() +
+                           "; write the output to another file (the input would be replaced)");
+    }
+  }
+
+ private:
+  struct File {
+    std::string flag, path;
+    std::filesystem::path resolved;
+    bool compared = false;
+    std::string label() const { return flag + " '" + path + "'"; }
+  };
+
+  static void add(std::vector<File>& files, const std::string& flag, const std::string& path) {
+    namespace fs = std::filesystem;
+    File f{flag, path, {}, false};
+    std::error_code ec;
+    if (!path.empty() && path != "-") {
+      const fs::file_status st = fs::status(path, ec);
+      const bool special = !ec && fs::exists(st) && !fs::is_regular_file(st);
+      f.resolved = fs::weakly_canonical(fs::absolute(path, ec), ec);
+      f.compared = !special && !ec;
+    }
+    files.push_back(std::move(f));
+  }
+
+  static bool sameFile(const File& a, const File& b) {
+    if (a.resolved == b.resolved) return true;
+    std::error_code ec;
+    return std::filesystem::equivalent(a.resolved, b.resolved, ec) && !ec;  // false unless both exist
+  }
+
+  std::vector<File> inputs_, outputs_;
+};
+
+/// Opens an output file of a subcommand through io::AtomicFile (a temporary file beside it,
+/// renamed over it by commit()). Missing parent folders are created first, as `mkdir -p` does;
+/// they stay even if the command fails later.
+/// \throws UsageError naming the flag: a parent that is a file rather than a folder, a folder
+///         that cannot be created, a path that names a folder, a file that cannot be written.
+inline std::unique_ptr<io::AtomicFile> openOutput(const std::string& flag, const std::string& path) {
+  namespace fs = std::filesystem;
+  const std::string label = flag + " '" + path + "'";
+  const fs::path p(path);
+  if (!path.empty() && !p.has_filename()) throw UsageError(label + ": expected a file name, got a folder");
+  const fs::path parent = p.parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec)) {
+    fs::path prefix;
+    for (const fs::path& part : parent) {
+      prefix /= part;
+      if (fs::exists(prefix, ec) && !fs::is_directory(prefix, ec))
+        throw UsageError(label + ": cannot create the folder '" + parent.string() + "': '" + prefix.string() +
+                         "' is a file, not a folder");
+    }
+    fs::create_directories(parent, ec);
+    if (ec) throw UsageError(label + ": cannot create the folder '" + parent.string() + "': " + ec.message());
+  }
+  try {
+    return std::make_unique<io::AtomicFile>(path);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(flag + ": " + e.what());
+  }
+}
 
 }  // namespace acuav::cli

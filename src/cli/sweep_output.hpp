@@ -21,16 +21,6 @@ namespace acuav::cli {
 /// whole grid, and what defines the sweep. sweep-merge requires it to be identical in all shards.
 constexpr const char* kSweepMagic = "# acuav-sweep/1 runs=";
 
-/// --out through io::AtomicFile (a temporary file, renamed by commit()), opened before any work;
-/// a path that cannot be written is bad input (exit 2).
-inline std::unique_ptr<io::AtomicFile> openSweepOut(const std::string& path) {
-  try {
-    return std::make_unique<io::AtomicFile>(path);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--out: ") + e.what());
-  }
-}
-
 /// A CSV-safe text: no commas, quotes or line breaks; at most 160 characters.
 inline std::string csvSafe(std::string text) {
   for (char& c : text) {

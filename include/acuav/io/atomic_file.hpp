@@ -3,9 +3,11 @@
 ///        truncated file behind and never destroys the previous one. Needs the standard library
 ///        only (no Eigen, no JSON).
 ///
-/// The content goes to a temporary file "<path>.tmp.<pid>" next to the destination (the same
-/// directory, so the same file system); commit() flushes it, checks the stream, fsyncs it,
-/// renames it over <path>, which the operating system does atomically, and fsyncs the directory:
+/// The content goes to a temporary file "<path>.tmp.<pid>.<n>" next to the destination (the same
+/// directory, so the same file system; <n> counts the temporary files of the process and the
+/// file is created exclusively, so no two writers share one, in one process or in two);
+/// commit() flushes it, checks the stream, fsyncs it, renames it over <path>, which the
+/// operating system does atomically, and fsyncs the directory:
 /// a reader sees either the old file or the complete new one, and after a power loss the
 /// destination is either the old file or the complete new one too (POSIX; on Windows only the
 /// rename is done). Without commit() (an exception, an early return) the destructor
@@ -21,8 +23,9 @@
 ///  - `path` is a symbolic link: the file it points to is replaced; the link stays.
 ///  - `path` exists and is not a regular file (/dev/null, /dev/stdout, a FIFO): it is written
 ///    directly, without a temporary file (renaming over a device would replace the device).
-///  - Two AtomicFile objects of one process must not write the same path at the same time
-///    (they would share the temporary name).
+///  - Two AtomicFile objects that write the same path at the same time each have their own
+///    temporary file; the last commit() wins. (A caller that writes several outputs should refuse
+///    two that name one file before opening them: the CLI does, src/cli/common.hpp.)
 ///
 /// Errors (each message names the path and, where the system gave one, strerror(errno)):
 ///  - std::invalid_argument from the constructor: an empty path, a directory, or a path whose
@@ -32,6 +35,7 @@
 ///    that failed. The previous file is intact and the temporary file is removed.
 #pragma once
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -54,7 +58,7 @@ namespace acuav::io {
 /// An output file written to a temporary file and renamed on commit() (see the file comment).
 class AtomicFile {
  public:
-  /// Opens "<path>.tmp.<pid>" for writing (binary, truncated).
+  /// Opens "<path>.tmp.<pid>.<n>" for writing (binary, truncated).
   /// \throws std::invalid_argument naming the path: empty, a directory, or not writable.
   explicit AtomicFile(const std::string& path) : path_(path) {
     namespace fs = std::filesystem;
@@ -69,10 +73,14 @@ class AtomicFile {
     if (target_.empty()) target_ = path;
     const fs::file_status st = fs::status(target_, ec);
     direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st);  // /dev/null, a FIFO, ...
-    tmp_ = direct_ ? target_ : target_ + ".tmp." + std::to_string(processId());
+    tmp_ = direct_ ? target_ : reserveTemporary(target_);
+    if (tmp_.empty())
+      throw std::invalid_argument("output file '" + path + "': cannot create a temporary file beside it "
+                                  "(1000 names '" + target_ + ".tmp.*' exist)");
     errno = 0;
     if (!buf_.open(tmp_, std::ios::out | std::ios::binary | std::ios::trunc)) {
       const int err = errno;
+      if (!direct_) fs::remove(tmp_, ec);  // reserved by reserveTemporary(), if it could be
       throw std::invalid_argument("output file '" + path + "': cannot write " +
                                   (direct_ ? std::string("it") : "the temporary file '" + tmp_ + "'") +
                                   ": " + (err ? std::strerror(err) : "cannot open"));
@@ -178,6 +186,29 @@ class AtomicFile {
 #endif
   }
 
+  /// A temporary name "<target>.tmp.<pid>.<n>" that no other writer has: <n> is this process's
+  /// count of names handed out, and on POSIX the file is created with O_EXCL (a name that exists,
+  /// e.g. left by a killed process of the same pid, is skipped). When the file cannot be created
+  /// at all (a missing directory), the name is returned and the caller's open reports why; ""
+  /// when 1000 names in a row exist.
+  static std::string reserveTemporary(const std::string& target) {
+    static std::atomic<unsigned long> count{0};  // one per program: an inline function's static
+    const std::string prefix = target + ".tmp." + std::to_string(processId()) + ".";
+    std::string name = prefix + std::to_string(count.fetch_add(1) + 1);
+#if !defined(_WIN32)
+    for (int attempt = 0; attempt < 1000; ++attempt, name = prefix + std::to_string(count.fetch_add(1) + 1)) {
+      const int fd = ::open(name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (fd >= 0) {
+        ::close(fd);
+        break;
+      }
+      if (errno != EEXIST) break;
+      if (attempt == 999) return "";
+    }
+#endif
+    return name;
+  }
+
   static long processId() {
 #if defined(_WIN32)
     return static_cast<long>(_getpid());
@@ -188,7 +219,7 @@ class AtomicFile {
 
   std::string path_;    ///< as given
   std::string target_;  ///< the file replaced: path_, or the target of a symbolic link
-  std::string tmp_;     ///< "<target>.tmp.<pid>", or target_ when direct_
+  std::string tmp_;     ///< "<target>.tmp.<pid>.<n>", or target_ when direct_
   /// A filebuf that remembers errno of its first failed write (a later call may change errno).
   class Buffer : public std::filebuf {
    public:

@@ -82,6 +82,68 @@ inline void validateReplayTable(const CsvTable& table, const std::string& path) 
   }
 }
 
+/// Whether `head`, the first bytes of a file, is the start of an output of `acuav sweep` or
+/// `acuav sweep-merge` (src/cli/sweep_output.hpp) rather than a trajectory: its first line is the
+/// format tag "# acuav-sweep/...", or its header starts with the column "run" and has the
+/// columns status, reason and t_final of a sweep row.
+inline bool isSweepOutput(const std::string& head) {
+  if (head.rfind("# acuav-sweep/", 0) == 0) return true;
+  const std::string header = head.substr(0, head.find('\n'));
+  return header.rfind("run,", 0) == 0 && header.find(",status,reason,t_final,") != std::string::npos;
+}
+
+namespace detail {
+
+/// The UTF-8 sequence at s[i] (Unicode Standard, Section 3.9, Table 3-7: no overlong forms, no
+/// surrogates, nothing above U+10FFFF): its length 1 ... 4 if it is well formed, else minus the
+/// length of its maximal ill-formed subpart (the bytes one U+FFFD replaces).
+inline int utf8Sequence(const std::string& s, std::size_t i) {
+  const auto byte = [&s](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = byte(i);
+  if (c < 0x80) return 1;
+  int n = 0;
+  unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+  if (c >= 0xC2 && c <= 0xDF) n = 2;
+  else if (c == 0xE0) n = 3, lo = 0xA0;
+  else if (c >= 0xE1 && c <= 0xEF) n = 3, hi = c == 0xED ? 0x9F : 0xBF;
+  else if (c == 0xF0) n = 4, lo = 0x90;
+  else if (c >= 0xF1 && c <= 0xF3) n = 4;
+  else if (c == 0xF4) n = 4, hi = 0x8F;
+  else return -1;  // 0x80 ... 0xC1, 0xF5 ... 0xFF never start a sequence
+  for (int k = 1; k < n; ++k) {
+    if (i + static_cast<std::size_t>(k) >= s.size()) return -k;
+    const unsigned char d = byte(i + static_cast<std::size_t>(k));
+    if (d < (k == 1 ? lo : 0x80) || d > (k == 1 ? hi : 0xBF)) return -k;
+  }
+  return n;
+}
+
+}  // namespace detail
+
+/// The offset of the first byte of `s` that is not part of well-formed UTF-8, or npos.
+inline std::size_t invalidUtf8Offset(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const int n = detail::utf8Sequence(s, i);
+    if (n < 0) return i;
+    i += static_cast<std::size_t>(n);
+  }
+  return std::string::npos;
+}
+
+/// `s` with each maximal ill-formed subpart replaced by U+FFFD (the Unicode recommendation), so
+/// that any text, e.g. a file name, can go into the page.
+inline std::string replaceInvalidUtf8(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size();) {
+    const int n = detail::utf8Sequence(s, i);
+    if (n > 0) out.append(s, i, static_cast<std::size_t>(n));
+    else out += "\xEF\xBF\xBD";  // U+FFFD
+    i += static_cast<std::size_t>(n > 0 ? n : -n);
+  }
+  return out;
+}
+
 namespace detail {
 
 /// Shortest round-trip decimal of a finite double (valid JSON: "1e-05", "-0", "3.25").
@@ -139,10 +201,15 @@ inline std::string htmlEscape(const std::string& s) {
 /// (metres and radians: b0 d0 l0 h0 h1 c1 c2 tp hf lf h_hub r_shaft gamma phi3pp blade_radius)
 /// and the columns of replayRequiredColumns() and those of replayOptionalColumns() present.
 /// \pre validateReplayTable(table, ...) passed.
-/// \throws InvalidParameterError for an invalid Stewart geometry (gamma, b0, d0, l0).
+/// \throws InvalidParameterError for an invalid Stewart geometry (gamma, b0, d0, l0);
+///         std::invalid_argument if `title` or `source` is not UTF-8 (replaceInvalidUtf8()).
 inline std::string replayDataJson(const CsvTable& table, const Model& model, const std::string& title,
                                   const std::string& source) {
   (void)stewart::Geometry::fromModel(model);  // validates gamma in (0, pi) and the radii
+  for (const std::string* text : {&title, &source})
+    if (const std::size_t bad = invalidUtf8Offset(*text); bad != std::string::npos)
+      throw std::invalid_argument(std::string("replay page: the ") + (text == &title ? "title" : "source") +
+                                  " is not UTF-8 (byte " + std::to_string(bad + 1) + ")");
   std::string out;
   out.reserve(64 + table.rows.size() * 24 * 20);
   out += "{\"schema\":";

@@ -75,7 +75,11 @@ inline std::string resolveScenario(const std::string& arg, const std::vector<std
     if (!fs::is_directory(dir, ec)) continue;
     searched.push_back(fs::weakly_canonical(dir, ec).string());
     for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (entry.path().extension() == ".json") found.push_back(entry.path().stem().string());
+      if (entry.path().extension() == ".json") {
+        std::string name = entry.path().stem().string();  // listed as documented: open-loop
+        std::replace(name.begin(), name.end(), '_', '-');
+        found.push_back(name);
+      }
   }
   std::string msg = "unknown scenario '" + arg + "'";
   if (!searched.empty()) {

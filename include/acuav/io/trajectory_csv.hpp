@@ -197,7 +197,7 @@ class ScenarioCsvObserver {
 };
 
 /// Writes the rows of a closed-loop log as CSV (the base columns and the controller's), through
-/// AtomicFile: to "<path>.tmp.<pid>", renamed over `path` at the end, so a failed write leaves a
+/// AtomicFile: to "<path>.tmp.<pid>.<n>", renamed over `path` at the end, so a failed write leaves a
 /// previous file intact.
 /// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
 ///         directory, no permission); std::runtime_error naming the column and t for a value that
