@@ -220,6 +220,7 @@ TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value writt
   // Reference: the same change written into a copy of the file.
   std::ifstream in(scenarioFile("mission"));
   nlohmann::json j = nlohmann::json::parse(in, nullptr, true, true);
+  j["controller"]["params"] = j["params"];  // --set params.NAME changes the plant only
   j["params"] = {{"m1", 0.65}};
   j["controller"]["reference"]["yaw"][0]["to_deg"] = 30.0;
   j["time"]["t_end"] = 4.0;

@@ -25,6 +25,7 @@
 #include "acuav/io/trajectory_csv.hpp"
 #include "acuav/scenario/run.hpp"
 #include "cli_run.hpp"
+#include "sweep_file.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
@@ -48,40 +49,8 @@ std::size_t lines(const std::string& s) {
   return n;
 }
 
-std::vector<std::string> split(const std::string& line, char sep = ',') {
-  std::vector<std::string> f;
-  std::stringstream ss(line);
-  for (std::string x; std::getline(ss, x, sep);) f.push_back(x);
-  if (!line.empty() && line.back() == sep) f.emplace_back();
-  return f;
-}
-
-/// A sweep output: the first line, the header and the rows as fields.
-struct Sweep {
-  std::string first;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    FAIL("no column " << name);
-    return 0;
-  }
-};
-
-Sweep readSweep(const std::string& file) {
-  std::ifstream f(file);
-  Sweep s;
-  std::string line;
-  std::getline(f, s.first);
-  std::getline(f, line);
-  s.header = split(line);
-  while (std::getline(f, line)) {
-    s.rows.push_back(split(line));
-    REQUIRE(s.rows.back().size() == s.header.size());
-  }
-  return s;
-}
+using Sweep = acuav::test::SweepFile;
+Sweep readSweep(const std::string& file) { return acuav::test::readSweepFile(file); }
 
 void writeFile(const std::string& file, const std::string& text) {
   std::ofstream f(file, std::ios::binary);
@@ -278,6 +247,9 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
       {ol + "--vary torques.T233=1,2" + o, "expected a number"},
       {ol + "--vary time.t_end=1 --vary time.t_end=2" + o, "varied twice"},
       {ol + "--vary time.t_end=1,-1" + o, "sweep run 1 (time.t_end = -1)"},
+      {ol + "--vary 'time.t_end*=1,x'" + o, "value 2"},
+      {ol + "--vary 'time.t_end*=1,-1'" + o, "sweep run 1 (time.t_end = -"},
+      {ol + "--vary '*=1'" + o, "expected PATH=SPEC"},
       {ol + "--shard 0/2" + o, "--shard"},
       {ol + "--shard 3/2" + o, "--shard"},
       {ol + "--shard 1" + o, "--shard"},
@@ -305,6 +277,17 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
   const std::string a2 = path("a2.csv");
   writeFile(a2, slurp(a));
   writeFile(path("junk.csv"), "run,x\n0,1\n");
+  // A garbage field in a row: a's text with one field replaced (the row of run 0, line 3).
+  auto corrupt = [&](const std::string& name, std::size_t column, const std::string& value) {
+    const std::string t = slurp(a);
+    const std::size_t row = t.find('\n', t.find('\n') + 1) + 1;
+    std::size_t from = row;
+    for (std::size_t c = 0; c < column; ++c) from = t.find(',', from) + 1;
+    const std::size_t to = t.find_first_of(",\n", from);
+    writeFile(path(name), t.substr(0, from) + value + t.substr(to));
+    return "'" + path(name) + "' '" + b + "'";
+  };
+  const Sweep as = readSweep(a);
   std::string renamed = slurp(b);  // b's first line with another column header
   renamed.replace(renamed.find("\nrun,") + 5, 1, "T");
   const std::string b2 = path("b2.csv");
@@ -318,6 +301,15 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
       {"'" + a + "'", "1 of 2 runs missing (runs 1)"},
       {"'" + path("junk.csv") + "'", "not an acuav sweep output"},
       {"'" + path("none.csv") + "'", "cannot open"},
+      // Every field is checked against its column (reference: the format docs/cli.md gives).
+      {corrupt("g1.csv", as.col("t_final"), "garbage"),
+       "g1.csv' line 3, column 't_final' (" + std::to_string(as.col("t_final") + 1) + "): expected a number, got 'garbage'"},
+      {corrupt("g2.csv", as.col("status"), "okay"), "column 'status' (" + std::to_string(as.col("status") + 1) + "): expected ok, event or failed"},
+      {corrupt("g3.csv", as.col("steps"), "1.5"), "column 'steps'"},
+      {corrupt("g4.csv", as.col(kAmplitude), "1e5x"), "column '" + kAmplitude + "'"},
+      {corrupt("g5.csv", as.col("x"), "0,1"), "g5.csv' line 3: " + std::to_string(as.header.size() + 1) + " fields, the header has"},
+      {corrupt("g6.csv", as.col("reason"), "\"quoted\""), "column 'reason'"},
+      {corrupt("g7.csv", 0, "x"), "column 'run' (1): expected a run number from 0 to 1"},
   };
   for (const auto& [args, needle] : merges) {
     writeFile(out, "previous output\n");

@@ -137,8 +137,8 @@ TEST_CASE("acuav sweep --sample params.m1 in closed loop: the plant's mass is dr
   sweepTo(cl + at + "--vary controller.params.m1=0.5243", "clv.csv");
   const SampledSweep v = loadSweep(file("clv.csv"));
   REQUIRE(v.runs() == 1);
-  // The controller following the plant (the file's default) tracks differently: a control.
-  sweepTo(cl + at, "clf.csv");
+  // model.m1 moves the controller's mass with the plant's, so it tracks differently: a control.
+  sweepTo(cl + "--vary 'model.m1=" + value + "' --vary 'initial.q.x=" + x + "' ", "clf.csv");
   const SampledSweep f = loadSweep(file("clf.csv"));
   const std::size_t from = s.column("status");
   REQUIRE(v.column("status") == from + 1);

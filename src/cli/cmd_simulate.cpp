@@ -170,7 +170,6 @@ struct RunOverrides {
     const std::string method = std::string(integratorName(I.kind)) + (kind ? " (--integrator)" : " (the scenario's integrator.method)");
     auto cvodeOnly = [&](const char* flag, bool given) {
       if (given && rk4) throw UsageError(std::string(flag) + ": only for the CVODE integrators; the integrator is " + method);
-    if (max_total_steps) I.max_total_steps = *max_total_steps;
     };
     cvodeOnly("--rtol", rtol.has_value());
     cvodeOnly("--atol", atol.has_value());
@@ -181,6 +180,7 @@ struct RunOverrides {
     if (atol) I.atol = *atol;
     if (rk4_step) I.rk4_step = *rk4_step;
     if (max_steps) I.max_steps = *max_steps;
+    if (max_total_steps) I.max_total_steps = *max_total_steps;
     if (jacobian) I.jacobian = *jacobian;
     if (s.controller && I.jacobian == JacobianKind::kExact && !rk4)
       throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use "
@@ -339,7 +339,8 @@ int runSimulate(const SimulateArgs& a) {
 
   // 4. Metrics and the one-screen summary (stdout; stderr when the metrics go to stdout).
   const IntegratorStats& stats = res.integration.stats;
-  const std::string doc = io::metricsJson(s.name, res.metrics, res.targets, stats);
+  const std::vector<ParameterDifference> differences = modelDifferences(s);
+  const std::string doc = io::metricsJson(s.name, res.metrics, res.targets, stats, differences);
   if (mout) {
     mout->stream() << doc;
     mout->commit();
@@ -348,7 +349,7 @@ int runSimulate(const SimulateArgs& a) {
   const int status = a.check && !res.allPassed() ? 3 : 0;
   if (a.quiet) return status;
   std::ostream& summary = metrics_stdout ? std::cerr : std::cout;
-  summary << io::formatSummary(s.name, res.metrics, res.targets, stats);
+  summary << io::formatSummary(s.name, res.metrics, res.targets, stats, &differences);
   if (a.stewart) summary << "  " << legPeaksLine(peaks) << "\n";
   summary << "  metrics every " << shortNum(res.metrics_dt) << " s of the integration; wrote " << a.out << " and "
           << (metrics_stdout ? std::string("the metrics to stdout") : mpath) << "\n";
@@ -369,19 +370,14 @@ const CommandRegistrar kSimulateRegistrar{Command{
       a->model.add(sub);
       a->model.option->description(
           "the PLANT's parameters: a JSON parameter file (keys m1 ... omega_switch, gamma, phi3pp; docs/cli.md); "
-          "any subset overrides Table 6.1; replaces the scenario's \"params\". In closed loop the controller's "
-          "model follows it unless the scenario has \"controller.params\" or --controller-params is given");
+          "any subset overrides Table 6.1; replaces the scenario's \"params\". In closed loop the controller "
+          "keeps the scenario's nominal model (its \"controller.params\", else its \"params\") unless "
+          "--controller-params is given");
       sub.add_option("--controller-params", a->controller_params,
                      "closed loop: the CONTROLLER's model parameters (a parameter file; replaces the scenario's "
                      "\"controller.params\"); the plant keeps --params / \"params\"")
           ->type_name("P.json");
-      sub.add_option("--set", a->sets,
-                     "change one value of the scenario file before it is read: PATH=VALUE with the paths of "
-                     "`acuav sweep --vary` (params.m1=0.65, controller.params.m1=0.5, "
-                     "controller.reference.yaw[0].to_deg=30, integrator.method=rk4); repeatable")
-          ->type_name("PATH=VALUE")
-          ->expected(1)
-          ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+      addSetOption(sub, a->sets, "change one value of the scenario file before it is read");
       sub.add_option("--t-end", a->t_end, "end time [s] (default: the scenario's time.t_end)")->type_name("T");
       sub.add_option("--dt-out", a->dt_out,
                      "output interval [s] (default: the scenario's time.dt_out); the metrics do not depend on it")
@@ -393,16 +389,16 @@ const CommandRegistrar kSimulateRegistrar{Command{
       sub.add_option("--jacobian", a->jacobian,
                      "CVODE only: Newton matrix (default: the scenario's integrator.jacobian, else scaled-dq "
                      "in closed loop and dq in open loop); dq = CVODE's difference quotients, scaled-dq = "
+                     "acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = automatic "
+                     "differentiation (open loop only)")
+          ->type_name("dq|scaled-dq|exact");
+      sub.add_option("--max-steps", a->max_steps, "CVODE only: steps per output interval (default 500000)")->type_name("N");
       sub.add_option("--max-total-steps", a->max_total_steps,
                      "step budget of the whole run (default: the scenario's integrator.max_total_steps, else " +
                          std::to_string(kDefaultMaxTotalSteps) +
                          "): a run that needs more fails with 'step budget of N steps exhausted at t = ...'; RK4 "
                          "(duration / step) is refused before it starts")
           ->type_name("N");
-                     "acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = automatic "
-                     "differentiation (open loop only)")
-          ->type_name("dq|scaled-dq|exact");
-      sub.add_option("--max-steps", a->max_steps, "CVODE only: steps per output interval (default 500000)")->type_name("N");
       sub.add_option("--rk4-step", a->rk4_step,
                      "RK4 only: fixed step [s] (default: scenario, else 1e-3); a step never crosses an output "
                      "time, so the report says the step taken when --dt-out is smaller")
@@ -427,8 +423,10 @@ const CommandRegistrar kSimulateRegistrar{Command{
       sub.footer(
           "Scenarios: open loop (the file gives the torques: hover, open-loop, free) or closed loop\n"
           "  (the file has a \"controller\": altitude-yaw, xy, mission; docs/control.md).\n"
-          "Models: --params, --no-aero ... change the PLANT; --controller-params and --mass-scale the\n"
-          "  CONTROLLER's model; --set reaches either (params.NAME, controller.params.NAME).\n"
+          "Models: --params, --no-aero, --set params.NAME=V change the PLANT only (the controller keeps\n"
+          "  the scenario's nominal model); --controller-params, --mass-scale and\n"
+          "  --set controller.params.NAME=V the CONTROLLER's model; --set model.NAME=V both. The\n"
+          "  summary and the metrics (\"model_differences\") name every parameter in which they differ.\n"
           "Output: CSV, header\n"
           "  t x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4 x_dot ... theta4_dot T1c3 Tc22 T233 T243\n"
           "  [closed loop: + x_ref ... condition, the controller's reference and commands]\n"

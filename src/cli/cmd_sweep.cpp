@@ -5,8 +5,9 @@
 // sweep_output.hpp, the merge of shards in cmd_sweep_merge.cpp.
 //
 // Determinism: a run depends only on its grid point. Every thread owns its integrator (CVODE:
-// its own SUNContext), the base scenario JSON is only read, and the rows are stored by run
-// index and written in that order at the end, so the file is byte-identical for every --jobs.
+// its own SUNContext), the base scenario JSON is only read, and the rows of each chunk of runs
+// are stored by run index and written in that order, so the file is byte-identical for every
+// --jobs, and memory does not grow with the number of runs.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -49,13 +50,18 @@ struct BadRun : std::runtime_error {
 struct SweepRow {
   std::string text;  ///< with its '\n'
   RunSummary::Status status = RunSummary::Status::kOk;
+  bool passed = false;  ///< sweepPassed()
 };
+
+/// Runs handed to the threads at a time: their rows are written, in run order, before the next
+/// are run, so memory does not grow with the number of runs.
+constexpr std::size_t kSweepChunkPerJob = 256;
 
 /// Run `index` = g N + s: grid point g with sample s of the N per point (sweep_sample.hpp); its
 /// values (the grid's, then the draws), its scenario, its run, its CSV row.
 SweepRow runSweepPoint(const SweepPlan& plan, const SweepSampling& sampling, const SweepColumns& cols, std::size_t index) {
   const std::size_t per = sampling.perPoint();
-  std::vector<double> point = plan.grid.point(index / per);
+  std::vector<double> point = plan.gridPoint(index / per);
   if (sampling.active()) {
     const std::vector<double> drawn = sampling.point(index % per);
     point.insert(point.end(), drawn.begin(), drawn.end());
@@ -70,7 +76,7 @@ SweepRow runSweepPoint(const SweepPlan& plan, const SweepSampling& sampling, con
     throw BadRun("sweep run " + std::to_string(index) + (values.empty() ? "" : " (" + values + ")") + ": " + e.what());
   }
   const RunSummary r = summarizeRun(s);
-  return {cols.row(index, point, r), r.status};
+  return {cols.row(index, point, s, r), r.status, sweepPassed(r, cols.targets.empty())};
 }
 
 unsigned parseJobs(const std::string& text) {
@@ -107,6 +113,7 @@ int runSweep(const SweepArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--scenario: ") + e.what());
   }
+  plan.full = writtenOutDocument(plan.source.doc, base);
   if (!a.t_end.empty()) {
     plan.t_end = parseFiniteNumber("--t-end", a.t_end);
     if (*plan.t_end < base.t0)
@@ -115,11 +122,12 @@ int runSweep(const SweepArgs& a) {
 
   // 2. The grid, its slice and the threads.
   for (const std::string& v : a.vary) addSweepAxis(plan, v);
-  const SweepSampling sampling = addSweepSamples(plan, base, a.sample, a.runs, a.seed);
+  const SweepSampling sampling = addSweepSamples(plan, a.sample, a.runs, a.seed);
   SweepColumns cols;
   for (const SweepAxis& ax : plan.grid.axes) cols.paths.push_back(ax.path);
   for (const auto& p : sampling.plan.params) cols.paths.push_back(p.path);
   cols.closed_loop = base.closedLoop();
+  if (base.closedLoop()) cols.model_names = sweepModelColumns(base, cols.paths);
   if (base.controller)
     for (const ControlTarget& t : base.controller->targets) cols.targets.push_back(t.metric);
   const std::pair<std::size_t, std::size_t> shard =
@@ -127,17 +135,23 @@ int runSweep(const SweepArgs& a) {
   const std::size_t shard_k = shard.first, shard_n = shard.second;  // plain variables: lambdas capture them (C++17)
   const unsigned jobs_wanted = parseJobs(a.jobs);
   const std::size_t count = shard_k - 1 < plan.runs ? (plan.runs - shard_k) / shard_n + 1 : 0;
-  if (count > kSweepMaxRowsInMemory)
-    throw UsageError("--shard: " + std::to_string(count) + " runs in one process; at most 1e7: use more shards");
   const unsigned jobs = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(jobs_wanted, count)));
 
   // 3. The output: fails now if it cannot be written.
   const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
 
-  // 4. The runs: this shard's are indices shard_k - 1, shard_k - 1 + shard_n, ...
+  // 4. The first lines now; then the runs, this shard's indices shard_k - 1, shard_k - 1 +
+  //    shard_n, ..., a chunk at a time, each chunk's rows written in run order.
+  std::string first = kSweepMagic + std::to_string(plan.runs) + " scenario=" +
+                      std::filesystem::path(plan.source.path).stem().string() + " digest=fnv1a64:" +
+                      sweepDigest(plan.source.doc.dump()) + " t_end=" +
+                      (plan.t_end ? io::formatNumber(*plan.t_end) : std::string("scenario"));
+  for (const SweepAxis& ax : plan.grid.axes) first += " vary=" + ax.path + ax.spec;
+  first += sampling.describe();
+  std::ostream& os = out->stream();
+  os << first << '\n' << cols.header();
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  std::vector<SweepRow> rows(count);
   std::atomic<std::size_t> done{0};
   double next_report = 1.0;
   auto tick = [&] {
@@ -145,36 +159,35 @@ int runSweep(const SweepArgs& a) {
     next_report = wall() + 1.0;
     std::cerr << "acuav sweep: " << done.load() << " of " << count << " runs done, " << sweepSeconds(wall()) << " s wall\n";
   };
-  try {
-    parallelFor(count, jobs, [&](std::size_t k) {
-      rows[k] = runSweepPoint(plan, sampling, cols, shard_k - 1 + k * shard_n);
-      ++done;
-    }, tick);
-  } catch (const BadRun& e) {
-    throw UsageError(e.what());
+  const std::size_t chunk = kSweepChunkPerJob * jobs;
+  std::vector<SweepRow> rows(std::min(chunk, count));
+  std::size_t ok = 0, event = 0, passed = 0;
+  for (std::size_t from = 0; from < count; from += chunk) {
+    const std::size_t n = std::min(chunk, count - from);
+    try {
+      parallelFor(n, jobs, [&](std::size_t k) {
+        rows[k] = runSweepPoint(plan, sampling, cols, shard_k - 1 + (from + k) * shard_n);
+        ++done;
+      }, tick);
+    } catch (const BadRun& e) {
+      throw UsageError(e.what());
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      os << rows[k].text;
+      ok += rows[k].status == RunSummary::Status::kOk;
+      event += rows[k].status == RunSummary::Status::kEvent;
+      passed += rows[k].passed;
+    }
   }
 
-  // 5. Write, rename, report.
-  std::string first = kSweepMagic + std::to_string(plan.runs) + " scenario=" +
-                      std::filesystem::path(plan.source.path).stem().string() + " digest=fnv1a64:" +
-                      sweepDigest(plan.source.doc.dump()) + " t_end=" +
-                      (plan.t_end ? io::formatNumber(*plan.t_end) : std::string("scenario"));
-  for (const SweepAxis& ax : plan.grid.axes) first += " vary=" + ax.path + "=" + ax.spec;
-  first += sampling.describe();
-  std::ostream& os = out->stream();
-  os << first << '\n' << cols.header();
-  std::size_t ok = 0, event = 0;
-  for (const SweepRow& r : rows) {
-    os << r.text;
-    ok += r.status == RunSummary::Status::kOk;
-    event += r.status == RunSummary::Status::kEvent;
-  }
+  // 5. Rename, report.
   out->commit();
   if (a.quiet) return 0;
   std::cerr << "acuav sweep: " << count << " of " << plan.runs << " runs";
   if (shard_n > 1) std::cerr << " (shard " << shard_k << "/" << shard_n << ")";
   std::cerr << " in " << sweepSeconds(wall()) << " s wall on " << jobs << (jobs == 1 ? " thread" : " threads") << ": "
-            << ok << " ok, " << event << " stopped by an event, " << count - ok - event << " failed -> " << a.out << "\n";
+            << ok << " ok, " << event << " stopped by an event, " << count - ok - event << " failed; "
+            << passRateText(passed, count, !cols.targets.empty()) << " -> " << a.out << "\n";
   return 0;
 }
 
@@ -185,12 +198,14 @@ const char* const kSweepFooter =
     "  --vary varying slowest (run = i1 n2 n3 ... + i2 n3 ... + ... , 0-based).\n"
     "  PATH: keys of the scenario JSON joined by '.', array elements as [i] (or .i), e.g.\n"
     "        torques.T1c3.points[1][1], time.t_end, integrator.rtol; the PLANT's parameters\n"
-    "        params.NAME and the CONTROLLER's model controller.params.NAME (whatever form\n"
-    "        \"params\" has in the file), controller.gains.altitude.kp,\n"
+    "        params.NAME (the plant only: the controller keeps the scenario's nominal model),\n"
+    "        the CONTROLLER's model controller.params.NAME, both model.NAME (whatever form\n"
+    "        \"params\" has in the file; the same rule as --set), controller.gains.altitude.kp,\n"
     "        controller.targets.z_rms, controller.model_mass_scale. A key the file lacks is\n"
     "        added if the scenario schema has it; array elements must exist.\n"
-    "  SPEC: a:b:n  n evenly spaced values a + (b - a) k / (n - 1), both ends included;\n"
-    "        v1,v2,...  the values listed.\n"
+    "  SPEC: a:b:n  n evenly spaced values a + (b - a) k / (n - 1), both ends included\n"
+    "        (evaluated per run); v1,v2,...  the values listed. PATH*=SPEC multiplies the\n"
+    "        scenario's value by each (params.m1*=0.9,1,1.1), PATH+=SPEC adds it.\n"
     "  Every point is checked like a scenario file; a bad point (e.g. t_end < t0) stops the\n"
     "  sweep with exit 2 and names the run.\n"
     "Sampling (Monte Carlo): each --sample PATH=DIST draws PATH from DIST in each of --runs N\n"
@@ -202,12 +217,13 @@ const char* const kSweepFooter =
     "  (Philox4x32-10, a counter-based generator): the same draws on every thread and shard.\n"
     "  With --vary, every grid point gets the same N samples: run = g N + s. Each sampled PATH\n"
     "  is a column after the --vary columns (the value used, after *= or +=).\n"
-    "  A sampled params.NAME changes the PLANT only: a controller without \"params\" of its own\n"
-    "  keeps a copy of the file's nominal ones; controller.params.NAME draws the controller's\n"
-    "  model. *= and += start from the file's value, else the loaded one (Table 6.1, the hover\n"
-    "  start's initial.q.phi1p, ...).\n"
+    "  A sampled params.NAME changes the PLANT only, controller.params.NAME the controller's\n"
+    "  model, model.NAME both. *= and += start from the file's value, else the loaded one\n"
+    "  (Table 6.1, the hover start's initial.q.phi1p, ...).\n"
     "Output: a first line '# acuav-sweep/1 runs=N ...' (the grid, scenario digest, t_end), then\n"
-    "  CSV: run, one column per PATH, status (ok | event | failed), reason, t_final,\n"
+    "  CSV: run, one column per PATH, closed loop: plant:NAME,controller:NAME for every\n"
+    "  parameter in which the two models differ or that a PATH changes, status (ok | event |\n"
+    "  failed), reason, t_final,\n"
     "  x y z phi1p phi2p phi3p at t_final, max_abs_phi1p max_abs_phi2p max_abs_phi2 (over the\n"
     "  metrics samples), steps, rhs_evals (every right-hand side). Closed loop (a scenario with a\n"
     "  \"controller\") adds the metrics x_rms ... yaw_reached_deg (empty when a run has none),\n"
@@ -215,6 +231,8 @@ const char* const kSweepFooter =
     "  index, 17 significant digits;\n"
     "  the same bytes for every --jobs. A failed run (CVODE error, gimbal lock, divergence) is\n"
     "  a row with its last output time, not an abort. Written to a temporary, then renamed.\n"
+    "  The last line on stderr gives the counts and the pass rate (every target met; without\n"
+    "  targets: ok) with its Wilson 95 % interval.\n"
     "Sharding: --shard K/N runs the runs i with i % N = K - 1 (round robin); the rows keep\n"
     "  their global index. Merge the N outputs with\n"
     "    acuav sweep-merge --out sweep.csv shard_*.csv\n"

@@ -23,6 +23,17 @@ struct MergeArgs {
   std::vector<std::string> inputs;
 };
 
+/// The comma-separated fields of a line (no quoting: sweep outputs have none).
+std::vector<std::string_view> splitFields(std::string_view line) {
+  std::vector<std::string_view> f;
+  for (std::size_t p = 0;;) {
+    const std::size_t c = line.find(',', p);
+    f.push_back(line.substr(p, c == std::string_view::npos ? std::string_view::npos : c - p));
+    if (c == std::string_view::npos) return f;
+    p = c + 1;
+  }
+}
+
 int runMerge(const MergeArgs& a) {
   CommandFiles files;  // --out may not be one of the shards
   for (const std::string& name : a.inputs) files.input("shard", name);
@@ -36,6 +47,7 @@ int runMerge(const MergeArgs& a) {
   std::vector<std::string> texts(a.inputs.size());
   std::vector<Line> rows;
   std::string first, header;
+  std::vector<std::string_view> columns;  ///< the header's names, into `header`
   std::size_t runs = 0;
   for (std::size_t f = 0; f < a.inputs.size(); ++f) {
     const std::string& name = a.inputs[f];
@@ -62,14 +74,24 @@ int runMerge(const MergeArgs& a) {
     } else if (f2 != header) {
       throw UsageError(tag + ": the column header differs from that of '" + a.inputs[0] + "'");
     }
+    if (f == 0) columns = splitFields(header);
     std::size_t line = 3;
     for (std::size_t p = l2 + 1; p < t.size(); ++line) {
       const std::size_t e = t.find('\n', p);
       const std::string_view text(t.data() + p, e + 1 - p);
-      const std::size_t comma = text.find(',');
-      const std::string idx(text.substr(0, comma == std::string_view::npos ? 0 : comma));
-      const std::size_t index =
-          parseCount(tag + " line " + std::to_string(line) + ": run index", idx, 0, runs == 0 ? 0 : runs - 1);
+      const std::string where = tag + " line " + std::to_string(line);
+      const std::vector<std::string_view> fields = splitFields(text.substr(0, text.size() - 1));
+      if (fields.size() != columns.size())
+        throw UsageError(where + ": " + std::to_string(fields.size()) + " fields, the header has " +
+                         std::to_string(columns.size()));
+      for (std::size_t c = 0; c < fields.size(); ++c) {
+        const std::string name(columns[c]);
+        const std::string err = sweepFieldError(name, fields[c], runs);
+        if (!err.empty())
+          throw UsageError(where + ", column '" + name + "' (" + std::to_string(c + 1) + "): " + err + ", got '" +
+                           csvSafe(std::string(fields[c].substr(0, 40))) + "'");
+      }
+      const std::size_t index = std::stoull(std::string(fields[0]));
       rows.push_back({index, f, line, text});
       if (rows.size() > kSweepMaxRowsInMemory) throw UsageError("sweep-merge: more than 1e7 rows");
       p = e + 1;
@@ -113,8 +135,10 @@ const CommandRegistrar kSweepMerge{Command{
       sub.add_option("shards", a->inputs, "the outputs of the shards, in any order")->required()->type_name("SHARD.csv");
       sub.footer(
           "Checks that every file comes from the same sweep (identical first line and header),\n"
-          "that no run appears twice and none is missing (it names them), sorts the rows by run\n"
-          "index and writes them: the same bytes as the unsharded `acuav sweep`.\n"
+          "that every field holds what its column does (a number, ok/event/failed, 0/1, ...; it\n"
+          "names the file, line and column), that no run appears twice and none is missing (it\n"
+          "names them), sorts the rows by run index and writes them: the same bytes as the\n"
+          "unsharded `acuav sweep`.\n"
           "Example: acuav sweep-merge --out sweep.csv shard_1.csv shard_2.csv shard_3.csv\n"
           "Exit status: 0 success; 2 bad input (one line on stderr; --out stays as it was).");
       return [a]() { return runMerge(*a); };

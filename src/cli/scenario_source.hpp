@@ -9,6 +9,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "acuav/io/json_path.hpp"
 #include "acuav/io/scenario_json.hpp"
@@ -27,13 +28,25 @@ inline ScenarioSource readScenarioSource(const std::string& arg) {
 }
 
 /// io::resolveScenarioPath() for `flag`. \throws UsageError naming the flag.
-inline io::JsonPath resolveScenarioPath(const std::string& flag, ScenarioSource& src, const std::string& path,
-                                        bool any_type) {
+inline io::OverridePath resolveScenarioPath(const std::string& flag, ScenarioSource& src, const std::string& path,
+                                            bool any_type) {
   try {
     return io::resolveScenarioPath(src, path, any_type);
   } catch (const std::exception& e) {
     throw UsageError(flag + ": " + e.what());
   }
+}
+
+/// Adds the repeatable `--set PATH=VALUE` option (the paths and the plant/controller rule of
+/// io/scenario_override.hpp) to `sub`, with the subcommand's own words in front.
+inline void addSetOption(CLI::App& sub, std::vector<std::string>& sets, const std::string& what) {
+  sub.add_option("--set", sets,
+                 what + ": PATH=VALUE with the paths of `acuav sweep --vary` (params.m1=0.65 the plant only, "
+                        "controller.params.m1=0.5 the controller's model only, model.m1=0.65 both; "
+                        "controller.reference.yaw[0].to_deg=30, integrator.method=rk4); repeatable")
+      ->type_name("PATH=VALUE")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 /// One `--set PATH=VALUE` (io::applySet(): a number, true, false, or else a string).

@@ -1,8 +1,9 @@
 /// \file sweep_plan.hpp
 /// \brief The plan of `acuav sweep`: the scenario document read once, and the grid of its
 ///        `--vary PATH=SPEC` axes (paths of io/json_path.hpp: scenario keys, the plant's
-///        "params.NAME", the controller's "controller.params.NAME", gains, targets, ...). A run
-///        index maps to a point (scenario/sweep.hpp GridPlan) and the point to a Scenario.
+///        "params.NAME", the controller's "controller.params.NAME", both as "model.NAME", gains,
+///        targets, ...; the rule of io/scenario_override.hpp). A run index maps to a point
+///        (scenario/sweep.hpp GridPlan, evaluated on demand) and the point to a Scenario.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -17,8 +18,11 @@
 
 #include "acuav/io/json_path.hpp"
 #include "acuav/io/number_format.hpp"
+#include "acuav/io/params_json.hpp"
 #include "acuav/io/scenario_json.hpp"
+#include "acuav/io/scenario_override.hpp"
 #include "acuav/scenario/sweep.hpp"
+#include "acuav/state.hpp"
 #include "common.hpp"
 #include "scenario_source.hpp"
 
@@ -38,7 +42,8 @@ inline std::size_t parseCount(const std::string& what, const std::string& text, 
   return static_cast<std::size_t>(v);
 }
 
-/// SPEC: "a:b:n" (n values from a to b, both ends included) or "v1,v2,...".
+/// SPEC: "a:b:n" (n values from a to b, both ends included; evaluated on demand, no array) or
+/// "v1,v2,...".
 inline void parseSweepSpec(const std::string& flag, const std::string& spec, SweepAxis& axis) {
   std::vector<std::string> parts;
   const bool range = spec.find(':') != std::string::npos;
@@ -48,13 +53,12 @@ inline void parseSweepSpec(const std::string& flag, const std::string& spec, Swe
   if (range) {
     if (parts.size() != 3)
       throw UsageError(flag + ": expected SPEC a:b:n (n values from a to b) or v1,v2,..., got '" + spec + "'");
-    const double a = parseFiniteNumber(flag + ": a of a:b:n", parts[0]);
-    const double b = parseFiniteNumber(flag + ": b of a:b:n", parts[1]);
-    const std::size_t n = parseCount(flag + ": n of a:b:n", parts[2], 1, kSweepMaxRowsInMemory);
-    if (n == 1 && a != b) throw UsageError(flag + ": a:b:1 gives one value, so a and b must be equal; got '" + spec + "'");
-    for (std::size_t k = 0; k < n; ++k)
-      axis.values.push_back(k + 1 == n ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
-    axis.spec = io::formatNumber(a) + ":" + io::formatNumber(b) + ":" + std::to_string(n);
+    axis.a = parseFiniteNumber(flag + ": a of a:b:n", parts[0]);
+    axis.b = parseFiniteNumber(flag + ": b of a:b:n", parts[1]);
+    axis.n = parseCount(flag + ": n of a:b:n", parts[2], 1, kSweepMaxRuns);
+    if (axis.n == 1 && axis.a != axis.b)
+      throw UsageError(flag + ": a:b:1 gives one value, so a and b must be equal; got '" + spec + "'");
+    axis.spec = io::formatNumber(axis.a) + ":" + io::formatNumber(axis.b) + ":" + std::to_string(axis.n);
   } else {
     if (parts.size() > kSweepMaxRowsInMemory) throw UsageError(flag + ": more than 1e7 values");
     for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -64,18 +68,58 @@ inline void parseSweepSpec(const std::string& flag, const std::string& spec, Swe
   }
 }
 
+/// The scenario document with every parameter and initial coordinate written out (the loaded
+/// `base`'s values where the file leaves them out: Table 6.1, a hover start's x), for the values
+/// that PATH*= and PATH+= start from.
+inline nlohmann::json writtenOutDocument(const nlohmann::json& doc, const Scenario& base) {
+  nlohmann::json full = doc;
+  if (!full.is_object()) return full;
+  auto every = [](const Model& m) {  // toJson() leaves a derived omega_switch out
+    nlohmann::json j = io::toJson(m);
+    j["omega_switch"] = m.omega_switch;
+    return j;
+  };
+  full["params"] = every(base.model);
+  if (base.controller && full.contains("controller") && full["controller"].is_object())
+    full["controller"]["params"] = every(controllerModel(base));
+  nlohmann::json& ini = full["initial"];
+  if (ini.is_null()) ini = nlohmann::json::object();
+  if (!ini.is_object()) return full;
+  for (const char* key : {"q", "qd"}) {
+    if (ini.contains(key) && !ini[key].is_object()) continue;  // an array: its own values
+    const bool rates = key[1] == 'd';
+    const VecQ<double>& v = rates ? base.qd0 : base.q0;
+    for (int i = 0; i < kNq; ++i) {
+      const std::string name = kCoordNames[static_cast<std::size_t>(i)];
+      for (const std::string& k : rates ? std::vector<std::string>{name, name + "_dot"} : std::vector<std::string>{name})
+        if (!ini[key].contains(k)) ini[key][k] = v[i];
+    }
+  }
+  return full;
+}
+
 /// Everything a run needs; shared read-only by the threads.
 struct SweepPlan {
   ScenarioSource source;                 ///< the document, params materialized for the paths
-  std::vector<io::JsonPath> paths;       ///< one per axis
+  nlohmann::json full;                   ///< writtenOutDocument() of the base scenario
+  std::vector<io::OverridePath> paths;   ///< one per axis (the grid's, then the sampled ones)
+  std::vector<io::OverrideOp> ops;       ///< one per grid axis: =, *= or +=
+  std::vector<double> bases;             ///< one per grid axis: the scenario's value (*=, +=)
   GridPlan grid;
   std::optional<double> t_end;           ///< --t-end
   std::size_t runs = 1;
 
+  /// The values of grid point `g` at the paths (the listed values through =, *= or +=).
+  std::vector<double> gridPoint(std::size_t g) const {
+    std::vector<double> v = grid.point(g);
+    for (std::size_t a = 0; a < v.size(); ++a) v[a] = io::applyOverrideOp(ops[a], bases[a], v[a]);
+    return v;
+  }
+
   /// The scenario of one point. \throws what the loader throws (the caller names the run).
   Scenario scenarioAt(const std::vector<double>& point) const {
     nlohmann::json j = source.doc;
-    for (std::size_t a = 0; a < point.size(); ++a) io::assignNumber(j, paths[a], point[a]);
+    for (std::size_t a = 0; a < point.size(); ++a) io::assignOverride(j, paths[a], point[a]);
     Scenario s = io::scenarioFromJson(j, source.path, source.base_dir);
     if (t_end) {
       if (*t_end < s.t0)
@@ -87,33 +131,54 @@ struct SweepPlan {
   }
 };
 
-/// Adds one `--vary PATH=SPEC` axis to the plan. A path to a key the file does not have is
-/// accepted when the scenario with that key (at the first value) loads; otherwise the message
-/// says which key is missing and what the loader says.
-/// \throws UsageError naming the flag.
+/// The number at `p` that PATH*= and PATH+= start from: the file's, else the loaded scenario's
+/// (plan.full). \throws UsageError naming `flag` when there is no number.
+inline double scenarioValueAt(const SweepPlan& plan, const io::OverridePath& p, const std::string& flag) {
+  if (p.exists) return plan.source.doc[p.pointer].get<double>();
+  if (!plan.full.contains(p.pointer) || !plan.full[p.pointer].is_number())
+    throw UsageError(flag + ": path '" + p.text + "': " + p.missing + "; *= and += need a number there");
+  return plan.full[p.pointer].get<double>();
+}
+
+/// A path the file does not have is accepted when the scenario with `value` there loads.
+/// \throws UsageError naming `flag`, the missing key and what the loader says.
+inline void requireScenarioTakes(const SweepPlan& plan, const io::OverridePath& p, double value, const std::string& flag) {
+  if (p.exists) return;
+  nlohmann::json j = plan.source.doc;
+  io::assignOverride(j, p, value);
+  try {
+    (void)io::scenarioFromJson(j, plan.source.path, plan.source.base_dir);
+  } catch (const std::exception& e) {
+    throw UsageError(flag + ": path '" + p.text + "': " + p.missing + ", and the scenario does not take it: " + e.what());
+  }
+}
+
+/// Adds one `--vary PATH=SPEC` axis to the plan (PATH*=SPEC: the scenario's value times each
+/// value, PATH+=SPEC: plus it; the rule of io/scenario_override.hpp, as --sample has it). A
+/// path to a key the file does not have is accepted when the scenario with that key (at the
+/// first value) loads; otherwise the message says which key is missing and what the loader says.
+/// Needs plan.full. \throws UsageError naming the flag.
 inline void addSweepAxis(SweepPlan& plan, const std::string& arg) {
   const std::string flag = "--vary '" + arg + "'";
-  const std::size_t eq = arg.find('=');
-  if (eq == std::string::npos) throw UsageError(flag + ": expected PATH=SPEC, e.g. torques.T1c3.points[1][1]=0:1e-4:200");
-  const io::JsonPath p = resolveScenarioPath(flag, plan.source, arg.substr(0, eq), /*any_type=*/false);
+  const std::optional<io::OverrideText> t = io::splitOverride(arg);
+  if (!t)
+    throw UsageError(flag + ": expected PATH=SPEC, PATH*=SPEC or PATH+=SPEC, e.g. torques.T1c3.points[1][1]=0:1e-4:200 "
+                            "or params.m1*=0.9,1,1.1");
+  const io::OverridePath p = resolveScenarioPath(flag, plan.source, t->path, /*any_type=*/false);
   SweepAxis axis;
   axis.path = p.canonical;
-  parseSweepSpec(flag, arg.substr(eq + 1), axis);
+  parseSweepSpec(flag, t->value, axis);
+  axis.spec = io::overrideOpText(t->op) + axis.spec;
   for (const SweepAxis& other : plan.grid.axes)
     if (other.path == axis.path) throw UsageError(flag + ": the path '" + axis.path + "' is varied twice");
-  if (!p.exists) {
-    nlohmann::json j = plan.source.doc;
-    io::assignNumber(j, p, axis.values.front());
-    try {
-      (void)io::scenarioFromJson(j, plan.source.path, plan.source.base_dir);
-    } catch (const std::exception& e) {
-      throw UsageError(flag + ": path '" + p.text + "': " + p.missing + ", and the scenario does not take it: " + e.what());
-    }
-  }
-  const std::size_t n = axis.values.size();
+  const double base = t->op == io::OverrideOp::kSet ? 0.0 : scenarioValueAt(plan, p, flag);
+  requireScenarioTakes(plan, p, io::applyOverrideOp(t->op, base, axis.value(0)), flag);
+  const std::size_t n = axis.size();
   if (plan.runs > kSweepMaxRuns / n) throw UsageError("--vary: the grid has more than 1e9 points");
   plan.runs *= n;
   plan.paths.push_back(p);
+  plan.ops.push_back(t->op);
+  plan.bases.push_back(base);
   plan.grid.axes.push_back(std::move(axis));
 }
 

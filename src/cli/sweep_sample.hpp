@@ -3,11 +3,13 @@
 ///        and `--seed S` make a sampling::SamplePlan; with a grid (`--vary`) every grid point
 ///        gets the same N samples, run r = g N + s (docs/cli.md, "Sampling").
 ///        `PATH=SPEC` sets the value to the draw, `PATH*=SPEC` to the scenario's value times the
-///        draw (relative uncertainty), `PATH+=SPEC` to the scenario's value plus the draw.
+///        draw (relative uncertainty), `PATH+=SPEC` to the scenario's value plus the draw
+///        (io/scenario_override.hpp, the same rule as --vary).
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,13 +28,10 @@ namespace acuav::cli {
 
 constexpr std::size_t kSweepMaxSamples = 10'000'000;  ///< --runs
 
-/// How a draw becomes the value at PATH.
-enum class SampleOp { kSet, kScale, kAdd };
-
 /// What `--sample`, `--runs` and `--seed` give; no --sample: one "sample" with no parameters.
 struct SweepSampling {
   sampling::SamplePlan plan;
-  std::vector<SampleOp> ops;  ///< one per parameter
+  std::vector<io::OverrideOp> ops;  ///< one per parameter: how a draw becomes the value at PATH
   std::vector<double> base;   ///< the scenario's value at each path (for *= and +=)
 
   bool active() const { return !plan.params.empty(); }
@@ -44,15 +43,13 @@ struct SweepSampling {
     if (!active()) return {};
     std::string d;
     for (std::size_t k = 0; k < plan.params.size(); ++k)
-      d += " sample=" + plan.params[k].path + (ops[k] == SampleOp::kScale ? "*=" : ops[k] == SampleOp::kAdd ? "+=" : "=") +
-           plan.params[k].dist.text;
+      d += " sample=" + plan.params[k].path + io::overrideOpText(ops[k]) + plan.params[k].dist.text;
     return d + " samples=" + std::to_string(plan.samples) + " seed=" + std::to_string(plan.seed);
   }
   /// The values of sample `s` at the paths (the draws through *= and +=).
   std::vector<double> point(std::size_t s) const {
     std::vector<double> v = plan.point(s);
-    for (std::size_t k = 0; k < v.size(); ++k)
-      v[k] = ops[k] == SampleOp::kScale ? base[k] * v[k] : ops[k] == SampleOp::kAdd ? base[k] + v[k] : v[k];
+    for (std::size_t k = 0; k < v.size(); ++k) v[k] = io::applyOverrideOp(ops[k], base[k], v[k]);
     return v;
   }
 };
@@ -98,16 +95,14 @@ SweepSampling parseSweepSampling(const std::vector<std::string>& samples, const 
   out.plan.seed = seed.empty() ? 0 : parseSweepSeed(seed);
   for (const std::string& arg : samples) {
     const std::string flag = "--sample '" + arg + "'";
-    const std::size_t eq = arg.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UsageError(flag + ": expected PATH=SPEC, PATH*=SPEC or PATH+=SPEC, e.g. params.m1*=uniform(0.9,1.1)");
-    const char mark = arg[eq - 1];
-    const SampleOp op = mark == '*' ? SampleOp::kScale : mark == '+' ? SampleOp::kAdd : SampleOp::kSet;
+    const std::optional<io::OverrideText> t = io::splitOverride(arg);
+    if (!t) throw UsageError(flag + ": expected PATH=SPEC, PATH*=SPEC or PATH+=SPEC, e.g. params.m1*=uniform(0.9,1.1)");
+    const io::OverrideOp op = t->op;
     sampling::SampledParameter p;
-    const auto [path, value] = resolve(flag, arg.substr(0, op == SampleOp::kSet ? eq : eq - 1), op != SampleOp::kSet);
+    const auto [path, value] = resolve(flag, t->path, op != io::OverrideOp::kSet);
     p.path = path;
     try {
-      p.dist = sampling::parseDistribution(arg.substr(eq + 1));
+      p.dist = sampling::parseDistribution(t->value);
     } catch (const std::invalid_argument& e) {
       throw UsageError(flag + ": " + e.what());
     }
@@ -122,80 +117,27 @@ SweepSampling parseSweepSampling(const std::vector<std::string>& samples, const 
   return out;
 }
 
-/// The --sample parameters of `plan`'s scenario (`base` is its loaded form): resolves every
-/// PATH like --vary does (paths into "params" and "controller.params" reach every parameter),
-/// appends the paths to plan.paths after the grid's, and multiplies plan.runs by --runs. The
-/// value at PATH that *= and += start from is the file's, else the loaded model's (a parameter
-/// the file leaves at Table 6.1). A key the file lacks is accepted when the scenario takes it.
-/// \throws UsageError naming the option.
-inline SweepSampling addSweepSamples(SweepPlan& plan, const Scenario& base, const std::vector<std::string>& samples,
-                                     const std::string& runs, const std::string& seed) {
+/// The --sample parameters of `plan`'s scenario: resolves every PATH like --vary does (the rule
+/// of io/scenario_override.hpp: params.NAME the plant only, controller.params.NAME the
+/// controller's model, model.NAME both), appends the paths to plan.paths after the grid's, and
+/// multiplies plan.runs by --runs. The value at PATH that *= and += start from is
+/// scenarioValueAt(). A key the file lacks is accepted when the scenario takes it. Needs
+/// plan.full. \throws UsageError naming the option.
+inline SweepSampling addSweepSamples(SweepPlan& plan, const std::vector<std::string>& samples, const std::string& runs,
+                                     const std::string& seed) {
   std::vector<std::string> varied;
   for (const SweepAxis& ax : plan.grid.axes) varied.push_back(ax.path);
-  // A sampled plant parameter changes the plant only: a controller without a model of its own
-  // (which would follow the plant's "params") first gets a copy of the file's, nominal, one.
-  nlohmann::json& doc = plan.source.doc;
-  const bool plant = std::any_of(samples.begin(), samples.end(), [](const std::string& s) {
-    return s.rfind("params.", 0) == 0 || s.rfind("params[", 0) == 0;
-  });
-  if (plant && base.controller && doc.is_object() && doc.contains("controller") && doc["controller"].is_object() &&
-      !doc["controller"].contains("params")) {
-    try {
-      io::materializeParams(doc, "controller.params.", plan.source.base_dir);
-    } catch (const std::exception& e) {
-      throw UsageError(std::string("--sample: ") + e.what());
-    }
-  }
-  // The document with every parameter and initial coordinate written out, for the values that
-  // *= and += start from (a parameter the file leaves at Table 6.1, a hover start's x).
-  nlohmann::json full = doc;
-  if (full.is_object()) {
-    full["params"] = io::toJson(base.model);
-    if (base.controller && full.contains("controller") && full["controller"].is_object())
-      full["controller"]["params"] = io::toJson(base.controller->model ? *base.controller->model : base.model);
-    nlohmann::json& ini = full["initial"];
-    if (ini.is_null()) ini = nlohmann::json::object();
-    if (ini.is_object()) {
-      for (const char* key : {"q", "qd"}) {
-        if (ini.contains(key) && !ini[key].is_object()) continue;  // an array: its own values
-        const bool rates = key[1] == 'd';
-        const VecQ<double>& v = rates ? base.qd0 : base.q0;
-        for (int i = 0; i < kNq; ++i) {
-          const std::string name = kCoordNames[static_cast<std::size_t>(i)];
-          for (const std::string& k : rates ? std::vector<std::string>{name, name + "_dot"} : std::vector<std::string>{name})
-            if (!ini[key].contains(k)) ini[key][k] = v[i];
-        }
-      }
-    }
-  }
-  std::vector<io::JsonPath> found;
+  std::vector<io::OverridePath> found;
   SweepSampling out = parseSweepSampling(
       samples, runs, seed, varied, [&](const std::string& flag, const std::string& text, bool need_value) {
-        io::JsonPath p = resolveScenarioPath(flag, plan.source, text, /*any_type=*/false);
-        double value = 0;
-        if (p.exists) {
-          value = plan.source.doc[p.pointer].get<double>();
-        } else if (need_value) {
-          if (!full.contains(p.pointer) || !full[p.pointer].is_number())
-            throw UsageError(flag + ": path '" + text + "': " + p.missing + "; *= and += need a number there");
-          value = full[p.pointer].get<double>();
-        }
+        io::OverridePath p = resolveScenarioPath(flag, plan.source, text, /*any_type=*/false);
+        const double value = need_value || p.exists ? scenarioValueAt(plan, p, flag) : 0.0;
         found.push_back(p);
         return std::pair<std::string, double>(p.canonical, value);
       });
   if (!out.active()) return out;
   const std::vector<double> first = out.point(0);
-  for (std::size_t k = 0; k < found.size(); ++k) {
-    if (found[k].exists) continue;
-    nlohmann::json j = plan.source.doc;
-    io::assignNumber(j, found[k], first[k]);
-    try {
-      (void)io::scenarioFromJson(j, plan.source.path, plan.source.base_dir);
-    } catch (const std::exception& e) {
-      throw UsageError("--sample '" + samples[k] + "': path '" + found[k].text + "': " + found[k].missing +
-                       ", and the scenario does not take it: " + e.what());
-    }
-  }
+  for (std::size_t k = 0; k < found.size(); ++k) requireScenarioTakes(plan, found[k], first[k], "--sample '" + samples[k] + "'");
   plan.paths.insert(plan.paths.end(), found.begin(), found.end());
   if (plan.runs > kSweepMaxRuns / out.perPoint()) throw UsageError("--runs: the sweep has more than 1e9 runs");
   plan.runs *= out.perPoint();

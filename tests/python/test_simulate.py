@@ -65,6 +65,21 @@ def test_closed_loop_equals_cli_csv_and_metrics(tmp_path):
 
 
 @requires_cli
+def test_overrides_follow_the_plant_controller_rule():
+    """params.NAME changes the plant only: the run equals the one that also writes the nominal
+    value into controller.params.NAME (an identity of the rule, docs/scenarios.md "Plant and
+    controller"); model.NAME changes both, so its controller tracks with the other mass."""
+    t = {"time.t_end": 0.3}
+    plant = acuav.simulate("altitude-yaw", **t, **{"params.m1": 0.6})
+    pinned = acuav.simulate("altitude-yaw", **t, **{"params.m1": 0.6, "controller.params.m1": acuav.Model().m1})
+    both = acuav.simulate("altitude-yaw", **t, **{"model.m1": 0.6})
+    assert np.array_equal(plant.to_numpy(), pinned.to_numpy())
+    assert not np.array_equal(plant.to_numpy(), both.to_numpy())
+    # The same for a scenario given as a dict.
+    doc = acuav.simulate(scenario_doc("altitude_yaw"), **t, **{"params.m1": 0.6})
+    assert np.array_equal(doc.to_numpy(), plant.to_numpy())
+
+
 def test_dict_with_rk4_equals_cli_on_the_same_file(tmp_path):
     doc = scenario_doc("xy")
     doc["integrator"] = {"method": "rk4", "rk4_step": 1e-3}

@@ -6,7 +6,9 @@
 /// "value", "passed"}], "all_passed": bool, "integrator": {"steps", "rhs_evals",
 /// "rhs_evals_jacobian", "error_test_failures", "jacobian_evals", "restarts", "wall_seconds"}}.
 /// "rhs_evals" is every right-hand side in both places; "rhs_evals_jacobian" is the part of it
-/// spent on difference-quotient Jacobians. A value that is not finite is null.
+/// spent on difference-quotient Jacobians. A value that is not finite is null. "model_differences"
+/// (after "all_passed") names every parameter in which the plant and the controller's model
+/// differ: {NAME: {"plant": v, "controller": v}, ...}, {} when they agree.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -21,6 +23,7 @@
 #include "acuav/integration/common.hpp"
 #include "acuav/io/atomic_file.hpp"
 #include "acuav/io/number_format.hpp"
+#include "acuav/scenario/scenario.hpp"
 
 namespace acuav::io {
 
@@ -40,7 +43,8 @@ inline bool isLengthMetric(const std::string& name) {
 
 /// The metrics.json document (see the file comment).
 inline nlohmann::ordered_json metricsDocument(const std::string& scenario, const ClosedLoopMetrics& m,
-                                      const std::vector<TargetResult>& targets, const IntegratorStats& stats) {
+                                      const std::vector<TargetResult>& targets, const IntegratorStats& stats,
+                                      const std::vector<ParameterDifference>& differences = {}) {
   nlohmann::ordered_json j;
   j["scenario"] = scenario;
   nlohmann::ordered_json& values = j["metrics"] = nlohmann::ordered_json::object();
@@ -51,6 +55,9 @@ inline nlohmann::ordered_json metricsDocument(const std::string& scenario, const
                     {"value", detail::finiteOrNull(t.value)}, {"passed", t.passed}});
   j["targets"] = list;
   j["all_passed"] = allPassed(targets);
+  nlohmann::ordered_json& diff = j["model_differences"] = nlohmann::ordered_json::object();
+  for (const ParameterDifference& d : differences)
+    diff[d.name] = {{"plant", detail::finiteOrNull(d.plant)}, {"controller", detail::finiteOrNull(d.controller)}};
   j["integrator"] = {{"steps", stats.steps},
                      {"rhs_evals", stats.totalRhsEvals()},
                      {"rhs_evals_jacobian", stats.rhs_evals_jacobian},
@@ -63,8 +70,9 @@ inline nlohmann::ordered_json metricsDocument(const std::string& scenario, const
 
 /// metricsDocument() as text, indented by 2, the keys in the order above.
 inline std::string metricsJson(const std::string& scenario, const ClosedLoopMetrics& m,
-                               const std::vector<TargetResult>& targets, const IntegratorStats& stats) {
-  return metricsDocument(scenario, m, targets, stats).dump(2) + "\n";
+                               const std::vector<TargetResult>& targets, const IntegratorStats& stats,
+                               const std::vector<ParameterDifference>& differences = {}) {
+  return metricsDocument(scenario, m, targets, stats, differences).dump(2) + "\n";
 }
 
 /// Writes metricsJson() to `path` through AtomicFile (a temporary file renamed at the end), so a
@@ -72,15 +80,20 @@ inline std::string metricsJson(const std::string& scenario, const ClosedLoopMetr
 /// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
 ///         directory, no permission); std::runtime_error when a write fails.
 inline void writeMetricsJson(const std::string& path, const std::string& scenario, const ClosedLoopMetrics& m,
-                             const std::vector<TargetResult>& targets, const IntegratorStats& stats) {
+                             const std::vector<TargetResult>& targets, const IntegratorStats& stats,
+                             const std::vector<ParameterDifference>& differences = {}) {
   AtomicFile file(path);
-  file.stream() << metricsJson(scenario, m, targets, stats);
+  file.stream() << metricsJson(scenario, m, targets, stats, differences);
   file.commit();
 }
 
 /// A one-screen summary (about 20 lines): lengths in mm, angles in degrees, torques in N m.
+/// `differences` (modelDifferences() of the scenario; null: not reported): one line per parameter
+/// in which the plant and the controller's model differ, with both values, or one line saying
+/// that they agree.
 inline std::string formatSummary(const std::string& scenario, const ClosedLoopMetrics& m,
-                                 const std::vector<TargetResult>& targets, const IntegratorStats& stats) {
+                                 const std::vector<TargetResult>& targets, const IntegratorStats& stats,
+                                 const std::vector<ParameterDifference>* differences = nullptr) {
   auto get = [&](const std::string& k) { return m.has(k) ? m.at(k) : std::numeric_limits<double>::quiet_NaN(); };
   auto num = [](double v, int digits = 4) { return formatShort(v, digits); };
   auto pad = [](std::string s, std::size_t w) { return s.size() < w ? std::string(w - s.size(), ' ') + s : s; };  // NOLINT(performance-unnecessary-value-param): error-message / setup path, not the hot loop
@@ -109,6 +122,9 @@ inline std::string formatSummary(const std::string& scenario, const ClosedLoopMe
   o += "  integrator: " + std::to_string(stats.steps) + " steps, " + std::to_string(stats.totalRhsEvals()) +
        " rhs evals (" + std::to_string(stats.rhs_evals_jacobian) + " of them for Jacobians), " +
        num(stats.wall_seconds, 3) + " s wall\n";
+  if (differences && differences->empty()) o += "  model: the controller's model is the plant's\n";
+  for (const ParameterDifference& d : differences ? *differences : std::vector<ParameterDifference>{})
+    o += "  model: " + d.name + " differs: plant " + formatNumber(d.plant) + ", controller " + formatNumber(d.controller) + "\n";
   for (const TargetResult& t : targets) {
     const bool mm = detail::isLengthMetric(t.target.metric);
     const double k = mm ? 1e3 : 1.0;

@@ -55,7 +55,9 @@ using acuav::TorqueSchedule;
 /// What the caller (the CLI's --params, --no-aero) puts in place of the file's settings,
 /// before "hover" references are resolved.
 struct ScenarioOverrides {
-  std::optional<Model> model;             ///< the plant, in place of "params"
+  /// The plant, in place of "params". The plant only: a controller without "controller.params"
+  /// (and without controller_model) keeps the file's nominal "params".
+  std::optional<Model> model;
   std::optional<LoadOptions> loads;       ///< the plant's loads, in place of "loads"
   std::optional<Model> controller_model;  ///< the controller's model, in place of "controller.params"
 };
@@ -198,9 +200,11 @@ inline PiecewiseTrajectory readMoves(const ScenarioReader& r, const nlohmann::js
 
 /// Reads the "controller" object (reference, gains, options, its own model, targets). `q0` gives
 /// the initial values of the references; "controller.params" paths are resolved against `base_dir`.
+/// `nominal`: the file's plant when overrides.model replaces it (the controller's model then,
+/// unless the controller has one of its own).
 inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::json& j, const VecQ<double>& q0,
                                      const std::string& base_dir, const ScenarioOverrides& overrides,
-                                     std::vector<std::string>& warnings) {
+                                     const std::optional<Model>& nominal, std::vector<std::string>& warnings) {
   const std::string F = "controller";
   r.object(j, F);
   r.requireKnownKeys(j, F, {"type", "reference", "gains", "tilt_servo", "acceleration_feedforward",
@@ -257,6 +261,7 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   }
   if (overrides.controller_model) c.model = *overrides.controller_model;
   else if (j.contains("params")) c.model = readParams(r, j["params"], F + ".params", base_dir, warnings);
+  else if (nominal) c.model = *nominal;
   if (j.contains("loads")) o.loads = readLoads(r, j["loads"], F + ".loads");
   if (j.contains("model_mass_scale")) c.mass_scale = r.positive(j["model_mass_scale"], F + ".model_mass_scale");
   if (j.contains("targets")) {
@@ -295,8 +300,18 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   if (j.contains("description")) s.description = r.string(j["description"], "description");
 
   // params: "thesis" | "file.json" | { overrides }
-  if (overrides.model) s.model = *overrides.model;
-  else if (j.contains("params")) s.model = detail::readParams(r, j["params"], "params", base_dir, s.warnings);
+  // A plant given in place of the file's changes the plant only; the controller keeps the
+  // file's nominal model (the rule of io/scenario_override.hpp).
+  std::optional<Model> nominal;
+  if (overrides.model) {
+    s.model = *overrides.model;
+    if (j.contains("controller")) {
+      std::vector<std::string> unused;
+      nominal = j.contains("params") ? detail::readParams(r, j["params"], "params", base_dir, unused) : Model();
+    }
+  } else if (j.contains("params")) {
+    s.model = detail::readParams(r, j["params"], "params", base_dir, s.warnings);
+  }
 
   // loads: { lift, drag_moment, downwash, damping, translational_drag } | "all" | "none"
   if (overrides.loads) s.loads = *overrides.loads;
@@ -415,6 +430,8 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     if (in.contains("rtol")) I.rtol = r.positive(in["rtol"], "integrator.rtol");
     if (in.contains("atol")) I.atol = r.positive(in["atol"], "integrator.atol");
     if (in.contains("max_steps")) I.max_steps = r.positiveInteger(in["max_steps"], "integrator.max_steps");
+    if (in.contains("max_total_steps"))
+      I.max_total_steps = r.positiveInteger(in["max_total_steps"], "integrator.max_total_steps");
     if (in.contains("max_step")) {
       I.max_step = r.number(in["max_step"], "integrator.max_step");
       if (I.max_step < 0) r.fail("integrator.max_step", "expected >= 0 (0 = no limit), got " + in["max_step"].dump());
@@ -430,8 +447,6 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   }
 
   // events: { z_min, base_tilt_max, platform_tilt_max }
-    if (in.contains("max_total_steps"))
-      I.max_total_steps = r.positiveInteger(in["max_total_steps"], "integrator.max_total_steps");
   if (j.contains("events")) {
     const auto& ev = r.object(j["events"], "events");
     r.requireKnownKeys(ev, "events", {"z_min", "base_tilt_max", "platform_tilt_max"});
@@ -448,7 +463,7 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
 
   // controller: the closed loop (its references start at the initial state).
   if (j.contains("controller"))
-    s.controller = detail::readController(r, j["controller"], s.q0, base_dir, overrides, s.warnings);
+    s.controller = detail::readController(r, j["controller"], s.q0, base_dir, overrides, nominal, s.warnings);
   else if (overrides.controller_model)
     r.fail("controller", "missing: a controller model was given, but the scenario is open loop");
   // A setting that only one kind of integrator reads, given for the other, is rejected.

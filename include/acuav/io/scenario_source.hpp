@@ -19,9 +19,11 @@
 #include <system_error>
 #include <vector>
 
+#include "acuav/io/input_file.hpp"
 #include "acuav/io/json_path.hpp"
 #include "acuav/io/number_format.hpp"
 #include "acuav/io/scenario_json.hpp"
+#include "acuav/io/scenario_override.hpp"
 
 namespace acuav::io {
 
@@ -55,15 +57,18 @@ inline std::vector<std::filesystem::path> scenarioSearchDirs(const std::vector<s
 /// Resolves a scenario argument to a file: ARG is a FILE when it contains '/' or ends in .json,
 /// otherwise a NAME (`-` and `_` interchangeable: open-loop = open_loop.json), looked up in
 /// scenarioSearchDirs(fallback), first match wins.
-/// \throws std::invalid_argument for a missing FILE, or an unknown NAME (listing the directories
-///         searched and the scenarios found there).
+/// \throws std::invalid_argument for a missing FILE, a FILE that is not a regular file (a
+///         directory, a device, a FIFO) or is over kMaxJsonFileBytes, or an unknown NAME
+///         (listing the directories searched and the scenarios found there).
 inline std::string resolveScenario(const std::string& arg, const std::vector<std::filesystem::path>& fallback = {}) {
   namespace fs = std::filesystem;
   const bool is_file = arg.find('/') != std::string::npos ||
                        (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
   std::error_code ec;
   if (is_file) {
-    if (!fs::is_regular_file(arg, ec)) throw std::invalid_argument("no such scenario file '" + arg + "'");
+    if (!fs::exists(arg, ec)) throw std::invalid_argument("no such scenario file '" + arg + "'");
+    if (const std::string problem = detail::inputFileProblem(arg, kMaxJsonFileBytes); !problem.empty())
+      throw std::invalid_argument("scenario file '" + arg + "': " + problem);
     return arg;
   }
   std::string stem = arg;
@@ -123,12 +128,12 @@ inline ScenarioSource readScenarioSource(const std::string& arg, const std::vect
   return scenarioSourceFromFile(resolveScenario(arg, fallback));
 }
 
-/// Resolves PATH against the document, making "params" / "controller.params" objects first
-/// when the path goes into them (materializeParams()).
+/// Resolves PATH against the document by the plant/controller rule of scenario_override.hpp
+/// (resolveOverridePath(): "params.NAME" the plant only, "controller.params.NAME" the
+/// controller's model, "model.NAME" both).
 /// \throws std::invalid_argument (or InvalidParameterError for an unreadable parameter file).
-inline JsonPath resolveScenarioPath(ScenarioSource& src, const std::string& path, bool any_type) {
-  materializeParams(src.doc, path, src.base_dir);
-  return resolveJsonPath(path, src.doc, any_type);
+inline OverridePath resolveScenarioPath(ScenarioSource& src, const std::string& path, bool any_type) {
+  return resolveOverridePath(src.doc, src.base_dir, path, any_type);
 }
 
 /// Sets the value at PATH from its text, the rule of `--set PATH=VALUE`: VALUE is a number (it
@@ -136,15 +141,15 @@ inline JsonPath resolveScenarioPath(ScenarioSource& src, const std::string& path
 /// document holds one), true, false, or else a string.
 /// \throws std::invalid_argument naming the path or the number (no flag in front).
 inline void setScenarioValue(ScenarioSource& src, const std::string& path, const std::string& text) {
-  const JsonPath p = resolveScenarioPath(src, path, /*any_type=*/true);
+  const OverridePath p = resolveScenarioPath(src, path, /*any_type=*/true);
   if (text == "true" || text == "false") {
-    src.doc[p.pointer] = text == "true";
+    assignOverride(src.doc, p, nlohmann::json(text == "true"));
     return;
   }
   const char first = text.empty() ? '\0' : text[0];
   const bool numeric = (first >= '0' && first <= '9') || first == '-' || first == '+' || first == '.';
-  if (numeric) assignNumber(src.doc, p, parseFiniteNumber("", text));
-  else src.doc[p.pointer] = text;
+  if (numeric) assignOverride(src.doc, p, parseFiniteNumber("", text));
+  else assignOverride(src.doc, p, nlohmann::json(text));
 }
 
 /// One `PATH=VALUE` (setScenarioValue()). \throws std::invalid_argument (no flag in front).

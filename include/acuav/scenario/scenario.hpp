@@ -148,8 +148,10 @@ struct EventSettings {
 struct ControllerSpec {
   FlightReference reference;
   ComputedTorqueOptions options;
-  /// The controller's internal model; empty: the plant's (Scenario::model). The file key
-  /// "controller.params" and `acuav simulate --controller-params` set it.
+  /// The controller's internal model; empty: the plant's (Scenario::model), which the loader
+  /// only leaves so when the plant is the scenario's nominal one (docs/scenarios.md, "Plant and
+  /// controller"). The file key "controller.params" and `acuav simulate --controller-params`
+  /// set it.
   std::optional<Model> model;
   /// The controller's model has every mass (m1..m4) times this factor (1: exact model; 1.1: the
   /// +10 % robustness check). Applied on top of `model`.
@@ -207,6 +209,38 @@ inline Model controllerModel(const Scenario& s) {
   m.m3 *= k;
   m.m4 *= k;
   return m;
+}
+
+/// One parameter in which two models differ.
+struct ParameterDifference {
+  std::string name;  ///< the parameter's key (ACUAV_MODEL_PARAMETERS)
+  double plant = 0, controller = 0;
+};
+
+/// The parameter `name` of `m`. \throws std::invalid_argument for an unknown name.
+inline double parameterValue(const Model& m, const std::string& name) {
+#define ACUAV_VALUE_FIELD(field, def, kind) \
+  if (name == #field) return m.field;
+  ACUAV_MODEL_PARAMETERS(ACUAV_VALUE_FIELD)
+#undef ACUAV_VALUE_FIELD
+  throw std::invalid_argument("unknown parameter '" + name + "'");
+}
+
+/// Every parameter in which `plant` and `controller` differ (as doubles compare), in the order
+/// of ACUAV_MODEL_PARAMETERS.
+inline std::vector<ParameterDifference> modelDifferences(const Model& plant, const Model& controller) {
+  std::vector<ParameterDifference> d;
+#define ACUAV_DIFFER_FIELD(name, def, kind) \
+  if (plant.name != controller.name) d.push_back({#name, plant.name, controller.name});
+  ACUAV_MODEL_PARAMETERS(ACUAV_DIFFER_FIELD)
+#undef ACUAV_DIFFER_FIELD
+  return d;
+}
+
+/// The parameters in which the plant and the controller's model (controllerModel()) of a
+/// closed-loop scenario differ; none in open loop.
+inline std::vector<ParameterDifference> modelDifferences(const Scenario& s) {
+  return s.controller ? modelDifferences(s.model, controllerModel(s)) : std::vector<ParameterDifference>{};
 }
 
 /// The initial state of the built-in closed-loop scenarios: at rest in the plant's hover trim

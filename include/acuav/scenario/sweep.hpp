@@ -15,11 +15,21 @@
 
 namespace acuav {
 
-/// One axis of a grid: a path (io/json_path.hpp) and the values it takes.
+/// One axis of a grid: a path (io/json_path.hpp) and the values it takes, either listed or an
+/// evenly spaced range that is evaluated on demand (so a long range holds no array).
 struct SweepAxis {
   std::string path;            ///< canonical path
-  std::vector<double> values;  ///< in order
+  std::vector<double> values;  ///< the values listed, in order; empty for a range
+  double a = 0, b = 0;         ///< a range: n values from a to b, both ends included
+  std::size_t n = 0;           ///< a range's count (values empty)
   std::string spec;            ///< how it was given, canonical (the sweep file's first line)
+
+  std::size_t size() const { return values.empty() ? n : values.size(); }
+  /// Value k: the k-th listed one, or a + (b - a) k / (n - 1) with the last exactly b.
+  double value(std::size_t k) const {
+    if (!values.empty()) return values[k];
+    return k + 1 == n ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1);
+  }
 };
 
 /// The Cartesian product of the axes, the first axis varying slowest:
@@ -29,15 +39,15 @@ struct GridPlan {
 
   std::size_t runs() const {
     std::size_t n = 1;
-    for (const SweepAxis& a : axes) n *= a.values.size();
+    for (const SweepAxis& a : axes) n *= a.size();
     return n;
   }
   /// The values of run `index`, one per axis.
   std::vector<double> point(std::size_t index) const {
     std::vector<double> p(axes.size());
     for (std::size_t a = axes.size(), r = index; a-- > 0;) {
-      p[a] = axes[a].values[r % axes[a].values.size()];
-      r /= axes[a].values.size();
+      p[a] = axes[a].value(r % axes[a].size());
+      r /= axes[a].size();
     }
     return p;
   }
