@@ -10,11 +10,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -154,6 +156,41 @@ TEST_CASE("omega_switch default is the upper root of Eq. (3.51) = Eq. (3.52) (cl
   CHECK(highFit(m, 714.0) < 0);
 }
 
+TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 reads back with the closed-form "
+          "crossing of the new fits; a given one stays given", "[io]") {
+  // Reference: the upper root of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0, Eq. (3.53), typed
+  // here for pM1 = 7e-5 and the other fits of Table 6.1.
+  const double pM1 = 7e-5;
+  const double a = 1.508e-5 - 1.44e-6, b = -0.02154 - pM1, c = 7.674;
+  const double upper = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
+  const Model m;  // omega_switch derived from Table 6.1's fits
+  CHECK_FALSE(m.omega_switch_given);
+  nlohmann::json j = toJson(m);
+  CHECK_FALSE(j.contains("omega_switch"));
+  j["pM1"] = pM1;
+  const Model other = modelFromJson(j);
+  CHECK(other.omega_switch == Approx(upper).epsilon(1e-12));
+  CHECK(other.omega_switch != m.omega_switch);
+  CHECK(other == modelFromJson(nlohmann::json{{"pM1", pM1}}));  // the same as a fresh model
+  // In place: updateDerived() derives it again from the changed fit.
+  Model in_place = m;
+  in_place.pM1 = pM1;
+  in_place.updateDerived();
+  CHECK(in_place.omega_switch == other.omega_switch);
+  // Given (the file's key, or setOmegaSwitch()): kept, written, and not derived again.
+  const Model given = modelFromJson(R"({"omega_switch": 900})");
+  CHECK(given.omega_switch_given);
+  nlohmann::json g = toJson(given);
+  CHECK(g["omega_switch"] == 900.0);
+  g["pM1"] = pM1;
+  CHECK(modelFromJson(g).omega_switch == 900.0);
+  Model set = m;
+  set.setOmegaSwitch(950.0);
+  set.pM1 = pM1;
+  set.updateDerived();
+  CHECK(set.omega_switch == 950.0);
+}
+
 TEST_CASE("a subset of keys overrides Table 6.1, the rest keeps its defaults", "[io]") {
   const Model d;
   const Model m = modelFromJson(R"({"m1": 0.6, "l0": 0.13, "phi3pp": 0.2, "g": 0})");
@@ -204,7 +241,7 @@ TEST_CASE("round trip toJson -> modelFromJson reproduces every parameter exactly
   m.J13 = std::nextafter(0.0031, 1.0);
   m.c2 = -1e-3 / 7.0;
   m.pM1h = -0.02154 * (1 + 1e-15);
-  m.omega_switch = 1046.5776665742942 + 1.0 / 9.0;
+  m.setOmegaSwitch(1046.5776665742942 + 1.0 / 9.0);  // given: written (a derived one is not)
   m.phi3pp = M_PI / 7;
   const nlohmann::json j = toJson(m);
   // Every key is written.
@@ -389,5 +426,119 @@ TEST_CASE("Table 6.1 rotor inertia warns about the triangle inequality (erratum 
     std::vector<std::string> none;
     modelFromJson(R"({"J31": 1.71e-5, "J32": 1.71e-5, "J41": 1.71e-5, "J42": 1.71e-5})", &none);
     CHECK(none.empty());
+  }
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using acuav::io::kMaxJsonDepth;
+using acuav::io::kMaxJsonFileBytes;
+using acuav::io::detail::JsonTextError;
+
+/// `{"m1": [[...]]}` whose value is `arrays` arrays deep: the text is arrays + 1 levels deep.
+std::string paramsNested(std::size_t arrays) {
+  return "{\"m1\": " + std::string(arrays, '[') + std::string(arrays, ']') + "}";
+}
+
+const std::string kTooDeep = "expected at most 64 levels of nested arrays and objects, got more";
+
+}  // namespace
+
+// The limits of the JSON inputs (json_reader.hpp, input_file.hpp). References: the documented
+// limits (docs/cli.md: kMaxJsonDepth = 64 levels, the top-level value counting as 1;
+// kMaxJsonFileBytes = 64 MiB), the depth of texts built here by hand (n brackets open n
+// levels), the sizes of sparse files made here.
+
+TEST_CASE("JSON nested up to kMaxJsonDepth levels is read, one level more is refused (documented limit)",
+          "[io][errors]") {
+  REQUIRE(kMaxJsonDepth == 64);
+  // 64 levels: parsed, then refused by the loader as the wrong type (its message describes the
+  // value, which recurses over it).
+  const std::string at_limit = errorOf([] { modelFromJson(paramsNested(kMaxJsonDepth - 1)); });
+  CHECK_THAT(at_limit, Catch::StartsWith("parameter 'm1': expected a number, got array [[[["));
+  // 65 levels: refused while parsing, naming the key.
+  CHECK(errorOf([] { modelFromJson(paramsNested(kMaxJsonDepth)); }) == "parameter 'm1': " + kTooDeep);
+  // 100 000 levels (200 kB): the same one line, no stack overflow.
+  CHECK(errorOf([] { modelFromJson(paramsNested(100000)); }) == "parameter 'm1': " + kTooDeep);
+}
+
+TEST_CASE("the depth error names the keys down to the first array, at most 80 characters", "[io][errors]") {
+  SECTION("a top-level array: no field") {
+    try {
+      acuav::io::detail::parseJsonStrict(std::string(65, '[') + std::string(65, ']'));
+      FAIL("65 levels were accepted");
+    } catch (const JsonTextError& e) {
+      CHECK(e.kind() == JsonTextError::Kind::kTooDeep);
+      CHECK(e.field().empty());
+      CHECK(std::string(e.what()) == kTooDeep);
+    }
+  }
+  SECTION("nested objects: the path of their keys, cut to 80 characters") {
+    std::string text;
+    for (int i = 0; i < 100000; ++i) text += "{\"ab\": ";
+    text += "1" + std::string(100000, '}');
+    try {
+      acuav::io::detail::parseJsonStrict(text);
+      FAIL("100 000 levels were accepted");
+    } catch (const JsonTextError& e) {
+      CHECK(e.kind() == JsonTextError::Kind::kTooDeep);
+      // The 64 keys of the levels read, joined by dots (191 characters), cut to 77 and "...".
+      std::string path;
+      for (std::size_t i = 0; i < kMaxJsonDepth; ++i) path += (i ? ".ab" : "ab");
+      REQUIRE(path.size() == 191);
+      CHECK(e.field() == path.substr(0, 77) + "...");
+    }
+  }
+  SECTION("brackets in strings and comments open no level") {
+    const std::string brackets(100000, '[');
+    CHECK_THAT(errorOf([&] { modelFromJson("{\"m1\": \"" + brackets + "\"}"); }),
+               Catch::StartsWith("parameter 'm1': expected a number, got string \"[[["));
+    CHECK(modelFromJson("// " + brackets + "\n{\"m1\": 0.6 /* " + brackets + " */}").m1 == 0.6);
+  }
+}
+
+TEST_CASE("parameter files: not a regular file, or over kMaxJsonFileBytes, is refused before it is read",
+          "[io][errors]") {
+  REQUIRE(kMaxJsonFileBytes == std::uintmax_t{64} << 20);
+  const TempFile probe("probe.json", "");
+  const fs::path dir = fs::path(probe.path).parent_path();
+  SECTION("a character device") {
+    CHECK(errorOf([] { loadModel("/dev/zero"); }) == "parameter file '/dev/zero': not a regular file (a character device)");
+  }
+  SECTION("a directory") {
+    const std::string d = dir.string();
+    CHECK(errorOf([&] { loadModel(d); }) == "parameter file '" + d + "': not a regular file (a directory)");
+  }
+  SECTION("a FIFO (opening it would block)") {
+    const fs::path fifo = dir / "fifo.json";
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    CHECK(errorOf([&] { loadModel(fifo.string()); }) == "parameter file '" + fifo.string() + "': not a regular file (a FIFO)");
+    fs::remove(fifo);
+  }
+  SECTION("one byte over the limit, and the limit itself (sparse files of zeros)") {
+    const TempFile file("big.json", "");
+    const fs::path big = file.path;
+    fs::resize_file(big, kMaxJsonFileBytes + 1);
+    CHECK(errorOf([&] { loadModel(big.string()); }) ==
+          "parameter file '" + big.string() + "': too large (67108865 bytes, the limit is 67108864)");
+    fs::resize_file(big, kMaxJsonFileBytes);  // read in full: refused for its content
+    CHECK_THAT(errorOf([&] { loadModel(big.string()); }), Catch::Contains("binary data (control byte 0x0 at byte 0)"));
+  }
+  SECTION("a missing file keeps the system's reason") {
+    CHECK(errorOf([] { loadModel("/nonexistent/p.json"); }) ==
+          "cannot open parameter file '/nonexistent/p.json': No such file or directory");
+  }
+}
+
+TEST_CASE("readInputFile() stops at the limit where the size is not known in advance (/proc)", "[io][errors]") {
+  // /proc/self/maps is a regular file of size 0 whose content is longer than 16 bytes.
+  REQUIRE(fs::file_size("/proc/self/maps") == 0);
+  try {
+    acuav::io::detail::readInputFile("/proc/self/maps", 16);
+    FAIL("read past the limit");
+  } catch (const acuav::io::detail::InputFileError& e) {
+    CHECK_FALSE(e.cannotOpen());
+    CHECK(std::string(e.what()) == "too large (over 16 bytes, the limit is 16)");
   }
 }

@@ -58,7 +58,7 @@ namespace acuav {
   X(pM2h, 1.508e-5, coeff)                                                                    \
   X(Kd, 0.7, nonneg)           /* passive roll/pitch damping, Eq. (4.23) [N m s] */          \
   X(cDrag, 1.17, nonneg)       /* translational drag, Eq. (4.24) [kg/m] */                   \
-  X(omega_switch, 0.0, speed)  /* drag-fit hand-over [rad/s]; computed by the constructor */    \
+  X(omega_switch, 0.0, speed)  /* drag-fit hand-over [rad/s]; derived unless given (below) */  \
   X(gamma, 2.0943951023931953, offset) /* Stewart leg spacing [rad], Chapter 5 */            \
   X(phi3pp, 0.0, offset)       /* Stewart platform offset phi3'' [rad], Chapter 5 */
 
@@ -69,8 +69,26 @@ struct ModelTpl {
   ACUAV_MODEL_PARAMETERS(ACUAV_DECLARE_FIELD)
 #undef ACUAV_DECLARE_FIELD
 
-  /// Table 6.1 with the aerodynamic fits; omega_switch is computed from the fits.
+  /// True when omega_switch was given explicitly (a parameter file's key, Model(omega_switch=...)
+  /// in Python, setOmegaSwitch()). False: it is derived from the drag fits (dragFitCrossing()),
+  /// and io::toJson() and Python's to_dict() leave it out, so that a model built from this one's
+  /// parameters with other fits derives it again. Not a parameter: operator== compares values.
+  bool omega_switch_given = false;
+
+  /// Table 6.1 with the aerodynamic fits; omega_switch is derived from the fits.
   ModelTpl() { omega_switch = dragFitCrossing(); }
+
+  /// Gives omega_switch explicitly (it then no longer follows the fits).
+  void setOmegaSwitch(const S& w) {
+    omega_switch = w;
+    omega_switch_given = true;
+  }
+
+  /// Derives omega_switch from the fits again (after a change of pM1 ... pM2h in place), unless it
+  /// was given. \throws InvalidParameterError if the fits do not cross.
+  void updateDerived() {
+    if (!omega_switch_given) omega_switch = dragFitCrossing();
+  }
 
   /// Table 6.1 (the same as a default-constructed model), for readability at call sites.
   static ModelTpl thesis() { return ModelTpl(); }
@@ -117,6 +135,7 @@ struct ModelTpl {
 #define ACUAV_CAST_FIELD(name, def, kind) out.name = T(name);
     ACUAV_MODEL_PARAMETERS(ACUAV_CAST_FIELD)
 #undef ACUAV_CAST_FIELD
+    out.omega_switch_given = omega_switch_given;
     return out;
   }
 

@@ -43,6 +43,7 @@ py::dict toDict(const Model& m) {
 #define ACUAV_PY_DICT(name, def, kind) d[#name] = m.name;
   ACUAV_MODEL_PARAMETERS(ACUAV_PY_DICT)
 #undef ACUAV_PY_DICT
+  if (!m.omega_switch_given) PyDict_DelItemString(d.ptr(), "omega_switch");  // derived: Model(**d) derives it
   return d;
 }
 
@@ -60,7 +61,7 @@ std::string modelRepr(const Model& m) {
   std::string out = "acuav.Model(";
   bool first = true;
 #define ACUAV_PY_REPR(name, def, kind)                                               \
-  if (m.name != ref.name) {                                                          \
+  if (m.name != ref.name && (std::string(#name) != "omega_switch" || m.omega_switch_given)) { \
     out += std::string(first ? "" : ", ") + #name "=" + std::string(py::repr(py::float_(m.name))); \
     first = false;                                                                   \
   }
@@ -83,7 +84,9 @@ Model(**overrides)  Table 6.1 with some parameters replaced, by the names of the
                     (docs/cli.md): m1 m2 m3 m4 [kg], J11 ... J43 [kg m^2], c1 c2 b0 l0 d0 h0 h1
                     h_hub r_shaft tp hf lf [m], CD, g [m/s^2], pF1 pF2 pM1 pM2 pM0h pM1h pM2h,
                     Kd [N m s], cDrag [kg/m], omega_switch [rad/s], gamma phi3pp [rad].
-                    omega_switch is recomputed from the drag fits unless it is given.
+                    omega_switch is derived from the drag fits unless it is given; a
+                    derived one stays derived: to_dict() leaves it out, so
+                    Model(**{**m.to_dict(), "pM1": x}) derives it from the new fit.
 
 Every value is checked as in a parameter file: an unknown name, a value that is not a finite
 number, or one that Model.validate() rejects raises acuav.InvalidParameterError (a ValueError)
@@ -111,8 +114,9 @@ void registerModel(py::module_& m) {
           "--params`, docs/cli.md). Missing keys keep Table 6.1. Raises InvalidParameterError "
           "naming the file and the key. Model.validate()'s warnings become UserWarnings.")
       .def("to_dict", &toDict,
-           "to_dict() -> dict: every parameter by its name (the keys of the parameter file), "
-           "omega_switch included; Model(**model.to_dict()) == model.")
+           "to_dict() -> dict: every parameter by its name (the keys of the parameter file); "
+           "omega_switch only when it was given (a derived one is derived again by Model(**d)); "
+           "Model(**model.to_dict()) == model.")
       .def("validate", [](const Model& self) { return self.validate(); },
            "validate() -> list[str]: checks every parameter again (raises InvalidParameterError) "
            "and returns the warnings (the Table 6.1 rotor inertia violates the triangle "

@@ -28,7 +28,9 @@ def test_overrides_use_the_parameter_file_names():
     m = acuav.Model(m1=0.6, phi3pp=math.pi / 3, Kd=0)
     assert (m.m1, m.phi3pp, m.Kd) == (0.6, math.pi / 3, 0.0)
     assert m.m2 == acuav.Model().m2
-    assert set(acuav.PARAMETER_NAMES) == set(m.to_dict())
+    # omega_switch is derived here, so to_dict() leaves it out; given, it is there.
+    assert set(acuav.PARAMETER_NAMES) - {"omega_switch"} == set(m.to_dict())
+    assert set(acuav.PARAMETER_NAMES) == set(acuav.Model(omega_switch=900.0).to_dict())
     assert "m1=0.6" in repr(m)
 
 
@@ -39,6 +41,22 @@ def test_omega_switch_recomputed_from_the_fits_unless_given():
     w = m.omega_switch
     assert m.pM2 * w * w + m.pM1 * w == pytest.approx(m.pM2h * w * w + m.pM1h * w + m.pM0h, rel=1e-9)
     assert acuav.Model(omega_switch=900.0).omega_switch == 900.0
+
+
+def test_derived_omega_switch_stays_derived_when_a_model_is_built_from_another_ones_fields():
+    # Reference: the closed-form upper root of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0
+    # (Eq. 3.53) with the new pM1, typed here.
+    m = acuav.Model()
+    x = 7e-5
+    a, b, c = 1.508e-5 - 1.44e-6, -0.02154 - x, 7.674
+    w = (-b + math.sqrt(b * b - 4 * a * c)) / (2 * a)
+    built = acuav.Model(**{**m.to_dict(), "pM1": x})
+    assert built.omega_switch == pytest.approx(w, rel=1e-12)
+    assert built == acuav.Model(pM1=x)
+    assert "omega_switch" not in repr(built)
+    # A given value stays given.
+    given = acuav.Model(omega_switch=900.0)
+    assert acuav.Model(**{**given.to_dict(), "pM1": x}).omega_switch == 900.0
 
 
 def test_to_dict_round_trip_and_pickle():

@@ -6,13 +6,16 @@
 /// A parameter file is one JSON object whose keys are exactly the names of
 /// ACUAV_MODEL_PARAMETERS (model.hpp): `m1 ... omega_switch`, `gamma`, `phi3pp`. Every key is
 /// optional; a key that is given overrides the Table 6.1 default. When `omega_switch` is not
-/// given it is recomputed from the (possibly overridden) drag fits, `Model::dragFitCrossing()`.
+/// given it is derived from the (possibly overridden) drag fits, `Model::dragFitCrossing()`, and
+/// the model remembers that (Model::omega_switch_given is false), so toJson() leaves it out.
 /// `//` and `/* */` comments are allowed (nlohmann's `ignore_comments`).
 ///
 /// Every error throws acuav::InvalidParameterError with a one-line message that names the key or
 /// the file and says what was expected and what came:
-///   - missing or unreadable file (names the path), empty file, binary data,
-///   - malformed or truncated JSON (with the parser's byte position),
+///   - missing or unreadable file (names the path), not a regular file (a directory, a device,
+///     a FIFO), a file over kMaxJsonFileBytes (64 MiB), empty file, binary data,
+///   - malformed or truncated JSON (with the parser's byte position), arrays and objects nested
+///     deeper than kMaxJsonDepth (64 levels),
 ///   - top level not an object, unknown key (with the closest known key), duplicate key,
 ///   - a value that is not a number (string, boolean, null, array, object),
 ///   - a number that is not finite (1e999 overflows a double to inf),
@@ -25,13 +28,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -71,6 +68,7 @@ inline nlohmann::json parseText(const std::string& text) {
       case K::kEmpty:
         throw InvalidParameterError("expected a JSON object of parameters, got an empty text");
       case K::kOverflow:
+      case K::kTooDeep:
         throw InvalidParameterError(
             (e.field().empty() ? std::string("a value") : "parameter '" + e.field() + "'") + ": " + e.what());
       case K::kDuplicateKey: throw InvalidParameterError("parameter '" + e.field() + "': " + e.what());
@@ -152,7 +150,8 @@ inline Model modelFromJson(const nlohmann::json& j, std::vector<std::string>* wa
   if (const auto it = j.find(#name); it != j.end()) m.name = it->get<double>();
   ACUAV_MODEL_PARAMETERS(ACUAV_READ_FIELD)
 #undef ACUAV_READ_FIELD
-  if (!j.contains("omega_switch")) m.omega_switch = m.dragFitCrossing();  // from the overrides
+  if (j.contains("omega_switch")) m.omega_switch_given = true;
+  else m.omega_switch = m.dragFitCrossing();  // derived from the overrides
 
   std::vector<std::string> w = m.validate(opt);
   if (warnings)
@@ -175,20 +174,17 @@ inline Model modelFromJson(const char* text, std::vector<std::string>* warnings 
 }
 
 /// Reads a parameter file. Every error message starts with the path.
-/// \throws InvalidParameterError when the file is missing, unreadable, or its content is invalid.
+/// \throws InvalidParameterError when the file is missing, unreadable, not a regular file, over
+///         kMaxJsonFileBytes, or its content is invalid.
 inline Model loadModel(const std::string& path, std::vector<std::string>* warnings = nullptr,
                        Model::ValidateOptions opt = {}, ModelWarnings which = ModelWarnings::kAll) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InvalidParameterError("parameter file '" + path + "': expected a file, got a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InvalidParameterError("cannot open parameter file '" + path +
-                                "': " + (err ? std::strerror(err) : "unreadable"));
+  std::string text;
+  try {
+    text = detail::readInputFile(path, kMaxJsonFileBytes);
+  } catch (const detail::InputFileError& e) {
+    throw InvalidParameterError(e.cannotOpen() ? "cannot open parameter file '" + path + "': " + e.what()
+                                               : "parameter file '" + path + "': " + e.what());
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InvalidParameterError("cannot read parameter file '" + path + "'");
   try {
     return modelFromJson(text, warnings, opt, which);
   } catch (const InvalidParameterError& e) {
@@ -196,13 +192,16 @@ inline Model loadModel(const std::string& path, std::vector<std::string>* warnin
   }
 }
 
-/// Every parameter of `m` (all ACUAV_MODEL_PARAMETERS keys, omega_switch included), so that
-/// `modelFromJson(toJson(m))` reproduces `m` exactly (nlohmann writes round-trip doubles).
+/// Every parameter of `m` (all ACUAV_MODEL_PARAMETERS keys; omega_switch only when it was given,
+/// Model::omega_switch_given), so that `modelFromJson(toJson(m))` reproduces `m` exactly
+/// (nlohmann writes round-trip doubles) and a derived omega_switch stays derived: toJson(m) with
+/// another pM1 reads back with the crossing of the new fits.
 inline nlohmann::json toJson(const Model& m) {
   nlohmann::json j = nlohmann::json::object();
 #define ACUAV_WRITE_FIELD(name, def, kind) j[#name] = m.name;
   ACUAV_MODEL_PARAMETERS(ACUAV_WRITE_FIELD)
 #undef ACUAV_WRITE_FIELD
+  if (!m.omega_switch_given) j.erase("omega_switch");  // derived: the reader derives it again
   return j;
 }
 
