@@ -1,12 +1,19 @@
-// analysis/modal.hpp, and the hover modes of issue #14.
+// analysis/modal.hpp and the hover modes.
 // References: closed forms (a damped oscillator's lambda = -zeta wn +- i wn sqrt(1 - zeta^2);
 // a system with a decoupled, unactuated state has rank n - 1 and that state as its PBH
-// direction), the eigen-equation A v = lambda v, and the issue's independent model of the
-// hover (one real unstable mode near +2.8 1/s with zero tilt torques, all stable with a PD
-// tilt servo).
+// direction), the eigen-equation A v = lambda v, matrices built as V J V^-1 from a known Jordan
+// form J (the construction is the reference for the eigenvalues and both multiplicities),
+// Eigen's ComplexEigenSolver (complex Schur, an independent solver) and the rank of A for the
+// hover, the Kalman rank and a constructed uncontrollable eigenvalue for the PBH test, and the
+// independent model of the hover (one real unstable mode near +2.8 1/s with zero tilt torques,
+// all stable with a PD tilt servo).
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
+
+#include <Eigen/LU>
+#include <Eigen/QR>
 
 #include "acuav/analysis/linearize.hpp"
 #include "acuav/dynamics/trim.hpp"
@@ -46,6 +53,60 @@ LinearModel hoverModel(std::optional<TiltServoGains> servo, std::vector<std::str
 }
 
 const std::vector<std::string> kFree = {"x", "y", "phi3p", "theta3", "theta4"};
+
+/// The modes' eigenvalues counted with multiplicity, and the verdict's total.
+int countedEigenvalues(const ModalAnalysis& ma) {
+  int total = 0;
+  for (const Mode& m : ma.modes) total += m.count();
+  CHECK(ma.unstable + ma.marginal + ma.stable == total);
+  return total;
+}
+
+std::vector<std::string> stateLabels(Eigen::Index n) {
+  std::vector<std::string> v;
+  for (Eigen::Index i = 0; i < n; ++i) v.push_back("s" + std::to_string(i));
+  return v;
+}
+
+/// One Jordan block of a real Jordan form: eigenvalue re + i im (im > 0: the real 2x2 form
+/// [re im; -im re] for the pair), `size` its block size (per eigenvalue of the pair).
+struct Block {
+  double re, im;
+  int size;
+};
+
+/// The real Jordan form of `blocks`, block-diagonal, ones on the superdiagonal of each chain.
+Eigen::MatrixXd realJordan(const std::vector<Block>& blocks) {
+  int n = 0;
+  for (const Block& b : blocks) n += b.size * (b.im > 0 ? 2 : 1);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  int at = 0;
+  for (const Block& b : blocks) {
+    const int w = b.im > 0 ? 2 : 1;
+    for (int k = 0; k < b.size; ++k) {
+      const int i = at + k * w;
+      if (w == 1) {
+        J(i, i) = b.re;
+      } else {
+        J.block(i, i, 2, 2) << b.re, b.im, -b.im, b.re;
+      }
+      if (k + 1 < b.size) J.block(i, i + w, w, w).setIdentity();
+    }
+    at += b.size * w;
+  }
+  return J;
+}
+
+/// A random V = Q diag(d) (Q orthogonal, d in [0.5, 2]: cond(V) <= 4), so A = V J V^-1.
+Eigen::MatrixXd randomBasis(Eigen::Index n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1), d(0.5, 2);
+  Eigen::MatrixXd G(n, n);
+  for (Eigen::Index i = 0; i < G.size(); ++i) G(i) = u(rng);
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(G).householderQ();
+  Eigen::VectorXd s(n);
+  for (Eigen::Index i = 0; i < n; ++i) s[i] = d(rng);
+  return Q * s.asDiagonal();
+}
 
 }  // namespace
 
@@ -146,5 +207,140 @@ TEST_CASE("modal: hover with the tilt-servo PD is stable, the lateral/roll block
     // (the singular B-hat of Eq. 4.11, erratum 13); the rotors' angles are removed, so z and the
     // heading rate are.
     CHECK(lm.modal.controllable_rank == static_cast<int>(lm.x_names.size()) - 3);  // y_dot, roll, roll_dot
+  }
+}
+
+TEST_CASE("modal: V J V^-1 with a known Jordan form (defective blocks of size 2 and 3, repeated semisimple "
+          "eigenvalues, complex pairs, zero): the modes are J's eigenvalues with J's algebraic and geometric "
+          "multiplicities, counted to n",
+          "[modal]") {
+  // Reference: the construction. A distinct eigenvalue's algebraic multiplicity is the sum of
+  // its blocks' sizes, its geometric multiplicity the number of its blocks. With B = 0 the
+  // PBH deficiency n - rank[A - lambda I, 0] is the geometric multiplicity itself.
+  const std::vector<std::vector<Block>> forms = {
+      {{-1.5, 0, 3}, {0.7, 0, 2}, {2, 0, 1}, {2, 0, 1}, {-0.5, 2, 1}},
+      {{0, 0, 2}, {0, 0, 1}, {-3, 0, 1}, {-1, 1.5, 2}},
+      {{0.25, 0, 3}, {-2, 0, 2}, {-2, 0, 1}, {1, 3, 1}, {1, 3, 1}, {0, 0, 3}},
+  };
+  std::mt19937 rng(29);
+  for (std::size_t f = 0; f < forms.size(); ++f)
+    for (int trial = 0; trial < 10; ++trial) {
+      const Eigen::MatrixXd J = realJordan(forms[f]);
+      const Eigen::Index n = J.rows();
+      const Eigen::MatrixXd V = randomBasis(n, rng);
+      const Eigen::MatrixXd A = V * J * V.inverse();
+      const ModalAnalysis ma = modalAnalysis(A, Eigen::MatrixXd::Zero(n, 1), stateLabels(n));
+      INFO("form " << f << ", trial " << trial);
+      CHECK(countedEigenvalues(ma) == n);
+      std::vector<Block> distinct;  // (re, im) with size = algebraic; geometric counted apart
+      std::vector<int> geometric;
+      for (const Block& b : forms[f]) {
+        auto it = std::find_if(distinct.begin(), distinct.end(),
+                               [&](const Block& d) { return d.re == b.re && d.im == b.im; });
+        if (it == distinct.end()) {
+          distinct.push_back(b);
+          geometric.push_back(1);
+        } else {
+          it->size += b.size;
+          ++geometric[static_cast<std::size_t>(it - distinct.begin())];
+        }
+      }
+      REQUIRE(ma.modes.size() == distinct.size());
+      for (std::size_t k = 0; k < distinct.size(); ++k) {
+        const std::complex<double> expected(distinct[k].re, distinct[k].im);
+        const auto m = std::find_if(ma.modes.begin(), ma.modes.end(), [&](const Mode& md) {
+          return std::abs(std::complex<double>(md.re, md.im) - expected) <= 1e-9 * std::max(1.0, std::abs(expected));
+        });
+        INFO("lambda = " << expected);
+        REQUIRE(m != ma.modes.end());
+        CHECK(m->zero == (expected == 0.0));
+        CHECK(m->algebraic == distinct[k].size);
+        CHECK(m->geometric == geometric[k]);
+        CHECK(m->eigenspace.cols() == geometric[k]);
+        CHECK(m->uncontrollable_directions == geometric[k]);
+        // The basis spans eigenvectors: (A - lambda I) E = 0 to rounding (cond(V) <= 4).
+        const Eigen::MatrixXcd R = A.cast<std::complex<double>>() * m->eigenspace - expected * m->eigenspace;
+        CHECK(R.norm() <= 1e-8 * A.norm());
+      }
+    }
+}
+
+TEST_CASE("modal: the hover A is accounted for (counts sum to n; the eigenvalues with multiplicity are "
+          "ComplexEigenSolver's; the zero mode's geometric multiplicity is n - rank(A))",
+          "[modal][hover]") {
+  // References: Eigen's ComplexEigenSolver on the unbalanced A (complex Schur form, another
+  // algorithm than the balanced real EigenSolver), and the rank of A by a full-pivoting LU.
+  for (const auto& remove : {std::vector<std::string>{}, kFree}) {
+    const LinearModel lm = hoverModel(std::nullopt, remove);
+    const Eigen::Index n = lm.A.rows();
+    INFO(n << " states");
+    CHECK(countedEigenvalues(lm.modal) == n);
+    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> ces(lm.A.cast<std::complex<double>>(), false);
+    REQUIRE(ces.info() == Eigen::Success);
+    const Eigen::VectorXcd& mu = ces.eigenvalues();
+    // Each mode claims the reference eigenvalues within its cluster's radius: 1e-3 absolute at
+    // zero (a Jordan block of size 2 or 3 at 0 splits by (1e-16 ||A||)^(1/k) < 1e-3), 1e-6
+    // relative elsewhere; every reference eigenvalue is claimed exactly once.
+    std::vector<int> claimed(static_cast<std::size_t>(n), 0);
+    for (const Mode& m : lm.modal.modes)
+      for (const std::complex<double> l : {std::complex<double>(m.re, m.im), std::complex<double>(m.re, -m.im)}) {
+        if (l.imag() < 0 && m.im == 0) continue;
+        int near = 0;
+        for (Eigen::Index k = 0; k < n; ++k)
+          if (std::abs(mu[k] - l) <= (m.zero ? 1e-3 : 1e-6 * std::abs(l))) {
+            ++near;
+            ++claimed[static_cast<std::size_t>(k)];
+          }
+        INFO("lambda = " << l);
+        CHECK(near == m.algebraic);
+      }
+    CHECK(std::all_of(claimed.begin(), claimed.end(), [](int c) { return c == 1; }));
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(lm.A);
+    lu.setThreshold(1e-9);
+    const auto zero = std::find_if(lm.modal.modes.begin(), lm.modal.modes.end(), [](const Mode& m) { return m.zero; });
+    REQUIRE(zero != lm.modal.modes.end());
+    CHECK(zero->geometric == n - lu.rank());
+  }
+}
+
+TEST_CASE("modal: PBH per distinct eigenvalue on a similarity of (A0, B0) with a known uncontrollable "
+          "direction at a repeated eigenvalue; the controllable rank is the Kalman rank",
+          "[modal]") {
+  // A0 = diag(-3, -3, 1, -2), B0 = (1, 0, 1, 1): the second state has no input and no coupling,
+  // so at -3 (algebraic = geometric = 2) rank[A0 + 3 I, B0] = 3: one uncontrollable direction
+  // (e2), the other mode at -3 controllable; 1 and -2 are controllable. Kalman rank 3. The
+  // similarity T (A0, B0) keeps all of it; the direction becomes w^H = e2^T T^-1.
+  Eigen::MatrixXd A0 = Eigen::Vector4d(-3, -3, 1, -2).asDiagonal();
+  const Eigen::Vector4d B0(1, 0, 1, 1);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::MatrixXd T = randomBasis(4, rng), Ti = T.inverse();
+    const Eigen::MatrixXd A = T * A0 * Ti, B = T * B0;
+    const ModalAnalysis ma = modalAnalysis(A, B, stateLabels(4));
+    CHECK(countedEigenvalues(ma) == 4);
+    REQUIRE(ma.modes.size() == 3);
+    for (const Mode& m : ma.modes) {
+      INFO("lambda = " << m.re);
+      const bool repeated = std::abs(m.re + 3) < 1e-9;
+      CHECK(m.algebraic == (repeated ? 2 : 1));
+      CHECK(m.geometric == m.algebraic);
+      CHECK(m.uncontrollable_directions == (repeated ? 1 : 0));
+      CHECK(m.controllable == !repeated);
+    }
+    Eigen::MatrixXd K(4, 4);  // Kalman: [B AB A^2 B A^3 B]
+    K.col(0) = B;
+    for (int k = 1; k < 4; ++k) K.col(k) = A * K.col(k - 1);
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(K);
+    lu.setThreshold(1e-9);
+    CHECK(ma.controllable_rank == lu.rank());
+    CHECK(lu.rank() == 3);
+    REQUIRE(ma.uncontrollable.size() == 1);
+    const Eigen::VectorXcd& w = ma.uncontrollable[0].w;
+    CHECK(ma.uncontrollable[0].re == Approx(-3).epsilon(1e-9));
+    const Eigen::RowVectorXcd wh = w.adjoint();
+    CHECK((wh * A + 3.0 * wh).norm() <= 1e-12 * A.norm());
+    CHECK((wh * B).norm() <= 1e-12 * B.norm());
+    const Eigen::RowVectorXcd e2 = Ti.row(1).cast<std::complex<double>>().normalized();
+    CHECK(std::abs(e2.dot(wh)) == Approx(1.0).epsilon(1e-9));  // parallel to e2^T T^-1
   }
 }

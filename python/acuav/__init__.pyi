@@ -119,7 +119,7 @@ class Simulator:
     def stats(self) -> dict[str, float]: ...
 
 class Mode:
-    """One mode of A: a real eigenvalue, or a complex pair listed once with im > 0."""
+    """One distinct eigenvalue of A: a real one, or a complex pair listed once with im > 0."""
     re: float             # [1/s]
     im: float             # [1/s], >= 0
     wn: float             # |lambda| [rad/s]
@@ -128,11 +128,20 @@ class Mode:
     doubling_time: float  # ln 2 / re for re > 0 [s], else 0
     period: float         # 2 pi / im for im > 0 [s], else 0
     zero: bool            # a free coordinate (re = im = wn = 0)
-    dominant: List[str]   # names of the largest eigenvector components
+    algebraic: int        # algebraic multiplicity (of each of a pair)
+    geometric: int        # n - rank(A - lambda I)
+    dominant: List[str]   # names of the largest rows of the eigenspace
     pbh_sigma: float
-    controllable: bool    # PBH
+    uncontrollable_directions: int  # PBH: n - rank([A - lambda I, B])
+    controllable: bool    # PBH: uncontrollable_directions == 0
+    @property
+    def count(self) -> int: ...           # 2 x algebraic for a pair, else algebraic
+    @property
+    def stability(self) -> str: ...       # 'unstable', 'marginal' or 'stable'
     @property
     def vector(self) -> npt.NDArray[np.complex128]: ...   # (n,), order of LinearModel.x_names
+    @property
+    def eigenspace(self) -> npt.NDArray[np.complex128]: ...  # (n, geometric), orthonormal
     @property
     def eigenvalue(self) -> complex: ...
 
@@ -168,6 +177,8 @@ class LinearModel:
     @property
     def modes(self) -> List[Mode]: ...
     @property
+    def verdict(self) -> dict[str, int]: ...  # {'unstable', 'marginal', 'stable'}, with multiplicity
+    @property
     def controllable_rank(self) -> int: ...
     @property
     def uncontrollable(self) -> List[UncontrollableDirection]: ...
@@ -176,6 +187,7 @@ def linearize(model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike,
               loads: Optional[Loads] = None, remove: Union[None, str, Sequence[str]] = None,
               tilt_servo: Optional[Tuple[float, float]] = None, modal: bool = True,
               dominant_fraction: float = 0.3, max_dominant: int = 4, zero_tolerance: float = 1e-7,
+              cluster_tolerance: float = 1e-4, geometric_tolerance: float = 1e-9,
               pbh_tolerance: float = 1e-9, rank_tolerance: float = 1e-9) -> LinearModel:
     """Exact A = df/dx, B = df/du (AutoDiff), dR/dx, dR/du and the modes at one state:
     q, qd (10,), tau (4,) [N m]; x = [q, qd] in the order of STATE_NAMES. remove: state names

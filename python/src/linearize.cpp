@@ -22,6 +22,13 @@ py::array matrixArray(const Eigen::MatrixXd& M) {
   return a;
 }
 
+py::array complexMatrix(const Eigen::MatrixXcd& M) {
+  py::array_t<std::complex<double>> a({static_cast<py::ssize_t>(M.rows()), static_cast<py::ssize_t>(M.cols())});
+  for (Eigen::Index i = 0; i < M.rows(); ++i)
+    for (Eigen::Index j = 0; j < M.cols(); ++j) a.mutable_at(i, j) = M(i, j);
+  return a;
+}
+
 py::array complexArray(const Eigen::VectorXcd& v) {
   py::array_t<std::complex<double>> a(static_cast<py::ssize_t>(v.size()));
   for (Eigen::Index i = 0; i < v.size(); ++i) a.mutable_at(i) = v[i];
@@ -38,16 +45,24 @@ Eigen::Matrix<double, N, 1> singleVector(const py::handle& obj, const char* name
   return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
 }
 
-/// remove=: None, a sequence of state names, or one string of comma-separated names.
+/// remove=: None, a sequence of state names, or one string of comma-separated names (no empty
+/// name: "x,,y" is refused).
 std::vector<std::string> removedStates(const py::handle& obj) {
   std::vector<std::string> out;
   if (obj.is_none()) return out;
   if (py::isinstance<py::str>(obj)) {
-    std::stringstream ss(obj.cast<std::string>());
-    std::string cur;
-    while (std::getline(ss, cur, ','))
-      if (!cur.empty()) out.push_back(cur);
-    return out;
+    const std::string text = obj.cast<std::string>();
+    if (text.empty()) return out;
+    std::size_t begin = 0;
+    for (;;) {
+      const std::size_t end = text.find(',', begin);
+      out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+      if (out.back().empty())
+        throw py::value_error("remove: empty name at position " + std::to_string(out.size()) + " in '" + text +
+                              "' (expected comma-separated state names)");
+      if (end == std::string::npos) return out;
+      begin = end + 1;
+    }
   }
   for (const py::handle item : py::iter(obj)) {
     if (!py::isinstance<py::str>(item))
@@ -61,7 +76,8 @@ std::vector<std::string> removedStates(const py::handle& obj) {
 LinearModel linearizePy(const py::handle& model_obj, const py::handle& q_obj, const py::handle& qd_obj,
                         const py::handle& tau_obj, const py::handle& loads, const py::handle& remove,
                         const py::handle& tilt_servo, bool modal, double dominant_fraction, int max_dominant,
-                        double zero_tolerance, double pbh_tolerance, double rank_tolerance) {
+                        double zero_tolerance, double cluster_tolerance, double geometric_tolerance,
+                        double pbh_tolerance, double rank_tolerance) {
   const Model model = modelOf(model_obj);
   LinearizeOptions opt;
   opt.loads = loadsOf(loads);
@@ -92,6 +108,11 @@ LinearModel linearizePy(const py::handle& model_obj, const py::handle& q_obj, co
   if (max_dominant < 1) throw py::value_error("max_dominant: expected >= 1, got " + std::to_string(max_dominant));
   mo.max_dominant = max_dominant;
   mo.zero_tolerance = positive("zero_tolerance", zero_tolerance);
+  mo.cluster_tolerance = positive("cluster_tolerance", cluster_tolerance);
+  if (mo.cluster_tolerance < 2 * mo.zero_tolerance)
+    throw py::value_error("cluster_tolerance: expected >= 2 zero_tolerance (the zero eigenvalues form one cluster), "
+                          "got " + std::to_string(cluster_tolerance));
+  mo.geometric_tolerance = positive("geometric_tolerance", geometric_tolerance);
   mo.pbh_tolerance = positive("pbh_tolerance", pbh_tolerance);
   mo.rank_tolerance = positive("rank_tolerance", rank_tolerance);
   const VecX x = stackState(q, qd);
@@ -104,7 +125,8 @@ std::string modeRepr(const Mode& m) {
   os.precision(6);
   os << "acuav.Mode(re=" << m.re << ", im=" << m.im << ", wn=" << m.wn << ", zeta=" << m.zeta;
   if (m.zero) os << ", zero";
-  if (!m.controllable) os << ", uncontrollable";
+  if (m.algebraic > 1) os << ", algebraic=" << m.algebraic << ", geometric=" << m.geometric;
+  if (!m.controllable) os << ", uncontrollable_directions=" << m.uncontrollable_directions;
   os << ", dominant=[";
   for (std::size_t i = 0; i < m.dominant.size(); ++i) os << (i ? ", " : "") << "'" << m.dominant[i] << "'";
   os << "])";
@@ -112,8 +134,8 @@ std::string modeRepr(const Mode& m) {
 }
 
 constexpr const char* kLinearizeDoc = R"(linearize(model, q, qd, tau, loads=None, remove=None, tilt_servo=None, modal=True,
-          dominant_fraction=0.3, max_dominant=4, zero_tolerance=1e-7, pbh_tolerance=1e-9,
-          rank_tolerance=1e-9) -> LinearModel
+          dominant_fraction=0.3, max_dominant=4, zero_tolerance=1e-7, cluster_tolerance=1e-4,
+          geometric_tolerance=1e-9, pbh_tolerance=1e-9, rank_tolerance=1e-9) -> LinearModel
 
 The exact linearization of x' = f(x, u) at one state (acuav::linearize,
 include/acuav/analysis/linearize.hpp; docs/linearization.md): A = df/dx and B = df/du by
@@ -130,8 +152,9 @@ remove: state names dropped from A, B, dR/dx (rows and columns), a list or one c
   hover. Removing a state that does enter f drops its coupling.
 tilt_servo: (KP, KD) closes the tilt-servo PD T1c3 = tau[0] - KP phi3 - KD phi3',
   Tc22 = tau[1] - KP phi2 - KD phi2' [N m/rad, N m s/rad]: A + B K, dR/dx + dR/du K.
-modal: run the modal analysis (.modes, .controllable_rank, .uncontrollable); the tolerances
-  are those of acuav::ModalOptions (modal.hpp).
+modal: run the modal analysis (.modes, one per distinct eigenvalue with its multiplicities,
+  .verdict, .controllable_rank, .uncontrollable); the tolerances are those of
+  acuav::ModalOptions (modal.hpp).
 
 Raises ValueError for a wrong shape or dtype, a non-finite input, an unknown or repeated name
 in remove, bad options; acuav.SingularConfigurationError at gimbal lock (phi2p = +-pi/2).)";
@@ -140,7 +163,8 @@ in remove, bad options; acuav.SingularConfigurationError at gimbal lock (phi2p =
 
 void registerLinearize(py::module_& m) {
   py::class_<Mode>(m, "Mode",
-                   "One mode of A (modal.hpp): a real eigenvalue, or a complex pair listed once with im > 0.")
+                   "One distinct eigenvalue of A (modal.hpp): a real one, or a complex pair listed once with "
+                   "im > 0, with its algebraic and geometric multiplicity.")
       .def_readonly("re", &Mode::re, "real part of the eigenvalue [1/s]")
       .def_readonly("im", &Mode::im, "imaginary part [1/s] (>= 0)")
       .def_readonly("wn", &Mode::wn, "natural frequency |lambda| [rad/s]")
@@ -149,12 +173,25 @@ void registerLinearize(py::module_& m) {
       .def_readonly("doubling_time", &Mode::doubling_time, "ln 2 / re for re > 0 [s], else 0")
       .def_readonly("period", &Mode::period, "damped period 2 pi / im for im > 0 [s], else 0")
       .def_readonly("zero", &Mode::zero, "a zero eigenvalue (a free coordinate); re = im = wn = 0 then")
+      .def_readonly("algebraic", &Mode::algebraic,
+                    "algebraic multiplicity (of each of lambda and its conjugate for a pair)")
+      .def_readonly("geometric", &Mode::geometric, "geometric multiplicity n - rank(A - lambda I)")
+      .def_property_readonly("count", &Mode::count,
+                             "the eigenvalues this mode stands for (2 x algebraic for a pair, else algebraic)")
+      .def_property_readonly("stability", [](const Mode& md) {
+        return md.stability == Stability::unstable ? "unstable" : md.stability == Stability::marginal ? "marginal"
+                                                                                                   : "stable";
+      }, "'unstable', 'marginal' (zero or on the imaginary axis) or 'stable'")
       .def_property_readonly("vector", [](const Mode& md) { return complexArray(md.vector); },
-                             "right eigenvector (n,) complex, unit 2-norm, largest component real > 0; "
-                             "order of LinearModel.x_names")
-      .def_readonly("dominant", &Mode::dominant, "names of the states with the largest components")
+                             "an eigenvector (n,) complex, unit 2-norm, largest component real > 0 (the "
+                             "eigenspace's first column); order of LinearModel.x_names")
+      .def_property_readonly("eigenspace", [](const Mode& md) { return complexMatrix(md.eigenspace); },
+                             "orthonormal basis of the eigenspace (n, geometric) complex")
+      .def_readonly("dominant", &Mode::dominant, "names of the states with the largest rows of the eigenspace")
       .def_readonly("pbh_sigma", &Mode::pbh_sigma,
                     "PBH: sigma_min([A - lambda I, B]) / max(1, ||[A B]||_max)")
+      .def_readonly("uncontrollable_directions", &Mode::uncontrollable_directions,
+                    "PBH: n - rank([A - lambda I, B]), the directions at lambda that no input moves")
       .def_readonly("controllable", &Mode::controllable, "PBH: no uncontrollable direction at this eigenvalue")
       .def_property_readonly("eigenvalue", [](const Mode& md) { return std::complex<double>(md.re, md.im); },
                              "re + 1j im [1/s]")
@@ -191,7 +228,15 @@ void registerLinearize(py::module_& m) {
       .def_property_readonly("xdot", [](const LinearModel& l) { return toArray(l.xdot); },
                              "f(x0, u0), full (20,) (zero at a trim)")
       .def_property_readonly("modes", [](const LinearModel& l) { return l.modal.modes; },
-                             "list of Mode, sorted by decreasing real part (empty with modal=False)")
+                             "list of Mode, one per distinct eigenvalue, sorted by decreasing real part "
+                             "(empty with modal=False)")
+      .def_property_readonly("verdict", [](const LinearModel& l) {
+        py::dict d;
+        d["unstable"] = l.modal.unstable;
+        d["marginal"] = l.modal.marginal;
+        d["stable"] = l.modal.stable;
+        return d;
+      }, "eigenvalues counted with multiplicity: {'unstable', 'marginal', 'stable'} (sum n)")
       .def_property_readonly("controllable_rank", [](const LinearModel& l) { return l.modal.controllable_rank; },
                              "dimension of the controllable subspace of (A, B) (staircase reduction)")
       .def_property_readonly("uncontrollable", [](const LinearModel& l) { return l.modal.uncontrollable; },
@@ -206,6 +251,7 @@ void registerLinearize(py::module_& m) {
         py::arg("loads") = py::none(), py::arg("remove") = py::none(), py::arg("tilt_servo") = py::none(),
         py::arg("modal") = true, py::arg("dominant_fraction") = d.dominant_fraction,
         py::arg("max_dominant") = d.max_dominant, py::arg("zero_tolerance") = d.zero_tolerance,
+        py::arg("cluster_tolerance") = d.cluster_tolerance, py::arg("geometric_tolerance") = d.geometric_tolerance,
         py::arg("pbh_tolerance") = d.pbh_tolerance, py::arg("rank_tolerance") = d.rank_tolerance, kLinearizeDoc);
 }
 

@@ -27,19 +27,29 @@ struct LinearizeArgs {
   ModelOption model;
   LoadFlags loads;
   CLI::Option* state_opt = nullptr;
+  CLI::Option* remove_opt = nullptr;
 };
 
-/// Comma-separated names (empty fields ignored).
+/// Comma-separated names. \throws UsageError on an empty name (",," or a comma at either end).
 std::vector<std::string> splitNames(const std::string& text) {
   std::vector<std::string> out;
-  std::stringstream ss(text);
-  std::string cur;
-  while (std::getline(ss, cur, ','))
-    if (!cur.empty()) out.push_back(cur);
-  return out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = text.find(',', begin);
+    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (out.back().empty())
+      throw UsageError("--remove: empty name at position " + std::to_string(out.size()) + " in '" + text +
+                       "' (expected comma-separated state names)");
+    if (end == std::string::npos) return out;
+    begin = end + 1;
+  }
 }
 
-/// The JSON object of the issue #14 schema: x, u, A, B, modes, controllable_rank.
+const char* stabilityName(Stability s) {
+  return s == Stability::unstable ? "unstable" : s == Stability::marginal ? "marginal" : "stable";
+}
+
+/// The JSON object: x, u, A, B, modes (one per distinct eigenvalue), verdict, controllable_rank.
 std::string linearModelJson(const LinearModel& m) {
   auto names = [](const std::vector<std::string>& v) {
     std::string s = "[";
@@ -57,9 +67,16 @@ std::string linearModelJson(const LinearModel& m) {
     const Mode& md = m.modal.modes[k];
     s += std::string(k ? ",\n   " : "\n   ") + "{\"re\": " + formatNumber(md.re) + ", \"im\": " + formatNumber(md.im) +
          ", \"wn\": " + formatNumber(md.wn) + ", \"zeta\": " + formatNumber(md.zeta) +
+         ", \"algebraic\": " + std::to_string(md.algebraic) + ", \"geometric\": " + std::to_string(md.geometric) +
+         ", \"stability\": \"" + stabilityName(md.stability) + "\", \"controllable\": " +
+         (md.controllable ? "true" : "false") +
+         ", \"uncontrollable_directions\": " + std::to_string(md.uncontrollable_directions) +
          ", \"dominant\": " + names(md.dominant) + "}";
   }
-  return s + "],\n \"controllable_rank\": " + std::to_string(m.modal.controllable_rank) + "}\n";
+  const ModalAnalysis& ma = m.modal;
+  return s + "],\n \"verdict\": {\"unstable\": " + std::to_string(ma.unstable) +
+         ", \"marginal\": " + std::to_string(ma.marginal) + ", \"stable\": " + std::to_string(ma.stable) +
+         "},\n \"controllable_rank\": " + std::to_string(ma.controllable_rank) + "}\n";
 }
 
 std::string fixed(double v, const char* f = "%.4g") {
@@ -70,35 +87,47 @@ std::string fixed(double v, const char* f = "%.4g") {
 
 /// The modal table for a person.
 std::string modalTable(const LinearModel& m, const std::string& title) {
-  std::string s = title + "\n" + std::to_string(m.x_names.size()) + " states, controllable rank " +
-                  std::to_string(m.modal.controllable_rank) + "; a complex pair is listed once (im > 0)\n";
+  const ModalAnalysis& ma = m.modal;
+  const std::size_t n = m.x_names.size();
+  std::string s = title + "\n" + std::to_string(n) + " states: " + std::to_string(n) +
+                  " eigenvalues (with multiplicity) in " + std::to_string(ma.modes.size()) +
+                  " distinct modes; controllable rank " + std::to_string(ma.controllable_rank) + "\n" +
+                  "  a complex pair is listed once (im > 0) and counts twice; alg, geo: algebraic and geometric\n"
+                  "  multiplicity; ctrl (PBH test at the eigenvalue): yes = every mode there can be moved by the\n"
+                  "  torques, NO d/geo = d = n - rank [A - lambda I, B] independent directions there that no\n"
+                  "  torque moves (listed below)\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%3s %12s %10s %10s %8s %14s %9s %5s  %s\n", "#", "re [1/s]", "im [1/s]",
-                "wn [rad/s]", "zeta", "tau|T2 [s]", "period[s]", "ctrl", "dominant states");
+  std::snprintf(line, sizeof line, "%3s %12s %10s %10s %8s %14s %9s %3s %3s %8s  %s\n", "#", "re [1/s]", "im [1/s]",
+                "wn [rad/s]", "zeta", "tau|T2 [s]", "period[s]", "alg", "geo", "ctrl", "dominant states");
   s += line;
-  for (std::size_t k = 0; k < m.modal.modes.size(); ++k) {
-    const Mode& md = m.modal.modes[k];
+  for (std::size_t k = 0; k < ma.modes.size(); ++k) {
+    const Mode& md = ma.modes[k];
     const std::string tau = md.zero            ? "free (0)"
                             : md.re > 0        ? "T2 " + fixed(md.doubling_time)
                             : md.re < 0        ? "tau " + fixed(md.time_constant)
                                                : "-";
+    const std::string ctrl = md.controllable ? "yes"
+                                             : "NO " + std::to_string(md.uncontrollable_directions) + "/" +
+                                                   std::to_string(md.geometric);
     std::string dom;
     for (const auto& d : md.dominant) dom += (dom.empty() ? "" : " ") + d;
-    std::snprintf(line, sizeof line, "%3zu %12s %10s %10s %8s %14s %9s %5s  %s\n", k + 1, fixed(md.re).c_str(),
-                  fixed(md.im).c_str(), fixed(md.wn).c_str(), md.zero ? "-" : fixed(md.zeta, "%.3f").c_str(),
-                  tau.c_str(), md.period > 0 ? fixed(md.period).c_str() : "-", md.controllable ? "yes" : "NO",
-                  dom.c_str());
-    s += line;
+    std::snprintf(line, sizeof line, "%3zu %12s %10s %10s %8s %14s %9s %3d %3d %8s  ", k + 1,
+                  fixed(md.re).c_str(), fixed(md.im).c_str(), fixed(md.wn).c_str(),
+                  md.zero ? "-" : fixed(md.zeta, "%.3f").c_str(), tau.c_str(),
+                  md.period > 0 ? fixed(md.period).c_str() : "-", md.algebraic, md.geometric, ctrl.c_str());
+    s += line + dom + "\n";
   }
-  if (!m.modal.uncontrollable.empty()) {
+  if (!ma.uncontrollable.empty()) {
     s += "Uncontrollable directions (PBH: w^H x evolves as exp(lambda t) whatever the torques):\n";
-    for (const UncontrollableDirection& u : m.modal.uncontrollable) {
+    for (const UncontrollableDirection& u : ma.uncontrollable) {
       std::string dom;
       for (const auto& d : u.dominant) dom += (dom.empty() ? "" : " ") + d;
       s += "  lambda = " + fixed(u.re) + (u.im != 0 ? " + " + fixed(u.im) + "i" : std::string()) + ": " + dom + "\n";
     }
   }
-  return s;
+  return s + "Verdict: " + std::to_string(ma.unstable) + " unstable, " + std::to_string(ma.marginal) +
+         " marginal (zero or on the imaginary axis), " + std::to_string(ma.stable) + " stable, of " +
+         std::to_string(n) + " eigenvalues\n";
 }
 
 /// The operating point of --trim / --state / --torques: the state and the torques.
@@ -147,7 +176,7 @@ int runLinearize(const LinearizeArgs& a) {
     throw UsageError("--scenario: linearizes the scenario's controller about its initial state; it takes no "
                      "--trim, --state, --torques or --tilt-servo");
   LinearizeOptions opt;
-  opt.remove = splitNames(a.remove);
+  if (a.remove_opt && a.remove_opt->count() > 0) opt.remove = splitNames(a.remove);
   try {
     keptStates(opt.remove);
   } catch (const std::invalid_argument& e) {
@@ -208,8 +237,8 @@ const CommandRegistrar kLinearizeRegistrar{Command{
           ->type_name("a,b,c,d");
       a->model.add(sub);
       a->loads.add(sub);
-      sub.add_option("--remove", a->remove,
-                     "drop these states from A and B (comma-separated CSV names), e.g. "
+      a->remove_opt = sub.add_option("--remove", a->remove,
+                     "drop these states from A and B (comma-separated CSV names, none empty), e.g. "
                      "x,y,phi3p,theta3,theta4: the coordinates that do not enter f")
           ->type_name("NAMES");
       sub.add_option("--tilt-servo", a->tilt_servo,
@@ -223,10 +252,17 @@ const CommandRegistrar kLinearizeRegistrar{Command{
       sub.add_option("--format", a->format, "json (default) or table (a modal table to read)")->type_name("json|table");
       sub.footer(
           "Output (json): one object {\"x\": [state names], \"u\": [input names], \"A\": [[...]], \"B\": [[...]],\n"
-          "  \"modes\": [{\"re\", \"im\", \"wn\", \"zeta\", \"dominant\": [names]}], \"controllable_rank\": r},\n"
-          "  17 significant digits; state names as in the simulation CSV header. A complex pair is\n"
-          "  listed once (im > 0); modes sorted by decreasing real part. A zero eigenvalue (a free\n"
-          "  coordinate such as x) has re = im = wn = 0 and zeta = 1 by convention.\n"
+          "  \"modes\": [{\"re\", \"im\", \"wn\", \"zeta\", \"algebraic\", \"geometric\", \"stability\",\n"
+          "  \"controllable\", \"uncontrollable_directions\", \"dominant\": [names]}],\n"
+          "  \"verdict\": {\"unstable\", \"marginal\", \"stable\"}, \"controllable_rank\": r}, 17 significant\n"
+          "  digits; state names as in the simulation CSV header.\n"
+          "Modes: one per distinct eigenvalue (the computed eigenvalues clustered), with its algebraic and\n"
+          "  geometric (n - rank(A - lambda I)) multiplicity; a complex pair is listed once (im > 0) and\n"
+          "  stands for 2 x algebraic eigenvalues, so the modes account for all n. Sorted by decreasing\n"
+          "  real part. A zero eigenvalue (free coordinates such as x) has re = im = wn = 0, zeta = 1.\n"
+          "  controllable: the PBH test at the eigenvalue; uncontrollable_directions = n - rank\n"
+          "  [A - lambda I, B], the combinations of states there that no torque moves. verdict: unstable,\n"
+          "  marginal (zero or on the imaginary axis) and stable eigenvalues, with multiplicity (sum n).\n"
           "Method: A and B by forward-mode automatic differentiation through the structured solve\n"
           "  (exact, not finite differences); with --scenario the controller's dQ/dx by central\n"
           "  differences (it is not differentiable by AutoDiff). docs/linearization.md.\n"

@@ -14,9 +14,12 @@ def assert_equals_cli(lm, ref):
     assert np.array_equal(lm.A, np.array(ref["A"]))
     assert np.array_equal(lm.B, np.array(ref["B"]))
     assert lm.controllable_rank == ref["controllable_rank"]
+    assert lm.verdict == ref["verdict"]
     assert len(lm.modes) == len(ref["modes"])
     for m, r in zip(lm.modes, ref["modes"]):
         assert (m.re, m.im, m.wn, m.zeta) == (r["re"], r["im"], r["wn"], r["zeta"])
+        assert (m.algebraic, m.geometric, m.stability) == (r["algebraic"], r["geometric"], r["stability"])
+        assert (m.controllable, m.uncontrollable_directions) == (r["controllable"], r["uncontrollable_directions"])
         assert m.dominant == r["dominant"]
 
 
@@ -71,14 +74,32 @@ def test_jacobians_against_central_differences(model):
     assert np.array_equal(lm.xdot[10:], acuav.forward_dynamics(model, q[0], qd[0], u).qdd)
 
 
-def test_modes_are_the_eigenvalues_of_A(model, trim):
-    # Reference: numpy.linalg.eigvals (LAPACK), an independent eigen-solver; the conventions of
-    # modal.hpp (one entry per pair, im > 0; zero modes at 0; zeta = -re/wn).
+@pytest.mark.parametrize("remove", [[], FREE], ids=["20 states", "15 states"])
+def test_modes_are_the_eigenvalues_of_A(model, trim, remove):
+    # Reference: numpy.linalg.eigvals (LAPACK), an independent eigen-solver, and numpy's
+    # matrix_rank (an SVD); the conventions of modal.hpp (one entry per distinct eigenvalue, a
+    # pair once with im > 0; zero modes at 0; zeta = -re/wn).
     q, qd = acuav.hover_state(trim)
-    lm = acuav.linearize(model, q, qd, trim.tau, remove=FREE)
+    lm = acuav.linearize(model, q, qd, trim.tau, remove=remove)
+    n = lm.A.shape[0]
     ev = np.linalg.eigvals(lm.A)
-    listed = np.array([m.eigenvalue for m in lm.modes])
-    assert len(listed) == np.sum(ev.imag >= 0)
+    # Every eigenvalue is accounted for: the counts sum to n, and each mode claims `algebraic` of
+    # numpy's eigenvalues (and as many conjugates for a pair) within its cluster's radius: 1e-3
+    # at zero (a Jordan block of size k at 0 splits by about (1e-16 ||A||)^(1/k)), 1e-6 relative
+    # elsewhere. Each of numpy's eigenvalues is claimed once.
+    assert sum(m.count for m in lm.modes) == n == len(ev)
+    assert sum(lm.verdict.values()) == n
+    claimed = np.zeros(n, dtype=int)
+    for m in lm.modes:
+        for lam in ([m.eigenvalue, np.conj(m.eigenvalue)] if m.im > 0 else [m.eigenvalue]):
+            near = np.abs(ev - lam) <= (1e-3 if m.zero else 1e-6 * abs(lam))
+            assert near.sum() == m.algebraic, (lam, ev[near])
+            claimed += near
+    assert np.all(claimed == 1)
+    zero = [m for m in lm.modes if m.zero]
+    assert len(zero) == 1
+    rank = np.linalg.matrix_rank(lm.A, tol=1e-9 * max(1.0, np.abs(lm.A).max()))
+    assert zero[0].geometric == n - rank
     for m in lm.modes:
         if m.zero:
             continue
@@ -86,9 +107,15 @@ def test_modes_are_the_eigenvalues_of_A(model, trim):
         assert m.zeta == pytest.approx(-m.re / m.wn)
         v = m.vector
         assert np.allclose(lm.A @ v, m.eigenvalue * v, atol=1e-8 * m.wn)
-    unstable = [m for m in lm.modes if m.re > 0]  # docs/linearization.md: one, +2.79 1/s
-    assert len(unstable) == 1 and unstable[0].re == pytest.approx(2.789, abs=1e-3)
+    # The unstable mode: numpy's one eigenvalue with a positive real part (to 1e-10); near
+    # +2.8 1/s, the independent model of the hover (docs/linearization.md).
+    unstable = [m for m in lm.modes if m.stability == "unstable"]
+    ref = ev[ev.real > 1e-6]
+    assert len(unstable) == 1 and len(ref) == 1 and ref[0].imag == 0
+    assert unstable[0].re == pytest.approx(ref[0].real, rel=1e-10)
+    assert unstable[0].re == pytest.approx(2.8, abs=0.05)
     assert unstable[0].doubling_time == pytest.approx(np.log(2) / unstable[0].re)
+    assert lm.verdict["unstable"] == 1
 
 
 def test_linearize_bad_input(model, trim):
@@ -105,6 +132,8 @@ def test_linearize_bad_input(model, trim):
         acuav.linearize(model, q, qd, tau, remove=["x", "nope"])
     with pytest.raises(ValueError, match="removed twice"):
         acuav.linearize(model, q, qd, tau, remove="x,x")
+    with pytest.raises(ValueError, match="remove: empty name at position 2 in 'x,,y'"):
+        acuav.linearize(model, q, qd, tau, remove="x,,y")
     with pytest.raises(ValueError, match="tilt_servo"):
         acuav.linearize(model, q, qd, tau, tilt_servo=(1.0,))
     with pytest.raises(ValueError, match="dominant_fraction"):

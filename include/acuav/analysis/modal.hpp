@@ -1,32 +1,58 @@
 /// \file modal.hpp
-/// \brief Modal analysis of a linear system x' = A x + B u (Eigen only): eigenvalues with natural
-///        frequency, damping ratio, time constant or doubling time; normalised eigenvectors
-///        with the names of their dominant states; controllability (rank by the staircase
-///        reduction, and the uncontrollable modes by the PBH test).
+/// \brief Modal analysis of a linear system x' = A x + B u (Eigen only): the distinct eigenvalues
+///        with their algebraic and geometric multiplicities, natural frequency, damping ratio,
+///        time constant or doubling time; eigenvectors (an orthonormal basis of each eigenspace)
+///        with the names of their dominant states; controllability per distinct eigenvalue (the
+///        PBH test) and the rank of the controllable subspace (the staircase reduction); a
+///        verdict (unstable, marginal, stable), counted with multiplicity.
 ///
 /// Conventions (docs/linearization.md):
 ///  - lambda = re + i im [1/s]; wn = |lambda| [rad/s]; zeta = -re / wn (1 for lambda = 0, where
 ///    it is undefined: such a mode is reported as `zero`);
 ///  - a stable real part gives the time constant tau = -1 / re, an unstable one the doubling
 ///    time ln 2 / re; an oscillatory mode (im != 0) the damped period 2 pi / |im|;
-///  - a complex pair is listed once, with im > 0; modes are sorted by decreasing real part
-///    (the least stable first);
-///  - eigenvectors have unit 2-norm, the largest component real and positive; the dominant
-///    states are those whose component is at least `dominant_fraction` of the largest;
-///  - PBH test: at each distinct eigenvalue (the zero modes together at lambda = 0) the
-///    deficiency d = n - rank([A - lambda I, B]) (singular values <= `pbh_tolerance` *
-///    max(1, ||[A B]||_max)) is the number of uncontrollable modes there; each is reported with
-///    its left null vector w (w^H A = lambda w^H, w^H B = 0: the combination w^H x that no input
-///    moves) and that vector's dominant states. A repeated eigenvalue (the free integrators x,
-///    y, ... at 0) can be partly controllable, so the direction, not a particular eigenvector,
-///    is what is uncontrollable. An uncontrollable Jordan chain (at hover: y <- y' <- roll) has
-///    one direction per eigenvalue, so the directions can be fewer than n - controllable_rank;
+///  - the eigenvalues are those of the balanced D^-1 A D (detail::balancingScale()); s is
+///    max(1, ||D^-1 A D||_max);
+///  - multiplicity: a Jordan block of size k splits under a relative rounding e into k
+///    eigenvalues about e^(1/k) s apart, so the computed eigenvalues are clustered. Candidates:
+///    single linkage (two share a group when |lambda_i - lambda_j| <= r, transitively) at
+///    r = `cluster_tolerance` s. A group is kept when its mean mu is an eigenvalue to the rank
+///    tolerance (sigma_min(D^-1 A D - mu I) <= `geometric_tolerance` s; the mean of a split
+///    block is its trace, which rounding does not split, while two distinct eigenvalues d apart
+///    leave sigma_min ~ d / 2); otherwise it is split again at r / 10. One Mode per cluster: its
+///    eigenvalue is the mean, its algebraic multiplicity the cluster's size. A cluster with
+///    |mean| <= `zero_tolerance` s is a zero mode (re = im = wn = 0); one whose mean is real to
+///    1e-8 relative holds its conjugates and is real (im = 0);
+///  - a complex pair is listed once, with im > 0, and stands for 2 x algebraic eigenvalues
+///    (Mode::count()); the counts of all modes sum to n; modes are sorted by decreasing real
+///    part (the least stable first);
+///  - geometric multiplicity: n - rank(A - lambda I), the rank of D^-1 A D - lambda I with
+///    singular values <= `geometric_tolerance` s counted as zero, clamped to [1, algebraic] (an
+///    eigenvalue has at least one eigenvector and at most algebraic many);
+///  - eigenvectors: an orthonormal basis of the eigenspace (the right singular vectors of those
+///    small singular values, mapped by D); `vector` is its first column with the largest
+///    component real and positive. The dominant states are those whose row of the basis has at
+///    least `dominant_fraction` of the largest row norm (the row norm is the cosine between the
+///    state's axis and the eigenspace, so it does not depend on the basis), at most
+///    `max_dominant` per eigenvector;
+///  - PBH test, at each distinct eigenvalue (the zero modes at exactly 0): the deficiency
+///    d = n - rank([A - lambda I, B]) (singular values <= `pbh_tolerance` * max(1, ||[A B]||_max))
+///    is the number of independent uncontrollable directions there (0 <= d <= geometric): left
+///    null vectors w (w^H A = lambda w^H, w^H B = 0), each a combination w^H x that no input
+///    moves and that evolves as exp(lambda t). d = 0: every mode at lambda can be moved. A
+///    repeated eigenvalue can be partly controllable (0 < d < geometric), so controllability is
+///    a property of the eigenvalue and its directions, not of a chosen eigenvector. An
+///    uncontrollable Jordan chain has one direction, so the directions can be fewer than
+///    n - controllable_rank;
 ///  - controllable rank: the dimension of the controllable subspace, by the orthogonal
-///    staircase reduction of (A, B) (the rank of [B AB ... A^(n-1) B] computed stably).
+///    staircase reduction of (A, B) (the rank of [B AB ... A^(n-1) B] computed stably);
+///  - verdict, counted with multiplicity (sums to n): marginal = zero, or |re| <=
+///    `zero_tolerance` s (an undamped oscillation); unstable = re above that; stable = below.
 #pragma once
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include <algorithm>
@@ -42,20 +68,31 @@
 
 namespace acuav {
 
-/// One mode (one real eigenvalue, or one complex pair listed with im > 0).
+/// Where an eigenvalue lies (the file comment's verdict).
+enum class Stability { unstable, marginal, stable };
+
+/// One distinct eigenvalue (a real one, or a complex pair listed once with im > 0), with its
+/// multiplicities.
 struct Mode {
-  double re = 0, im = 0;      ///< eigenvalue [1/s]
+  double re = 0, im = 0;      ///< eigenvalue [1/s] (the mean of its cluster)
   double wn = 0;              ///< natural frequency |lambda| [rad/s]
   double zeta = 1;            ///< damping ratio -re / wn (1 for a zero eigenvalue)
   double time_constant = 0;   ///< -1 / re for re < 0 [s], else 0
   double doubling_time = 0;   ///< ln 2 / re for re > 0 [s], else 0
   double period = 0;          ///< 2 pi / |im| for an oscillatory mode [s], else 0
-  bool zero = false;          ///< |lambda| <= the zero tolerance (a free coordinate: x, y, ...);
+  bool zero = false;          ///< |lambda| <= the zero tolerance (free coordinates: x, y, ...);
                               ///< re, im, wn are then set to 0
-  Eigen::VectorXcd vector;    ///< right eigenvector, unit 2-norm, largest component real > 0
-  std::vector<std::string> dominant;  ///< names of the states with the largest components
+  int algebraic = 1;          ///< algebraic multiplicity (of each of lambda and conj(lambda) for a pair)
+  int geometric = 1;          ///< n - rank(A - lambda I), 1 <= geometric <= algebraic
+  Stability stability = Stability::stable;
+  Eigen::MatrixXcd eigenspace;  ///< orthonormal basis of the eigenspace (n x geometric)
+  Eigen::VectorXcd vector;    ///< eigenspace's first column, largest component real > 0
+  std::vector<std::string> dominant;  ///< names of the states with the largest rows of `eigenspace`
   double pbh_sigma = 0;       ///< sigma_min([A - lambda I, B]) / max(1, ||[A B]||_max)
-  bool controllable = true;   ///< PBH: no uncontrollable direction at this eigenvalue
+  int uncontrollable_directions = 0;  ///< PBH deficiency n - rank([A - lambda I, B]), 0 ... geometric
+  bool controllable = true;   ///< PBH: uncontrollable_directions == 0
+  /// The eigenvalues this mode stands for, counted with multiplicity (a pair: both of it).
+  int count() const { return (im > 0 ? 2 : 1) * algebraic; }
 };
 
 /// One uncontrollable direction (PBH): w^H x evolves as exp(lambda t) whatever the input.
@@ -65,22 +102,30 @@ struct UncontrollableDirection {
   std::vector<std::string> dominant;   ///< names of w's largest components
 };
 
-/// Tolerances of modalAnalysis().
+/// Tolerances of modalAnalysis() (relative; the file comment says to what).
 struct ModalOptions {
-  double dominant_fraction = 0.3;  ///< component >= this fraction of the largest -> dominant
-  int max_dominant = 4;            ///< at most this many dominant names
-  double zero_tolerance = 1e-7;    ///< |lambda| <= this * max(1, ||D^-1 A D||_max) counts as zero
-                                   ///< (D: the balancing scale, detail::balancingScale())
-  double pbh_tolerance = 1e-9;     ///< relative sigma_min below which a mode is uncontrollable
+  double dominant_fraction = 0.3;  ///< row norm >= this fraction of the largest -> dominant
+  int max_dominant = 4;            ///< at most this many dominant names per eigenvector
+  double zero_tolerance = 1e-7;    ///< |lambda| <= this * s counts as zero
+  /// Candidate clusters link eigenvalues within this * s: a Jordan block of size 3 splits by
+  /// about (cond * 1e-16)^(1/3) ~ 1e-5 relative. Must be >= 2 zero_tolerance (the zeros form one
+  /// cluster). Candidates whose mean is not an eigenvalue are split (the file comment).
+  double cluster_tolerance = 1e-4;
+  /// Relative singular value of D^-1 A D - lambda I counted as zero (the geometric multiplicity,
+  /// and whether a cluster's mean is an eigenvalue).
+  double geometric_tolerance = 1e-9;
+  double pbh_tolerance = 1e-9;     ///< relative singular value of [A - lambda I, B] counted as zero
   double rank_tolerance = 1e-9;    ///< relative singular value of the staircase steps
 };
 
 /// The modes of A and the controllability of (A, B).
 struct ModalAnalysis {
-  std::vector<Mode> modes;
+  std::vector<Mode> modes;                ///< one per distinct eigenvalue (a pair once)
   int controllable_rank = 0;              ///< dimension of the controllable subspace (<= n)
   /// PBH: one entry per uncontrollable direction (a complex pair listed once, with im > 0)
   std::vector<UncontrollableDirection> uncontrollable;
+  /// The verdict, counted with multiplicity: unstable + marginal + stable = n.
+  int unstable = 0, marginal = 0, stable = 0;
 };
 
 /// Dimension of the controllable subspace of (A, B): the orthogonal staircase reduction (each
@@ -99,24 +144,69 @@ ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, cons
 // (ACUAV_COMPILED_BODY, fwd.hpp); its dense eigenvalue and SVD solvers are the heaviest part.
 #if ACUAV_COMPILED_BODY
 namespace detail {
-/// Unit norm, largest component real and positive; the names of the components of at least
-/// `fraction` of the largest (at most `max_names`, largest first).
+/// The names of the states whose weight is at least `fraction` of the largest (at most
+/// `max_names`, largest first).
+inline std::vector<std::string> dominantNames(const Eigen::VectorXd& weight, const std::vector<std::string>& names,
+                                              double fraction, int max_names) {
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(weight.size()));
+  std::iota(order.begin(), order.end(), Eigen::Index(0));
+  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return weight[a] > weight[b]; });
+  std::vector<std::string> out;
+  const double largest = weight.size() ? weight.maxCoeff() : 0.0;
+  for (const Eigen::Index i : order) {
+    if (static_cast<int>(out.size()) >= max_names || weight[i] < fraction * largest) break;
+    out.push_back(names[static_cast<std::size_t>(i)]);
+  }
+  return out;
+}
+
+/// Unit norm, largest component real and positive; the names of its dominant components.
 inline std::vector<std::string> normaliseAndName(Eigen::VectorXcd& v, const std::vector<std::string>& names,
                                                  double fraction, int max_names) {
   Eigen::Index imax = 0;
   v.cwiseAbs().maxCoeff(&imax);
   const double vnorm = v.norm();
   if (vnorm > 0) v *= std::conj(v[imax]) / (std::abs(v[imax]) * vnorm);
-  const Eigen::VectorXd mag = v.cwiseAbs();
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(v.size()));
-  std::iota(order.begin(), order.end(), Eigen::Index(0));
-  std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) { return mag[a] > mag[b]; });
-  std::vector<std::string> out;
-  for (const Eigen::Index i : order) {
-    if (static_cast<int>(out.size()) >= max_names || mag[i] < fraction * mag[imax]) break;
-    out.push_back(names[static_cast<std::size_t>(i)]);
+  return dominantNames(v.cwiseAbs(), names, fraction, max_names);
+}
+
+/// Single-linkage groups of the eigenvalues l[members]: two share a group when they lie within
+/// r of each other, transitively.
+inline std::vector<std::vector<Eigen::Index>> linkEigenvalues(const Eigen::VectorXcd& l,
+                                                               const std::vector<Eigen::Index>& members, double r) {
+  std::vector<std::vector<Eigen::Index>> groups;
+  std::vector<bool> taken(members.size(), false);
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    if (taken[i]) continue;
+    taken[i] = true;
+    std::vector<Eigen::Index> group{members[i]};
+    for (std::size_t g = 0; g < group.size(); ++g)
+      for (std::size_t j = 0; j < members.size(); ++j)
+        if (!taken[j] && std::abs(l[group[g]] - l[members[j]]) <= r) {
+          taken[j] = true;
+          group.push_back(members[j]);
+        }
+    groups.push_back(std::move(group));
   }
-  return out;
+  return groups;
+}
+
+/// The clusters of the file comment: the groups of linkEigenvalues() at radius r, each kept when
+/// `accept(mean)` (its mean is an eigenvalue to the rank tolerance), else split again at r / 10;
+/// a single eigenvalue is always kept.
+template <class Accept>
+void clusterEigenvalues(const Eigen::VectorXcd& l, const std::vector<Eigen::Index>& members, double r,
+                        const Accept& accept, std::vector<std::vector<Eigen::Index>>& out) {
+  for (std::vector<Eigen::Index>& group : linkEigenvalues(l, members, r)) {
+    std::complex<double> mean = 0;
+    for (const Eigen::Index k : group) mean += l[k];
+    mean /= static_cast<double>(group.size());
+    if (group.size() == 1 || accept(mean)) {
+      out.push_back(std::move(group));
+    } else {
+      clusterEigenvalues(l, group, r / 10, accept, out);
+    }
+  }
 }
 }  // namespace detail
 
@@ -193,58 +283,95 @@ ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, cons
   const double ab_scale = std::max(a_scale, B.size() ? B.cwiseAbs().maxCoeff() : 0.0);
   Eigen::MatrixXd A_bal = A;
   const Eigen::VectorXd D = detail::balancingScale(A_bal);
-  const double bal_scale = std::max(1.0, A_bal.cwiseAbs().maxCoeff());  // the zero tolerance's scale
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(A_bal, true);
+  const double s = std::max(1.0, A_bal.cwiseAbs().maxCoeff());  // the scale of the relative tolerances
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(A_bal, false);
   if (es.info() != Eigen::Success) throw std::runtime_error("modalAnalysis: the eigenvalue iteration failed");
   const Eigen::VectorXcd& lambda = es.eigenvalues();
-  const Eigen::MatrixXcd V = D.cast<std::complex<double>>().asDiagonal() * es.eigenvectors();
+  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>(), Ac_bal = A_bal.cast<std::complex<double>>();
+  // sigma_min(D^-1 A D - mu I) / s: 0 to the rank tolerance when mu is an eigenvalue.
+  const auto relative_sigma_min = [&](std::complex<double> mu) {
+    Eigen::MatrixXcd M = Ac_bal;
+    M.diagonal().array() -= mu;
+    return Eigen::JacobiSVD<Eigen::MatrixXcd>(M).singularValues()[n - 1] / s;
+  };
+  std::vector<std::vector<Eigen::Index>> clusters;
+  std::vector<Eigen::Index> all(static_cast<std::size_t>(n));
+  std::iota(all.begin(), all.end(), Eigen::Index(0));
+  detail::clusterEigenvalues(lambda, all, opt.cluster_tolerance * s,
+                             [&](std::complex<double> mu) { return relative_sigma_min(mu) <= opt.geometric_tolerance; },
+                             clusters);
   const double two_pi = 6.28318530717958647692;
-  for (Eigen::Index k = 0; k < n; ++k) {
-    const std::complex<double> l = lambda[k];
-    if (l.imag() < 0) continue;  // the conjugate of a listed pair
+  for (const std::vector<Eigen::Index>& members : clusters) {
+    std::complex<double> mean = 0;
+    for (const Eigen::Index k : members) mean += lambda[k];
+    const int size = static_cast<int>(members.size());
+    mean /= static_cast<double>(size);
     Mode m;
+    m.zero = std::abs(mean) <= opt.zero_tolerance * s;
+    // A cluster that holds its conjugates (a real eigenvalue, perhaps split into a pair by
+    // rounding) has a mean on the real axis to rounding.
+    const bool real = std::abs(mean.imag()) <= 1e-8 * std::abs(mean);
+    if (!m.zero && !real && mean.imag() < 0) continue;  // the conjugate of a listed pair's cluster
+    const std::complex<double> l =
+        m.zero ? std::complex<double>(0, 0) : real ? std::complex<double>(mean.real(), 0) : mean;
     m.re = l.real();
     m.im = l.imag();
     m.wn = std::abs(l);
-    m.zero = m.wn <= opt.zero_tolerance * bal_scale;
-    if (m.zero) m.re = m.im = m.wn = 0;  // rounding noise of a free coordinate's eigenvalue
+    m.algebraic = size;
     m.zeta = m.zero ? 1.0 : -m.re / m.wn;
     if (!m.zero && m.re < 0) m.time_constant = -1.0 / m.re;
     if (!m.zero && m.re > 0) m.doubling_time = std::log(2.0) / m.re;
     if (m.im > 0) m.period = two_pi / m.im;
-    m.vector = V.col(k);
-    m.dominant = detail::normaliseAndName(m.vector, names, opt.dominant_fraction, opt.max_dominant);
-    out.modes.push_back(std::move(m));
-  }
-  std::stable_sort(out.modes.begin(), out.modes.end(), [](const Mode& a, const Mode& b) {
-    return a.re != b.re ? a.re > b.re : a.im < b.im;
-  });
-  // PBH at each distinct eigenvalue (the zero modes at exactly 0).
-  std::vector<std::complex<double>> done;
-  for (Mode& m : out.modes) {
-    const std::complex<double> l = m.zero ? std::complex<double>(0, 0) : std::complex<double>(m.re, m.im);
+    const bool on_axis = m.zero || std::abs(m.re) <= opt.zero_tolerance * s;
+    m.stability = on_axis ? Stability::marginal : m.re > 0 ? Stability::unstable : Stability::stable;
+    // Geometric multiplicity and the eigenspace: the null space of D^-1 A D - lambda I, mapped by D.
+    Eigen::MatrixXcd M = Ac_bal;
+    M.diagonal().array() -= l;
+    const Eigen::JacobiSVD<Eigen::MatrixXcd> geo(M, Eigen::ComputeFullV);
+    const Eigen::VectorXd& gs = geo.singularValues();
+    int g = 0;
+    while (g < n && gs[n - 1 - g] <= opt.geometric_tolerance * s) ++g;
+    m.geometric = std::clamp(g, 1, size);
+    const Eigen::MatrixXcd basis =
+        D.cast<std::complex<double>>().asDiagonal() * geo.matrixV().rightCols(m.geometric);
+    const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(basis);
+    m.eigenspace = qr.householderQ() * Eigen::MatrixXcd::Identity(n, m.geometric);
+    m.dominant = detail::dominantNames(m.eigenspace.rowwise().norm(), names, opt.dominant_fraction,
+                                       opt.max_dominant * m.geometric);
+    m.vector = m.eigenspace.col(0);
+    detail::normaliseAndName(m.vector, names, opt.dominant_fraction, opt.max_dominant);
+    // PBH at lambda.
     Eigen::MatrixXcd P(n, n + B.cols());
-    P.leftCols(n) = A.cast<std::complex<double>>();
+    P.leftCols(n) = Ac;
     P.leftCols(n).diagonal().array() -= l;
     P.rightCols(B.cols()) = B.cast<std::complex<double>>();
     const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(P, Eigen::ComputeFullU);
     const Eigen::VectorXd& sv = svd.singularValues();  // n of them (n <= n + m), descending
     m.pbh_sigma = sv[n - 1] / ab_scale;
-    m.controllable = m.pbh_sigma > opt.pbh_tolerance;
-    const bool seen = std::any_of(done.begin(), done.end(), [&](const std::complex<double>& d) {
-      return std::abs(d - l) <= 1e-6 * std::max(1.0, std::abs(l));
-    });
-    if (seen) continue;
-    done.push_back(l);
     for (Eigen::Index i = n - 1; i >= 0 && sv[i] <= opt.pbh_tolerance * ab_scale; --i) {
+      ++m.uncontrollable_directions;
       UncontrollableDirection u;
-      u.re = l.real();
-      u.im = l.imag();
+      u.re = m.re;
+      u.im = m.im;
       u.w = svd.matrixU().col(i);
       u.dominant = detail::normaliseAndName(u.w, names, opt.dominant_fraction, opt.max_dominant);
       out.uncontrollable.push_back(std::move(u));
     }
+    m.controllable = m.uncontrollable_directions == 0;
+    (m.stability == Stability::unstable ? out.unstable
+     : m.stability == Stability::marginal ? out.marginal
+                                          : out.stable) += m.count();
+    out.modes.push_back(std::move(m));
   }
+  const auto less_stable = [](double re_a, double im_a, double re_b, double im_b) {
+    return re_a != re_b ? re_a > re_b : im_a < im_b;
+  };
+  std::stable_sort(out.modes.begin(), out.modes.end(),
+                   [&](const Mode& a, const Mode& b) { return less_stable(a.re, a.im, b.re, b.im); });
+  std::stable_sort(out.uncontrollable.begin(), out.uncontrollable.end(),
+                   [&](const UncontrollableDirection& a, const UncontrollableDirection& b) {
+                     return less_stable(a.re, a.im, b.re, b.im);
+                   });
   out.controllable_rank = controllableRank(A, B, opt.rank_tolerance);
   return out;
 }
