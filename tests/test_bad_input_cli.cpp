@@ -355,6 +355,8 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"linearize: 19 numbers in --state", linearize({"--state", hover20.substr(2)}), kBadInput, "--state: expected 20"});
   c.push_back({"linearize: Inf torque", linearize({"--torques", "0,inf,0,0"}), kBadInput, "--torques: element 1 (Tc22)"});
   c.push_back({"linearize: unknown state name", linearize({"--remove", "x,psi"}), kBadInput, "--remove: unknown state name 'psi'"});
+  c.push_back({"linearize: empty name in --remove", linearize({"--remove", "x,,y"}), kBadInput, "--remove: empty name at position 2"});
+  c.push_back({"linearize: trailing comma in --remove", linearize({"--remove", "x,"}), kBadInput, "--remove: empty name at position 2"});
   c.push_back({"linearize: --tilt-servo of length 1", linearize({"--tilt-servo", "2"}), kBadInput, "--tilt-servo: expected 2"});
   c.push_back({"linearize: --format bogus", linearize({"--format", "bogus"}), kBadInput, "--format"});
   c.push_back({"linearize: --trim with --state", linearize({"--trim", "--state", hover20}), kBadInput, "--trim"});

@@ -1,6 +1,7 @@
 // libFuzzer target for the parameter and scenario loaders (include/acuav/io; one loader reads open-
 // and closed-loop scenario files).
-// Build and run: scripts/run_fuzz.sh [runs]. Every input must end in a documented exception
+// Build and run: scripts/run_fuzz.sh [runs] (its second phase mutates texts nested 100 000 deep,
+// up to 1 MB, against the nesting limit kMaxJsonDepth). Every input must end in a documented exception
 // (std::invalid_argument and subclasses) or a valid object: never a crash, a hang, UB, a leak
 // or another exception type.
 #include <cstddef>

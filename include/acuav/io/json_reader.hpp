@@ -1,6 +1,7 @@
 /// \file json_reader.hpp
 /// \brief The strict JSON reader shared by every loader (parameter files, scenario files): the
-///        text checks (empty, binary, malformed, overflow, duplicate keys at any depth), value
+///        text checks (empty, binary, malformed, overflow, duplicate keys at any depth, nesting
+///        deeper than kMaxJsonDepth), the bounded file read (input_file.hpp), value
 ///        descriptions and "did you mean" suggestions for the messages, and JsonReader, whose
 ///        accessors check one field each and throw one line that names it. Link `acuav::io`.
 ///
@@ -12,21 +13,26 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
+#include <cstddef>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <system_error>
 #include <utility>
 #include <vector>
 
+#include "acuav/io/input_file.hpp"
+
 namespace acuav::io {
+
+/// The deepest nesting of arrays and objects a JSON input may have (the top-level object counts
+/// as 1): 64. The deepest document the loaders read is 5 levels deep; the limit keeps a hostile
+/// text (100 000 nested arrays in 400 kB) from reaching code that recurses over a value (the
+/// descriptions in the messages, nlohmann's dump()). parseJsonStrict() refuses deeper text while
+/// parsing, before the value holds more than this many levels.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+
 namespace detail {
 
 /// Levenshtein distance, case-insensitive (for "did you mean" suggestions).
@@ -86,7 +92,7 @@ inline std::string describe(const nlohmann::json& v) {
 /// unknown) and a message without the file name. The loaders rephrase it in their own error type.
 class JsonTextError : public std::invalid_argument {
  public:
-  enum class Kind { kEmpty, kBinary, kMalformed, kOverflow, kDuplicateKey };
+  enum class Kind { kEmpty, kBinary, kMalformed, kOverflow, kDuplicateKey, kTooDeep };
   JsonTextError(Kind kind, std::string field, const std::string& msg)
       : std::invalid_argument(msg), kind_(kind), field_(std::move(field)) {}
   Kind kind() const { return kind_; }
@@ -136,8 +142,11 @@ inline std::string untaggedWhat(const std::exception& e) {
 
 /// Parses JSON text (comments allowed) strictly: rejects an empty or blank text, binary data,
 /// malformed or truncated JSON (with the byte position), numbers that overflow a double, and a
-/// key given twice in one object (which nlohmann would silently resolve to the last).
-/// \throws JsonTextError naming the kind and, where it applies, the field.
+/// key given twice in one object (which nlohmann would silently resolve to the last), and
+/// arrays and objects nested deeper than kMaxJsonDepth (refused from the parser's callback when
+/// the level after the limit opens; nlohmann's parser and destructor do not recurse).
+/// \throws JsonTextError naming the kind and, where it applies, the field (for kTooDeep the
+///         keys down to the first array, at most 80 characters).
 inline nlohmann::json parseJsonStrict(const std::string& text) {
   if (std::all_of(text.begin(), text.end(),
                   [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; }))
@@ -161,14 +170,26 @@ inline nlohmann::json parseJsonStrict(const std::string& text) {
     }
     return p;
   };
+  auto tooDeep = [&open, &pathOf] {
+    std::size_t keys = 0;  // the object frames above the first array: "torques.T1c3.points"
+    while (keys < open.size() && !open[keys].array) ++keys;
+    std::string field = pathOf(std::min(keys, open.size() - 1));
+    if (field.size() > 80) field.replace(77, std::string::npos, "...");
+    return JsonTextError(JsonTextError::Kind::kTooDeep, field,
+                         "expected at most " + std::to_string(kMaxJsonDepth) +
+                             " levels of nested arrays and objects, got more");
+  };
   auto elementDone = [&open] {
     if (!open.empty() && open.back().array) ++open.back().index;
   };
   auto callback = [&](int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using E = nlohmann::json::parse_event_t;
     switch (event) {
-      case E::object_start: open.push_back(Frame{}); break;
-      case E::array_start: open.push_back(Frame{true, 0, {}, {}}); break;
+      case E::object_start:
+      case E::array_start:
+        open.push_back(Frame{event == E::array_start, 0, {}, {}});
+        if (open.size() > kMaxJsonDepth) throw tooDeep();
+        break;
       case E::object_end:
       case E::array_end:
         if (!open.empty()) open.pop_back();
@@ -209,21 +230,16 @@ inline nlohmann::json parseJsonStrict(const std::string& text) {
   return j;
 }
 
-/// The text of a file. \throws Error("<prefix>: ...") for a directory, a missing or an
-/// unreadable file.
+/// The text of a JSON input file, at most kMaxJsonFileBytes (readInputFile()).
+/// \throws Error("<prefix>: ...") for a missing or unreadable file, one that is not a regular
+///         file (a directory, a device, a FIFO) or one that is too large.
 template <typename Error>
 std::string readTextFile(const std::string& path, const std::string& prefix) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(prefix + ": expected a file, got a directory");
-  errno = 0;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw Error(prefix + ": cannot open the file" + (err ? std::string(": ") + std::strerror(err) : std::string()));
+  try {
+    return readInputFile(path, kMaxJsonFileBytes);
+  } catch (const InputFileError& e) {
+    throw Error(prefix + ": " + (e.cannotOpen() ? "cannot open the file: " : "") + e.what());
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(prefix + ": cannot read the file");
-  return text;
 }
 
 }  // namespace detail
@@ -289,14 +305,15 @@ class JsonReader {
   }
 
   /// Parses a document with detail::parseJsonStrict(); its errors become `Error`, naming the field
-  /// of an overflow or a duplicate key.
+  /// of an overflow, a duplicate key or a nesting too deep.
   nlohmann::json parse(const std::string& text) const {
     try {
       return detail::parseJsonStrict(text);
     } catch (const detail::JsonTextError& e) {
       using K = detail::JsonTextError::Kind;
       if (e.kind() == K::kEmpty) failFile("the file is empty; expected a JSON object");
-      if ((e.kind() == K::kDuplicateKey || e.kind() == K::kOverflow) && !e.field().empty()) fail(e.field(), e.what());
+      if ((e.kind() == K::kDuplicateKey || e.kind() == K::kOverflow || e.kind() == K::kTooDeep) && !e.field().empty())
+        fail(e.field(), e.what());
       failFile(e.what());
     }
   }

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <functional>
@@ -25,6 +26,7 @@
 #include "acuav/control/closed_loop.hpp"
 #include "acuav/integration/common.hpp"
 #include "acuav/io/atomic_file.hpp"
+#include "acuav/io/input_file.hpp"
 #include "acuav/io/number_format.hpp"
 #include "acuav/scenario/scenario.hpp"
 
@@ -233,12 +235,30 @@ struct CsvTable {
   }
 };
 
-/// Reads a numeric CSV with a header line (as written by TrajectoryCsvWriter).
-/// \throws std::runtime_error naming the file, line and column of the first problem.
+/// The largest CSV readCsv() reads, in bytes: 256 MiB, about 460 000 rows of the 25 columns of
+/// an open-loop trajectory (a 77-minute run at dt_out = 0.01 s), beyond what a replay page holds.
+inline constexpr std::uintmax_t kMaxCsvFileBytes = std::uintmax_t{256} << 20;
+
+/// Reads a numeric CSV with a header line (as written by TrajectoryCsvWriter), a regular file of
+/// at most kMaxCsvFileBytes.
+/// \throws std::runtime_error naming the file, and the line and column of the first problem:
+///         a file that cannot be opened, is not a regular file (a directory, a device, a FIFO)
+///         or is too large, an empty file, a row of another length, a field that is no number.
 inline CsvTable readCsv(const std::string& path) {
+  if (const std::string problem = detail::inputFileProblem(path, kMaxCsvFileBytes); !problem.empty())
+    throw std::runtime_error("CSV '" + path + "': " + problem);
   std::ifstream in(path);
   if (!in) throw std::runtime_error("CSV '" + path + "': cannot open the file");
   CsvTable t;
+  std::uintmax_t bytes = 0;  // read so far: the limit holds also where the size is unknown (/proc)
+  auto next = [&](std::string& line) {
+    if (!std::getline(in, line)) return false;
+    bytes += line.size() + 1;
+    if (bytes > kMaxCsvFileBytes)
+      throw std::runtime_error("CSV '" + path + "': " +
+                               detail::tooLargeMessage("over " + std::to_string(kMaxCsvFileBytes), kMaxCsvFileBytes));
+    return true;
+  };
   std::string line;
   auto split = [](const std::string& s) {
     std::vector<std::string> f;
@@ -250,10 +270,10 @@ inline CsvTable readCsv(const std::string& path) {
     f.push_back(cur);
     return f;
   };
-  if (!std::getline(in, line)) throw std::runtime_error("CSV '" + path + "': empty file, expected a header");
+  if (!next(line)) throw std::runtime_error("CSV '" + path + "': empty file, expected a header");
   t.header = split(line);
   long lineno = 1;
-  while (std::getline(in, line)) {
+  while (next(line)) {
     ++lineno;
     if (line.empty()) continue;
     const auto f = split(line);
