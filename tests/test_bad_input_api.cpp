@@ -204,8 +204,11 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                [] { hoverTrim(withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
   c.push_back({"forwardDynamics: a mass whose weight overflows",
                [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
-  c.push_back({"forwardDynamics: a gravity whose weight overflows",
-               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::g, 1e308)); }, kParam, {"'g'", "weight"}});
+  c.push_back({"forwardDynamics: a gravity whose weight overflows (m1 = 10 kg, g = 1e308)", [=] {
+                 Model m = withParameter(&Model::g, 1e308);
+                 m.m1 = 10;
+                 dynamicsAt(z, hoverQd(), Q0, m);
+               }, kParam, {"'g'", "weight"}});
   // g = 0: the lift that balances the weight is zero, so there is no hover to trim.
   c.push_back({"hoverTrim: no gravity", [] { hoverTrim(withParameter(&Model::g, 0.0)); }, kArgument,
                {"'g'", "no hover trim exists without gravity"}});
