@@ -11,6 +11,7 @@
 // Fails when the programs are not built. The C++ API half: test_bad_input_{api,control,sim}.cpp.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -361,6 +362,29 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"linearize: --format bogus", linearize({"--format", "bogus"}), kBadInput, "--format"});
   c.push_back({"linearize: --trim with --state", linearize({"--trim", "--state", hover20}), kBadInput, "--trim"});
   c.push_back({"linearize: open-loop scenario", linearize({"--scenario", "hover"}), kBadInput, "controller"});
+
+  // sweep-report (scripts/sweep_report.py): every check before anything is drawn; a missing
+  // --out-dir stays missing, an existing one keeps its report.md. Needs /usr/bin/python3 with numpy.
+  if (std::system("/usr/bin/python3 -c 'import numpy, scipy' > /dev/null 2>&1") == 0) {
+    const std::string sweep = "# acuav-sweep/1 runs=3 scenario=hover digest=fnv1a64:0 t_end=scenario vary=params.m1=1:1:3\n"
+                              "run,params.m1,status,reason,z_max,pass:z_max\n0,1,ok,,0.1,true\n1,2,ok,,0.2,true\n2,3,ok,,0.3,false\n";
+    const std::string good = file("report_sweep.csv", sweep), rep = dir + "/report_out";
+    auto report = [&](const std::string& csv, const std::string& out_dir) {
+      return std::vector<std::string>{kCli, "sweep-report", csv, "--out-dir", out_dir};
+    };
+    c.push_back({"sweep-report: run number 'x1'", report(file("report_run.csv", sweep.substr(0, sweep.find("1,2,ok")) + "x1,2,ok,,0.2,true\n"), rep),
+                 kBadInput, "line 4: column 'run' holds 'x1', not a run number", "", rep});
+    c.push_back({"sweep-report: byte 0xff", report(file("report_utf8.csv", sweep + "\xff\n"), rep), kBadInput,
+                 "line 6, column 1: byte 0xff is not UTF-8", "", rep});
+    const fs::path has_json_dir = scratchDir() / "report_json_dir";
+    fs::create_directories(has_json_dir / "report.json");
+    const std::string prev_md = writeFile(has_json_dir / "report.md", kPrevious);
+    c.push_back({"sweep-report: report.json is a folder", report(good, has_json_dir.string()), kBadInput,
+                 "report.json' is a folder", "", (has_json_dir / "pass_rates.png").string(), prev_md});
+    const std::string a_file = file("report_a_file", kPrevious);
+    c.push_back({"sweep-report: --out-dir under a regular file", report(good, a_file + "/rep"), kBadInput,
+                 "report_a_file' is not a folder", "", "", a_file});
+  }
   return c;
 }
 

@@ -96,8 +96,13 @@ TEST_CASE("Altitude loop with a wrong model (+10 % mass) converges - its steady 
   const auto& A = r.file.controller->options.altitude;
   const double predicted = -A.kd * r.file.model.g * (1 - 1 / 1.1) / A.ki;
   std::cout << "wrong model (+10 % mass): steady z error " << 1e3 * e_final << " mm (closed form "
-            << 1e3 * predicted << " mm), z RMS " << 1e3 * r.metrics.at("z_rms") << " mm\n";
-  CHECK(e_final == Approx(predicted).epsilon(0.02));
+            << 1e3 * predicted << " mm, relative difference " << std::abs(e_final / predicted - 1)
+            << "), z RMS " << 1e3 * r.metrics.at("z_rms") << " mm\n";
+  // The error's transient decays with the loop's slowest pole, -24.4 1/s (Eq. 6.3), so after 10 s
+  // only rounding and the integrator's error at the fixed point remain: measured 9e-14 relative
+  // (g++ 12, -O3). The bound leaves four orders of magnitude for other builds' rounding (FMA).
+  constexpr double kSteadyRelTol = 1e-9;
+  CHECK(e_final == Approx(predicted).epsilon(kSteadyRelTol));
   CHECK(std::abs(last.qd[acuav::kZ]) <= 1e-6);  // converged: at rest
   // The last two seconds are stationary.
   for (std::size_t i = rows.size() - 200; i < rows.size(); ++i)

@@ -253,3 +253,72 @@ TEST_CASE("parseDistribution: canonical text, bad specs rejected with a message 
   bad("truncnormal(0,1,50,60)", "no probability in double precision");
   bad("lognormal(800,1)", "overflows a double");
 }
+
+// The parsed parameters against the spec's own numbers: a parser that swapped mu and sigma, or
+// stored sigma^2 or log(sigma), would still give self-consistent draws, cdf() and moments.
+TEST_CASE("parseDistribution: the parameters are the spec's numbers, in the spec's order") {
+  using acuav::sampling::DistributionKind;
+  struct Case {
+    const char* spec;
+    DistributionKind kind;
+    std::vector<double> p;
+  };
+  const std::vector<Case> cases{
+      {"normal(1.5,0.2)", DistributionKind::kNormal, {1.5, 0.2}},
+      {"normal(-3,7)", DistributionKind::kNormal, {-3, 7}},
+      {"uniform(0.9,1.1)", DistributionKind::kUniform, {0.9, 1.1}},
+      {"uniform(-1e-3,2e-3)", DistributionKind::kUniform, {-1e-3, 2e-3}},
+      {"lognormal(-2,0.5)", DistributionKind::kLognormal, {-2, 0.5}},
+      {"truncnormal(1,0.1,1.05,1.3)", DistributionKind::kTruncNormal, {1, 0.1, 1.05, 1.3}},
+  };
+  for (const Case& c : cases) {
+    INFO(c.spec);
+    const Distribution d = parseDistribution(c.spec);
+    CHECK(d.kind == c.kind);
+    for (std::size_t i = 0; i < c.p.size(); ++i) CHECK(d.p[i] == c.p[i]);  // exact: decimal -> nearest double
+  }
+}
+
+namespace {
+
+// Reference CDFs written here from their textbook definitions, independent of sampling.hpp's
+// cdf(): Phi(z) = erfc(-z / sqrt 2) / 2; uniform (x - a) / (b - a); lognormal Phi((ln x - mu) /
+// sigma); the truncated normal (Phi(z) - Phi(alpha)) / (Phi(beta) - Phi(alpha)).
+double refPhi(double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)); }
+double refNormalCdf(double x, double mu, double sigma) { return refPhi((x - mu) / sigma); }
+double refUniformCdf(double x, double a, double b) { return x <= a ? 0.0 : (x >= b ? 1.0 : (x - a) / (b - a)); }
+double refLognormalCdf(double x, double mu, double sigma) {
+  return x <= 0 ? 0.0 : refPhi((std::log(x) - mu) / sigma);
+}
+double refTruncNormalCdf(double x, double mu, double sigma, double a, double b) {
+  if (x <= a) return 0.0;
+  if (x >= b) return 1.0;
+  const double fa = refPhi((a - mu) / sigma), fb = refPhi((b - mu) / sigma);
+  return (refPhi((x - mu) / sigma) - fa) / (fb - fa);
+}
+
+}  // namespace
+
+TEST_CASE("every distribution: 20000 draws match a reference CDF written in the test (KS), with the "
+          "spec's own numbers as its parameters") {
+  // The reference takes the spec's numbers, not the parsed ones: a parser that swapped or
+  // squared a parameter fails here even though its own cdf() agrees with its own draws.
+  auto ks = [](const std::string& spec, std::uint64_t seed, auto ref) {
+    INFO(spec << ", seed " << seed);
+    CHECK(ksDistance(draws(parseDistribution(spec), seed), ref) < kKsCritical);
+  };
+  ks("normal(1.5,0.2)", 21, [](double x) { return refNormalCdf(x, 1.5, 0.2); });
+  ks("normal(-3,7)", 22, [](double x) { return refNormalCdf(x, -3, 7); });
+  ks("uniform(0.9,1.1)", 23, [](double x) { return refUniformCdf(x, 0.9, 1.1); });
+  ks("uniform(-1e-3,2e-3)", 24, [](double x) { return refUniformCdf(x, -1e-3, 2e-3); });
+  ks("lognormal(0,0.1)", 25, [](double x) { return refLognormalCdf(x, 0, 0.1); });
+  ks("lognormal(-2,0.5)", 26, [](double x) { return refLognormalCdf(x, -2, 0.5); });
+  ks("truncnormal(0,1,-1,2)", 27, [](double x) { return refTruncNormalCdf(x, 0, 1, -1, 2); });
+  ks("truncnormal(1,0.1,1.05,1.3)", 28, [](double x) { return refTruncNormalCdf(x, 1, 0.1, 1.05, 1.3); });
+
+  // The check has power: the same draws against a reference with sigma and mu swapped, or with
+  // sigma^2 for sigma, are far outside the critical value.
+  const std::vector<double> x = draws(parseDistribution("normal(1.5,0.2)"), 21);
+  CHECK(ksDistance(x, [](double v) { return refNormalCdf(v, 0.2, 1.5); }) > 10 * kKsCritical);
+  CHECK(ksDistance(x, [](double v) { return refNormalCdf(v, 1.5, 0.04); }) > 10 * kKsCritical);
+}
