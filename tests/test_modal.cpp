@@ -9,6 +9,7 @@
 // all stable with a PD tilt servo).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -283,8 +284,8 @@ TEST_CASE("modal: the hover A is accounted for (counts sum to n; the eigenvalues
     // relative elsewhere; every reference eigenvalue is claimed exactly once.
     std::vector<int> claimed(static_cast<std::size_t>(n), 0);
     for (const Mode& m : lm.modal.modes)
-      for (const std::complex<double> l : {std::complex<double>(m.re, m.im), std::complex<double>(m.re, -m.im)}) {
-        if (l.imag() < 0 && m.im == 0) continue;
+      for (int side = 0; side < (m.im > 0 ? 2 : 1); ++side) {  // a pair: lambda and its conjugate
+        const std::complex<double> l(m.re, side ? -m.im : m.im);
         int near = 0;
         for (Eigen::Index k = 0; k < n; ++k)
           if (std::abs(mu[k] - l) <= (m.zero ? 1e-3 : 1e-6 * std::abs(l))) {
@@ -338,8 +339,8 @@ TEST_CASE("modal: PBH per distinct eigenvalue on a similarity of (A0, B0) with a
     const Eigen::VectorXcd& w = ma.uncontrollable[0].w;
     CHECK(ma.uncontrollable[0].re == Approx(-3).epsilon(1e-9));
     const Eigen::RowVectorXcd wh = w.adjoint();
-    CHECK((wh * A + 3.0 * wh).norm() <= 1e-12 * A.norm());
-    CHECK((wh * B).norm() <= 1e-12 * B.norm());
+    CHECK((wh * A.cast<std::complex<double>>() + 3.0 * wh).norm() <= 1e-12 * A.norm());
+    CHECK((wh * B.cast<std::complex<double>>()).norm() <= 1e-12 * B.norm());
     const Eigen::RowVectorXcd e2 = Ti.row(1).cast<std::complex<double>>().normalized();
     CHECK(std::abs(e2.dot(wh)) == Approx(1.0).epsilon(1e-9));  // parallel to e2^T T^-1
   }
