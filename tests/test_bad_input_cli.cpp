@@ -317,8 +317,9 @@ std::vector<CliCase> acuavCases() {
                {kCli, "sweep", "--quiet", "--scenario", rk4_file, "--vary", "integrator.rk4_step=1e-300", "--out", out},
                kBadInput, "makes 2e+298 steps", "", out});
   c.push_back({"simulate: --max-total-steps 0", hoverWith({"--max-total-steps", "0"}, out), kBadInput, "--max-total-steps", "", out});
-  c.push_back({"simulate: a budget of 10 steps is exhausted", hoverWith({"--max-total-steps", "10"}, out), kRunFailed,
-               "step budget of 10 steps exhausted at t = ", "", out});
+  // CVODE's first step from hover is far below 0.01 s and each next is at most 10 times longer.
+  c.push_back({"simulate: a budget of 2 steps is exhausted", hoverWith({"--max-total-steps", "2"}, out), kRunFailed,
+               "step budget of 2 steps exhausted at t = ", "", out});
   // Torques of 1e3 N m on both joints: the motion diverges and CVODE's steps shrink. max_steps
   // counts per output interval, so without a budget of the whole run this took minutes.
   c.push_back({"simulate: a diverging run (1e3 N m) exhausts the default step budget in seconds",

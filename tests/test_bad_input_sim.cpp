@@ -115,9 +115,10 @@ TEST_CASE("Bad-input battery, API: integrators (forced CVODE failures, NaN, bad 
       {"CVODE: max_step 1e-9 (1e8 steps)", [=] { cvodeRun(withSteps(200, 1e-9), trim); }, kArgument,
        {"max_step", "makes 1e+08 steps", "step budget of " + std::to_string(kDefaultMaxTotalSteps) + " steps"}},
       {"CVODE: zero max_total_steps", [=] { cvodeRun(withSteps(500000, 0, 0), trim); }, kArgument, {"max_total_steps"}},
-      // Hover needs more than 10 steps for 0.1 s (the first step alone is about 1e-6 s).
-      {"CVODE: a step budget of 10 steps", [=] { cvodeRun(withSteps(500000, 0, 10), trim); }, kBudget,
-       {"step budget of 10 steps exhausted at t = "}},
+      // CVODE's first step is far below the first output time (0.05 s) and each next is at most
+      // 10 times longer: 2 steps do not reach it.
+      {"CVODE: a step budget of 2 steps", [=] { cvodeRun(withSteps(500000, 0, 2), trim); }, kBudget,
+       {"step budget of 2 steps exhausted at t = "}},
       {"CVODE: impossible tolerance", [=] { cvodeRun(withTolerances(1e-300, 1e-300), trim); }, kCvode, {"CV_"}},
       {"CVODE: NaN in the initial state", [=] { cvodeRun(CvodeOptions(), trim, hoverWith(kNq + kZ, kNaN)); },
        kNonFinite, {"z_dot", "initial state"}},

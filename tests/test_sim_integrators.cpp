@@ -274,15 +274,15 @@ TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end, bad arguments are re
 // A rigid rotation at a constant pitch rate omega: every body at rest relative to the base, the
 // rotors stopped, no aerodynamic loads and no torques. The rotation axis u2 is a principal axis
 // of the vehicle (its bodies and joints lie in the x-z plane of the base), so the rotation stays
-// a pure pitch rotation, phi2'(t) = theta0 + omega t (checked on the rows), and it reaches the
-// gimbal-lock band |cos(phi2')| <= kGimbalLockTolerance at
-// t* = (acos(kGimbalLockTolerance) - theta0) / omega (closed form). Both integrators step across
-// +-90 deg between two evaluations of the dynamics; the root of detail::gimbalLockRoot() stops
-// them at t*.
+// a pure pitch rotation, phi2'(t) = theta0 + omega t (checked on the rows), and it is in the
+// gimbal-lock band |cos(phi2')| <= kGimbalLockTolerance from t_in = (acos(tol) - theta0) / omega
+// to t_out = (acos(-tol) - theta0) / omega (closed form; 1e-6 s). Both integrators step across
+// +-90 deg between two evaluations of the dynamics; the root of detail::gimbalLockRoot() (zero
+// on the band) stops them in the band: RK4 at its edge t_in, CVODE where its rootfinding lands.
 namespace {
 constexpr double kPitch0 = 1.3, kPitchRate = 2.0;   ///< theta0 [rad], omega [rad/s]
 constexpr double kLinearPitchTol = 1e-9;            ///< |phi2' - (theta0 + omega t)| on the rows [rad]
-constexpr double kCrossingTimeTol = 1e-7;           ///< |t_stop - t*| [s]
+constexpr double kCrossingTimeTol = 1e-9;           ///< slack of t_stop beyond [t_in, t_out] [s]
 
 VecX pitchSpin() {
   VecX x = VecX::Zero();
@@ -292,8 +292,13 @@ VecX pitchSpin() {
   return x;
 }
 
-/// t* of the comment above.
-double gimbalCrossingTime() { return (std::acos(kGimbalLockTolerance) - kPitch0) / kPitchRate; }
+/// t_in (side +1) and t_out (side -1) of the comment above.
+double gimbalCrossingTime(double side = 1) { return (std::acos(side * kGimbalLockTolerance) - kPitch0) / kPitchRate; }
+
+/// t_stop in [t_in, t_out], within kCrossingTimeTol.
+bool inGimbalBand(double t_stop) {
+  return t_stop > gimbalCrossingTime(1) - kCrossingTimeTol && t_stop < gimbalCrossingTime(-1) + kCrossingTimeTol;
+}
 
 /// Runs `sim` over 1 s (rows every 10 ms) and returns the time it stopped at, after checking
 /// that it threw SingularConfigurationError naming gimbal lock and that the rows followed the
@@ -319,21 +324,21 @@ double runIntoGimbalLock(Sim& sim) {
 }
 }  // namespace
 
-TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops at t* = (acos(1e-6) - theta0) / omega in RK4 and "
-          "CVODE, not beyond (closed form)",
+TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops between (acos(1e-6) - theta0) / omega and "
+          "(acos(-1e-6) - theta0) / omega in RK4 (at the first) and CVODE, not beyond (closed form)",
           "[sim][events][errors]") {
   const Model model;
   const double t_star = gimbalCrossingTime();
   SECTION("RK4") {
     Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
-    CHECK(std::abs(runIntoGimbalLock(rk4) - t_star) < kCrossingTimeTol);
+    CHECK(std::abs(runIntoGimbalLock(rk4) - t_star) < kCrossingTimeTol);  // the band's edge
   }
   SECTION("CVODE") {
     CvodeOptions opt;
     opt.rtol = 1e-10;
     opt.atol = 1e-12;
     CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::none(), opt);
-    CHECK(std::abs(runIntoGimbalLock(cvode) - t_star) < kCrossingTimeTol);
+    CHECK(inGimbalBand(runIntoGimbalLock(cvode)));
   }
   SECTION("Simulator (RK4, step(0.01) at a time)") {
     const VecX x0 = pitchSpin();

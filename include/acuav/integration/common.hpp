@@ -261,14 +261,36 @@ namespace detail {
 /// in c, zero on the band and of the sign of c outside it, so every crossing of +-90 deg is a
 /// sign change over the step that crosses it (|c| alone would not change sign), and its root
 /// is the band's edge, where the integrator stops.
-inline double gimbalLockRoot(const VecX& x) {
+inline double gimbalLockRootOfPitch(double pitch) {
   using std::cos;
-  const double c = cos(x[kXPitch]);
+  const double c = cos(pitch);
   if (c > kGimbalLockTolerance) return c - kGimbalLockTolerance;
   if (c < -kGimbalLockTolerance) return c + kGimbalLockTolerance;
   return 0.0;
 }
+inline double gimbalLockRoot(const VecX& x) { return gimbalLockRootOfPitch(x[kXPitch]); }
 constexpr int kGimbalLockDirection = 0;  ///< gimbalLockRoot(): crossings of both signs
+
+/// Where a fixed step from (t0, x0) to (t1, x1), over which gimbalLockRoot() changes sign,
+/// enters the gimbal-lock band: phi2' along the cubic Hermite interpolant of its values and
+/// rates at both ends, bisected (60 halvings) to the band's edge. The dynamics are not
+/// evaluated: they are singular in the band. Returns the time [s] and the pitch there [rad].
+inline std::pair<double, double> locateGimbalCrossing(double t0, const VecX& x0, double t1, const VecX& x1) {
+  const double dt = t1 - t0;
+  const double p0 = x0[kXPitch], p1 = x1[kXPitch], v0 = dt * x0[kXPitchDot], v1 = dt * x1[kXPitchDot];
+  auto pitch = [&](double s) {
+    const double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * v0 + (3 * s2 - 2 * s3) * p1 + (s3 - s2) * v1;
+  };
+  const bool positive = gimbalLockRootOfPitch(p0) > 0;
+  double lo = 0, hi = 1;  // g(lo) has the sign of g(0); g(hi) has not (the interpolant ends at p1)
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const double g = gimbalLockRootOfPitch(pitch(mid));
+    ((positive ? g > 0 : g < 0) ? lo : hi) = mid;
+  }
+  return {t0 + hi * dt, pitch(hi)};
+}
 
 /// The failure at a root of gimbalLockRoot() at time t with pitch `pitch` [rad].
 inline SingularConfigurationError gimbalLockError(double t, double pitch) {

@@ -312,8 +312,12 @@ class CvodeIntegrator {
         double t = t_cur_;
         segment_end_ = at_bp ? stop : kNoBreakpoint;
         const long left = remainingBudget(totals_.steps);
-        if (left <= 0) failBudget();
-        limitSteps(std::min(opts_.max_steps, left));
+        if (left <= 0) {  // only an output CVODE has already stepped past (interpolated) is left
+          double tn = t_cur_;
+          CVodeGetCurrentTime(mem_.get(), &tn);
+          if (std::min(tout, stop) > tn) failBudget();
+        }
+        limitSteps(std::min(opts_.max_steps, std::max(left, 1L)));
         const int flag = CVode(mem_.get(), std::min(tout, stop), y_.get(), &t, CV_NORMAL);
         t_cur_ = t;
         fresh = false;

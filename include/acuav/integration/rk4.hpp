@@ -10,8 +10,10 @@
 /// re-taking the step from its start with the trial length (at most 30 trials, to
 /// |g| <= 1e-12 max(1, |g| at the step ends) or a bracket of 1e-14 s). The gimbal-lock check
 /// (detail::gimbalLockRoot) is such a root after the events: a step across pitch = +-90 deg
-/// stops the run at the located crossing with SingularConfigurationError. The roots are
-/// evaluated after the steps and never change them.
+/// stops the run with SingularConfigurationError where the pitch enters the band, located on
+/// the step's cubic Hermite interpolant of the pitch (detail::locateGimbalCrossing, no
+/// evaluation of the singular dynamics). The roots are evaluated after the steps and never
+/// change them.
 ///
 /// Step budget: integrate() refuses up front a run whose duration / step exceeds
 /// Rk4Options::max_total_steps, and stops with StepBudgetError when the steps taken (output
@@ -152,14 +154,16 @@ class Rk4Integrator {
             if (theta < first) first = theta, hit = r;
           }
         }
+        if (hit == events_.count()) {  // the gimbal-lock check: the coordinates are singular there
+          const auto [t_lock, pitch] = detail::locateGimbalCrossing(t_prev, x_prev, t, x);
+          stats_.t_reached = t_lock;
+          finish();
+          throw detail::gimbalLockError(t_lock, pitch);
+        }
         if (hit >= 0) {
           const std::size_t h_ = static_cast<std::size_t>(hit);
           const double t_ev = locateRoot(hit, t_prev, g_prev[h_], t, g_new[h_], x_prev, x);
           stats_.t_reached = t_ev;
-          if (hit == events_.count()) {  // the gimbal-lock check: the coordinates are singular here
-            finish();
-            throw detail::gimbalLockError(t_ev, x[kXPitch]);
-          }
           res.event = EventHit{t_ev, hit, events_.roots[h_].name};
           emit(t_ev, x);
           finish();

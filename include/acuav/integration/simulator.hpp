@@ -40,8 +40,8 @@
 /// SimulatorOptions::max_total_steps. RK4 refuses a dt that needs more substeps; CVODE stops
 /// with StepBudgetError. A step(dt) whose state crosses pitch = +-90 deg (the root of
 /// detail::gimbalLockRoot()) throws SingularConfigurationError at the crossing's time
-/// (CVODE: its rootfinding; RK4: a sign change over a substep, the time by linear
-/// interpolation of the root function over it).
+/// (CVODE: its rootfinding; RK4: a sign change over a substep, located on the substep's
+/// cubic Hermite interpolant of the pitch).
 #pragma once
 
 #include <cmath>
@@ -140,12 +140,12 @@ class Simulator {
       double g = detail::gimbalLockRoot(x);
       for (long i = 1; i <= substeps; ++i) {
         const double target = i == substeps ? t_end : t_ + static_cast<double>(i) * (dt / static_cast<double>(substeps));
-        const double x_pitch = x[kXPitch];
+        const VecX x_prev = x;
         rk4_->step(t, x, target - t);
         const double g_new = detail::gimbalLockRoot(x);
         if ((g > 0 && g_new <= 0) || (g < 0 && g_new >= 0)) {  // crossed +-90 deg in this substep
-          const double theta = g / (g - g_new);
-          throw detail::gimbalLockError(t + theta * (target - t), x_pitch + theta * (x[kXPitch] - x_pitch));
+          const auto [t_lock, pitch] = detail::locateGimbalCrossing(t, x_prev, target, x);
+          throw detail::gimbalLockError(t_lock, pitch);
         }
         g = g_new;
         t = target;
