@@ -11,6 +11,9 @@
 // Fails when the programs are not built. The C++ API half: test_bad_input_{api,control,sim}.cpp.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -363,6 +366,82 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"linearize: --format bogus", linearize({"--format", "bogus"}), kBadInput, "--format"});
   c.push_back({"linearize: --trim with --state", linearize({"--trim", "--state", hover20}), kBadInput, "--trim"});
   c.push_back({"linearize: open-loop scenario", linearize({"--scenario", "hover"}), kBadInput, "controller"});
+
+  // JSON nested 100 000 deep (200 kB) in a numeric field, through every subcommand that reads a
+  // parameter or scenario file: refused at the documented limit of 64 levels (io::kMaxJsonDepth,
+  // docs/cli.md), before anything recurses over the value (a message's description of it).
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string deep_params = file("params_deep.json", "{\"m1\": " + deep + "}");
+  const std::string deep_needle = "params_deep.json': parameter 'm1': expected at most 64 levels of nested arrays";
+  const std::string csv_ok = file("replay_ok.csv", "t,x,y,z,phi1p,phi2p,phi3p,phi2,phi3,theta3,theta4\n0,0,0,0,0,0,0,0,0,0,0\n");
+  const std::string html = dir + "/replay_out.html";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> readers = {
+      {"trim", {kCli, "trim"}},
+      {"stewart", {kCli, "stewart", "--tilt", "0.1,0.2"}},
+      {"simulate", hoverWith({}, out)},
+      {"sweep", {kCli, "sweep", "--quiet", "--scenario", "hover", "--vary", "params.m2=0.25", "--out", out}},
+      {"linearize", linearize({})},
+      {"replay", {kCli, "replay", csv_ok, "--out", html}},
+      {"dynamics", dynamics(z10, z10, z4)},
+  };
+  for (const auto& [name, argv] : readers) {
+    std::vector<std::string> a = argv;
+    a.insert(a.end(), {"--params", deep_params});
+    c.push_back({name + " --params: arrays nested 100 000 deep", a, kBadInput, deep_needle, "", name == "replay" ? html : out});
+  }
+  const std::string deep_scenario = file("scenario_deep.json", R"({"time": {"t_end": )" + deep + R"(, "dt_out": 0.01}})");
+  const std::string deep_scenario_needle = "scenario_deep.json': field 'time.t_end': expected at most 64 levels of nested arrays";
+  c.push_back({"simulate --scenario: arrays nested 100 000 deep", simulate({"--scenario", deep_scenario, "--out", out}),
+               kBadInput, deep_scenario_needle, "", out});
+  c.push_back({"sweep --scenario: arrays nested 100 000 deep",
+               {kCli, "sweep", "--quiet", "--scenario", deep_scenario, "--vary", "params.m2=0.25", "--out", out}, kBadInput,
+               deep_scenario_needle, "", out});
+  c.push_back({"linearize --scenario: arrays nested 100 000 deep",
+               linearize({"--scenario", file("cl_deep.json", R"({"controller": {"gains": )" + deep + "}}")}), kBadInput,
+               "cl_deep.json': field 'controller.gains': expected at most 64 levels of nested arrays"});
+  c.push_back({"simulate --scenario: a parameter file of the scenario nested 100 000 deep",
+               simulate({"--scenario", file("scenario_deep_params.json", "{" + t + R"(, "params": "params_deep.json"})"), "--out", out}),
+               kBadInput, deep_needle, "", out});
+  std::string deep_objects;
+  for (int i = 0; i < 100000; ++i) deep_objects += "{\"a\": ";
+  deep_objects += "1" + std::string(100000, '}');
+  c.push_back({"trim --params: objects nested 100 000 deep", {kCli, "trim", "--params", file("params_deep_objects.json", deep_objects)},
+               kBadInput, "expected at most 64 levels of nested arrays and objects"});
+
+  // Inputs that are not regular files, or larger than the documented limits (64 MiB of JSON,
+  // io::kMaxJsonFileBytes; 256 MiB of CSV, io::kMaxCsvFileBytes; docs/cli.md): refused before
+  // they are read. The large files are sparse (no disk space).
+  const fs::path fifo = scratchDir() / "params_fifo.json";
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  auto sparse = [&](const std::string& name, std::uintmax_t size) {
+    const std::string p = file(name, "");
+    fs::resize_file(p, size);
+    return p;
+  };
+  const std::string big_json = sparse("big.json", (std::uintmax_t{64} << 20) + 1);
+  const std::string big_csv = sparse("big.csv", (std::uintmax_t{256} << 20) + 1);
+  const std::string too_large_json = "too large (67108865 bytes, the limit is 67108864)";
+  c.push_back({"trim --params /dev/zero", {kCli, "trim", "--params", "/dev/zero"}, kBadInput,
+               "parameter file '/dev/zero': not a regular file (a character device)"});
+  c.push_back({"trim --params: a directory", {kCli, "trim", "--params", dir}, kBadInput, "not a regular file (a directory)"});
+  c.push_back({"trim --params: a FIFO", {kCli, "trim", "--params", fifo.string()}, kBadInput, "params_fifo.json': not a regular file (a FIFO)"});
+  c.push_back({"trim --params: over 64 MiB", {kCli, "trim", "--params", big_json}, kBadInput, "big.json': " + too_large_json});
+  c.push_back({"simulate --scenario /dev/zero", simulate({"--scenario", "/dev/zero", "--out", out}), kBadInput,
+               "--scenario: scenario file '/dev/zero': not a regular file (a character device)", "", out});
+  c.push_back({"simulate --scenario: a directory (named)", simulate({"--scenario", dir + "/", "--out", out}), kBadInput,
+               "not a regular file (a directory)", "", out});
+  c.push_back({"simulate --scenario: over 64 MiB", simulate({"--scenario", big_json, "--out", out}), kBadInput,
+               "--scenario: scenario file '" + big_json + "': " + too_large_json, "", out});
+  c.push_back({"sweep --scenario /dev/zero", {kCli, "sweep", "--quiet", "--scenario", "/dev/zero", "--vary", "params.m2=0.25", "--out", out},
+               kBadInput, "--scenario: scenario file '/dev/zero': not a regular file (a character device)", "", out});
+  c.push_back({"simulate --set into a scenario whose parameter file is /dev/zero",
+               hoverWith({"--scenario", file("scenario_params_zero.json", "{" + t + R"(, "params": "/dev/zero"})"), "--set", "params.m1=0.6"}, out),
+               kBadInput, "parameter file '/dev/zero': not a regular file (a character device)", "", out});
+  c.push_back({"replay /dev/zero", {kCli, "replay", "/dev/zero", "--out", html}, kBadInput,
+               "replay: CSV '/dev/zero': not a regular file (a character device)", "", html});
+  c.push_back({"replay: a directory", {kCli, "replay", dir, "--out", html}, kBadInput, "not a regular file (a directory)", "", html});
+  c.push_back({"replay: a CSV over 256 MiB", {kCli, "replay", big_csv, "--out", html}, kBadInput,
+               "big.csv': too large (268435457 bytes, the limit is 268435456)", "", html});
 
   // sweep-report (scripts/sweep_report.py): every check before anything is drawn; a missing
   // --out-dir stays missing, an existing one keeps its report.md. Needs /usr/bin/python3 with numpy.
