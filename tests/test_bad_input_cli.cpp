@@ -379,7 +379,6 @@ std::vector<CliCase> acuavCases() {
       {"trim", {kCli, "trim"}},
       {"stewart", {kCli, "stewart", "--tilt", "0.1,0.2"}},
       {"simulate", hoverWith({}, out)},
-      {"sweep", {kCli, "sweep", "--quiet", "--scenario", "hover", "--vary", "params.m2=0.25", "--out", out}},
       {"linearize", linearize({})},
       {"replay", {kCli, "replay", csv_ok, "--out", html}},
       {"dynamics", dynamics(z10, z10, z4)},
@@ -399,9 +398,13 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"linearize --scenario: arrays nested 100 000 deep",
                linearize({"--scenario", file("cl_deep.json", R"({"controller": {"gains": )" + deep + "}}")}), kBadInput,
                "cl_deep.json': field 'controller.gains': expected at most 64 levels of nested arrays"});
+  // sweep has no --params: its parameter file is the scenario's.
+  const std::string scenario_deep_params = file("scenario_deep_params.json", "{" + t + R"(, "params": "params_deep.json"})");
   c.push_back({"simulate --scenario: a parameter file of the scenario nested 100 000 deep",
-               simulate({"--scenario", file("scenario_deep_params.json", "{" + t + R"(, "params": "params_deep.json"})"), "--out", out}),
-               kBadInput, deep_needle, "", out});
+               simulate({"--scenario", scenario_deep_params, "--out", out}), kBadInput, deep_needle, "", out});
+  c.push_back({"sweep --scenario: a parameter file of the scenario nested 100 000 deep",
+               {kCli, "sweep", "--quiet", "--scenario", scenario_deep_params, "--vary", "params.m2=0.25", "--out", out}, kBadInput,
+               deep_needle, "", out});
   std::string deep_objects;
   for (int i = 0; i < 100000; ++i) deep_objects += "{\"a\": ";
   deep_objects += "1" + std::string(100000, '}');
