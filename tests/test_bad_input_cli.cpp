@@ -438,7 +438,8 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"sweep --scenario /dev/zero", {kCli, "sweep", "--quiet", "--scenario", "/dev/zero", "--vary", "params.m2=0.25", "--out", out},
                kBadInput, "--scenario: scenario file '/dev/zero': not a regular file (a character device)", "", out});
   c.push_back({"simulate --set into a scenario whose parameter file is /dev/zero",
-               hoverWith({"--scenario", file("scenario_params_zero.json", "{" + t + R"(, "params": "/dev/zero"})"), "--set", "params.m1=0.6"}, out),
+               simulate({"--scenario", file("scenario_params_zero.json", "{" + t + R"(, "params": "/dev/zero"})"), "--set", "params.m1=0.6",
+                         "--out", out}),
                kBadInput, "parameter file '/dev/zero': not a regular file (a character device)", "", out});
   c.push_back({"replay /dev/zero", {kCli, "replay", "/dev/zero", "--out", html}, kBadInput,
                "replay: CSV '/dev/zero': not a regular file (a character device)", "", html});
