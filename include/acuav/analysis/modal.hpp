@@ -16,10 +16,11 @@
 ///  - multiplicity: a Jordan block of size k splits under a relative rounding e into k
 ///    eigenvalues about e^(1/k) s apart, so the computed eigenvalues are clustered. Candidates:
 ///    single linkage (two share a group when |lambda_i - lambda_j| <= r, transitively) at
-///    r = `cluster_tolerance` s. A group is kept when its mean mu is an eigenvalue to the rank
-///    tolerance (sigma_min(D^-1 A D - mu I) <= `geometric_tolerance` s; the mean of a split
-///    block is its trace, which rounding does not split, while two distinct eigenvalues d apart
-///    leave sigma_min ~ d / 2); otherwise it is split again at r / 10. One Mode per cluster: its
+///    r = `cluster_tolerance` s. A group of k is kept when its members lie within
+///    min(`cluster_tolerance`, (1e-12)^(1/k)) s of their mean mu (the splitting of a block of
+///    size k under a relative rounding of 1e-12) and mu is an eigenvalue to the rank tolerance
+///    (sigma_min(D^-1 A D - mu I) <= `geometric_tolerance` s; the mean of a split block is its
+///    trace, which rounding does not split); otherwise it is split again at r / 10. One Mode per cluster: its
 ///    eigenvalue is the mean, its algebraic multiplicity the cluster's size. A cluster with
 ///    |mean| <= `zero_tolerance` s is a zero mode (re = im = wn = 0); one whose mean is real to
 ///    1e-8 relative holds its conjugates and is real (im = 0);
@@ -192,8 +193,8 @@ inline std::vector<std::vector<Eigen::Index>> linkEigenvalues(const Eigen::Vecto
 }
 
 /// The clusters of the file comment: the groups of linkEigenvalues() at radius r, each kept when
-/// `accept(mean)` (its mean is an eigenvalue to the rank tolerance), else split again at r / 10;
-/// a single eigenvalue is always kept.
+/// `accept(mean, spread, size)` (spread: the largest distance from the mean), else split again
+/// at r / 10; a single eigenvalue is always kept.
 template <class Accept>
 void clusterEigenvalues(const Eigen::VectorXcd& l, const std::vector<Eigen::Index>& members, double r,
                         const Accept& accept, std::vector<std::vector<Eigen::Index>>& out) {
@@ -201,7 +202,9 @@ void clusterEigenvalues(const Eigen::VectorXcd& l, const std::vector<Eigen::Inde
     std::complex<double> mean = 0;
     for (const Eigen::Index k : group) mean += l[k];
     mean /= static_cast<double>(group.size());
-    if (group.size() == 1 || accept(mean)) {
+    double spread = 0;
+    for (const Eigen::Index k : group) spread = std::max(spread, std::abs(l[k] - mean));
+    if (group.size() == 1 || accept(mean, spread, static_cast<int>(group.size()))) {
       out.push_back(std::move(group));
     } else {
       clusterEigenvalues(l, group, r / 10, accept, out);
@@ -298,7 +301,11 @@ ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, cons
   std::vector<Eigen::Index> all(static_cast<std::size_t>(n));
   std::iota(all.begin(), all.end(), Eigen::Index(0));
   detail::clusterEigenvalues(lambda, all, opt.cluster_tolerance * s,
-                             [&](std::complex<double> mu) { return relative_sigma_min(mu) <= opt.geometric_tolerance; },
+                             [&](std::complex<double> mu, double spread, int k) {
+                               // rounding e = 1e-12 splits a block of size k by at most e^(1/k) s
+                               const double split = std::min(opt.cluster_tolerance, std::pow(1e-12, 1.0 / k)) * s;
+                               return spread <= split && relative_sigma_min(mu) <= opt.geometric_tolerance;
+                             },
                              clusters);
   const double two_pi = 6.28318530717958647692;
   for (const std::vector<Eigen::Index>& members : clusters) {
