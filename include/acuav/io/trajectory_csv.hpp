@@ -235,8 +235,9 @@ struct CsvTable {
   }
 };
 
-/// The largest CSV readCsv() reads, in bytes: 256 MiB, about 460 000 rows of the 25 columns of
-/// an open-loop trajectory (a 77-minute run at dt_out = 0.01 s), beyond what a replay page holds.
+/// The largest CSV readCsv() reads, in bytes: 256 MiB, at least 460 000 rows of the 25 columns of
+/// an open-loop trajectory (at most 23 characters a field; a 77-minute run at dt_out = 0.01 s),
+/// beyond what a replay page holds.
 inline constexpr std::uintmax_t kMaxCsvFileBytes = std::uintmax_t{256} << 20;
 
 /// Reads a numeric CSV with a header line (as written by TrajectoryCsvWriter), a regular file of
