@@ -70,13 +70,19 @@ target_link_libraries(acuav INTERFACE Eigen3::Eigen)
 target_compile_definitions(acuav INTERFACE ACUAV_VERSION="${PROJECT_VERSION}")
 
 # ---- acuav::compiled : the dynamics compiled once (explicit instantiations) ----------------
-# A static library with the instantiations for double and for the exact Jacobian's AutoDiff
-# scalar (src/compiled/instantiations.cpp). Linking it defines ACUAV_COMPILED, so that the
-# headers declare those instantiations `extern` and a program does not compile them again
-# (docs/performance.md: compile times). Header-only use (acuav::acuav) is unchanged.
-add_library(acuav_compiled STATIC src/compiled/instantiations.cpp)
+# A static library with the instantiations for double and for the AutoDiff scalars of the exact
+# Jacobian, the controller and the linearization, and the one out-of-line definition of the
+# controller's evaluation, linearize() and the modal analysis: one source per group under
+# src/compiled/ (dynamics_double, solve_jacobian, controller, linearize), compiled side by side.
+# Linking it defines ACUAV_COMPILED, so that the headers declare those instantiations `extern` and
+# a program does not compile them again (docs/performance.md: compile times). Header-only use
+# (acuav::acuav) is unchanged. Never a unity build: each source sets the macros of fwd.hpp before
+# its first include.
+add_library(acuav_compiled STATIC src/compiled/dynamics_double.cpp src/compiled/solve_jacobian.cpp
+            src/compiled/controller.cpp src/compiled/linearize.cpp)
 add_library(acuav::compiled ALIAS acuav_compiled)
-set_target_properties(acuav_compiled PROPERTIES EXPORT_NAME compiled POSITION_INDEPENDENT_CODE ON)
+set_target_properties(acuav_compiled PROPERTIES EXPORT_NAME compiled POSITION_INDEPENDENT_CODE ON
+                      UNITY_BUILD OFF)
 target_link_libraries(acuav_compiled PUBLIC acuav PRIVATE $<BUILD_INTERFACE:acuav_warnings>)
 target_compile_definitions(acuav_compiled INTERFACE ACUAV_COMPILED)
 if(NOT ACUAV_ARCH STREQUAL "")

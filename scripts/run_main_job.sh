@@ -6,7 +6,7 @@
 #
 #  1. installs the missing Debian packages (apt-get, as root or through sudo):
 #     libeigen3-dev libsundials-dev nlohmann-json3-dev libcli11-dev catch2 python3-matplotlib
-#     cmake g++
+#     cmake g++ ninja-build
 #  2. configures a Release build in build/ and builds the `acuav` program, with the page template
 #     of `acuav replay` when node and npm are on PATH (part of the program's target),
 #  3. runs `acuav simulate --scenario open-loop` (examples/scenarios/open_loop.json, Table 6.1
@@ -31,7 +31,7 @@ say() { printf 'run_main_job: %s\n' "$*" >&2; }
 die() { printf 'run_main_job: error: %s\n' "$*" >&2; exit 1; }
 
 # ---- 1. packages -------------------------------------------------------------------------
-PACKAGES=(libeigen3-dev libsundials-dev nlohmann-json3-dev libcli11-dev catch2 python3-matplotlib cmake g++)
+PACKAGES=(libeigen3-dev libsundials-dev nlohmann-json3-dev libcli11-dev catch2 python3-matplotlib cmake g++ ninja-build)
 if [[ "${ACUAV_NO_INSTALL:-0}" != 1 ]]; then
   missing=()
   if command -v dpkg-query >/dev/null 2>&1; then
@@ -60,8 +60,14 @@ if [[ "${ACUAV_NO_INSTALL:-0}" != 1 ]]; then
 fi
 
 # ---- 2. build ----------------------------------------------------------------------------
+# Ninja compiles the program's sources beside the libraries it links (Make waits for each library
+# target first); a build folder configured earlier keeps its generator.
+GENERATOR=()
+if [[ ! -f "$BUILD/CMakeCache.txt" ]] && command -v ninja >/dev/null 2>&1; then
+  GENERATOR=(-G Ninja)
+fi
 say "configuring a Release build in $BUILD"
-cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S "$ROOT" -B "$BUILD" "${GENERATOR[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
 say "building the acuav program and its replay page template (-j$JOBS)"
 cmake --build "$BUILD" -j"$JOBS" --target acuav_cli >&2
 ACUAV="$BUILD/acuav"
