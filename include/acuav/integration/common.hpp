@@ -297,7 +297,7 @@ inline SingularConfigurationError gimbalLockError(double t, double pitch) {
   std::ostringstream os;
   os.precision(17);
   os << "singular configuration: gimbal lock of the base at t = " << t << " s: the pitch phi2' = " << pitch
-     << " rad reached |cos(phi2')| <= " << kGimbalLockTolerance
+     << " rad reached |cos(phi2')| <= " << shortNumber(kGimbalLockTolerance)
      << " (+-90 deg); the RFB-321 angles of Eq. (2.9) cannot represent this attitude, the run is stopped";
   return SingularConfigurationError(os.str());
 }
