@@ -8,7 +8,7 @@
 
 // The controller's evaluation (control/extended_control_matrices.hpp, control/computed_torque.hpp,
 // dynamics/velocity_gradient.hpp) is compiled once in acuav::compiled for the programs that link
-// it (ACUAV_COMPILED): they see declarations only. src/compiled/instantiations.cpp defines
+// it (ACUAV_COMPILED): they see declarations only. src/compiled/controller.cpp and linearize.cpp define
 // ACUAV_COMPILED_SOURCE and so the one out-of-line definition; header-only use defines the
 // functions inline.
 #if defined(ACUAV_COMPILED_SOURCE)

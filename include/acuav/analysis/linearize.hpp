@@ -70,7 +70,7 @@ struct PlantJacobians {
 using LinearizeAD =
     Eigen::AutoDiffScalar<Eigen::Matrix<double, static_cast<int>(kCoordsEnteringDynamics.size()) + kNq, 1>>;
 /// The linearizer's AutoDiff solves, compiled once in acuav::compiled (src/compiled/
-/// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
+/// linearize.cpp) for the programs that link it (ACUAV_COMPILED).
 // NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
 #define ACUAV_LINEARIZE_INSTANTIATIONS(EXTERN)                                                     \
   ACUAV_SOLVE_INSTANTIATIONS(EXTERN, LinearizeAD)                                                 \

@@ -80,7 +80,7 @@ using PositionAD = Dual<1>;
 using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtendedDirections, 1>>;
 
 /// The controller's forward (Dual) pass, compiled once in acuav::compiled (src/compiled/
-/// instantiations.cpp) for the programs that link it (ACUAV_COMPILED).
+/// controller.cpp) for the programs that link it (ACUAV_COMPILED).
 // NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
 #define ACUAV_CONTROLLER_INSTANTIATIONS(EXTERN)                                                    \
   EXTERN template VecQ<PositionAD> detail::reducedDynamicsImpl<PositionAD>(                        \

@@ -244,7 +244,7 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
 }
 
 /// The explicit instantiations that the compiled target acuav::compiled ships
-/// (src/compiled/instantiations.cpp): for S = double the structured and reduced solves
+/// (src/compiled/dynamics_double.cpp, solve_jacobian.cpp): for S = double the structured and reduced solves
 /// (ACUAV_SOLVE_INSTANTIATIONS), the dense path and its preparation, and the affine split; for
 /// the AutoDiff scalar of the exact Jacobian the two solves (integration/cvode_jacobian.hpp). With ACUAV_COMPILED defined (the
 /// target acuav::compiled defines it for its users) they are declared `extern` below, so that a
