@@ -446,7 +446,7 @@ TEST_CASE("CLI --help of every subcommand describes units, the order of q and th
 
 // docs/cli.md, "Output files": every output creates its missing folders (mkdir -p); an output
 // that names an input is refused (exit 2) and the input keeps every byte.
-TEST_CASE("CLI outputs: missing folders are created; an output never replaces an input", "[cli][files]") {
+TEST_CASE("CLI outputs: missing folders are created, an output never replaces an input", "[cli][files]") {
   if (!cliAvailable()) return;
   const std::filesystem::path dir = tempDir() / "files";
   const std::string hover = " --scenario hover --t-end 0.02 --dt-out 0.01 --quiet";

@@ -157,7 +157,7 @@ TEST_CASE("omega_switch default is the upper root of Eq. (3.51) = Eq. (3.52) (cl
 }
 
 TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 reads back with the closed-form "
-          "crossing of the new fits; a given one stays given", "[io]") {
+          "crossing of the new fits, a given one stays given", "[io]") {
   // Reference: the upper root of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0, Eq. (3.53), typed
   // here for pM1 = 7e-5 and the other fits of Table 6.1.
   const double pM1 = 7e-5;

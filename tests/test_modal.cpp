@@ -266,8 +266,8 @@ TEST_CASE("modal: V J V^-1 with a known Jordan form (defective blocks of size 2 
     }
 }
 
-TEST_CASE("modal: the hover A is accounted for (counts sum to n; the eigenvalues with multiplicity are "
-          "ComplexEigenSolver's; the zero mode's geometric multiplicity is n - rank(A))",
+TEST_CASE("modal: the hover A is accounted for (counts sum to n, the eigenvalues with multiplicity are "
+          "ComplexEigenSolver's, the zero mode's geometric multiplicity is n - rank(A))",
           "[modal][hover]") {
   // References: Eigen's ComplexEigenSolver on the unbalanced A (complex Schur form, another
   // algorithm than the balanced real EigenSolver), and the rank of A by a full-pivoting LU.
@@ -305,7 +305,7 @@ TEST_CASE("modal: the hover A is accounted for (counts sum to n; the eigenvalues
 }
 
 TEST_CASE("modal: PBH per distinct eigenvalue on a similarity of (A0, B0) with a known uncontrollable "
-          "direction at a repeated eigenvalue; the controllable rank is the Kalman rank",
+          "direction at a repeated eigenvalue, the controllable rank is the Kalman rank",
           "[modal]") {
   // A0 = diag(-3, -3, 1, -2), B0 = (1, 0, 1, 1): the second state has no input and no coupling,
   // so at -3 (algebraic = geometric = 2) rank[A0 + 3 I, B0] = 3: one uncontrollable direction

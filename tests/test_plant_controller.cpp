@@ -64,7 +64,7 @@ const char* const kMasses[] = {"m1", "m2", "m3", "m4"};
 }  // namespace
 
 TEST_CASE("acuav params: params.NAME changes the plant only, the controller's parameters equal the nominal "
-          "scenario's (identity); controller.params.NAME the controller only; model.NAME both",
+          "scenario's (identity), controller.params.NAME the controller only, model.NAME both",
           "[cli][params]") {
   if (!acuav::test::haveCli()) return;
   const json nominal = params("--scenario altitude-yaw");
@@ -124,7 +124,7 @@ TEST_CASE("acuav params: every parameter, Table 6.1 without a scenario, omega_sw
 }
 
 TEST_CASE("acuav simulate --set params.m1: the summary and metrics.json name m1 with the plant's and the "
-          "controller's value; --mass-scale S gives controller masses S times the plant's", "[cli][params]") {
+          "controller's value, --mass-scale S gives controller masses S times the plant's", "[cli][params]") {
   if (!acuav::test::haveCli()) return;
   const std::string base = "simulate --scenario altitude-yaw --t-end 0.02 --metrics '" + file("m.json") + "' --out '" +
                            file("m.csv") + "'";
@@ -172,7 +172,7 @@ TEST_CASE("acuav simulate --set params.m1..m4 = m/1.1 with the controller left n
   CHECK(m["model_differences"].size() == 4);
 }
 
-TEST_CASE("acuav sweep: --vary params.m1 alone and with --sample give the same plant/controller split; the run "
+TEST_CASE("acuav sweep: --vary params.m1 alone and with --sample give the same plant/controller split, the run "
           "equals the one with the nominal value written into controller.params.m1 (identity)",
           "[cli][params][sweep]") {
   if (!acuav::test::haveCli()) return;

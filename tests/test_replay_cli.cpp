@@ -192,7 +192,7 @@ TEST_CASE("acuav replay: the page embeds every CSV number exactly and escapes th
 // Text in the page is UTF-8 (the page declares it): a non-ASCII title reaches the HTML and the
 // JSON byte for byte; a file name with a byte that is not UTF-8 (0xFF never occurs in UTF-8,
 // Unicode Table 3-7) is written with U+FFFD in its place, so the page stays valid UTF-8.
-TEST_CASE("acuav replay: a non-ASCII title survives; a non-UTF-8 file name becomes U+FFFD") {
+TEST_CASE("acuav replay: a non-ASCII title survives, a non-UTF-8 file name becomes U+FFFD") {
   if (!acuav::test::haveCli()) return;
   const fs::path dir = cliWorkDir("replay_utf8") / "utf8";
   fs::create_directories(dir);

@@ -131,7 +131,7 @@ TEST_CASE("A forced CVODE failure (max_steps 5) throws CvodeError naming CV_TOO_
   CHECK(sim.stats().steps == 5);
 }
 
-TEST_CASE("Step budget: a budget of exactly the steps a run takes gives the same rows bit for bit; one step less "
+TEST_CASE("Step budget: a budget of exactly the steps a run takes gives the same rows bit for bit, one step less "
           "stops it with StepBudgetError (counting identity)",
           "[sim][cvode][errors]") {
   const Model m;

@@ -379,7 +379,7 @@ TEST_CASE("The gimbal-lock root changes no step: RK4 integrate() ends where the 
   CHECK((r.x_final.array() == x.array()).all());
 }
 
-TEST_CASE("formatStats of an RK4 run names only RK4's counters; of a CVODE run, CVODE's as well", "[sim][rk4]") {
+TEST_CASE("formatStats of an RK4 run names only RK4's counters, of a CVODE run, CVODE's as well", "[sim][rk4]") {
   const Model model;
   const VecX x0 = test::randomState(2u, 0.1);
   Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::all(), Rk4Options{1e-3});

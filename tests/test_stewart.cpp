@@ -672,7 +672,7 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
 }
 
 TEST_CASE("The mass matrix at phi2 = 0 needs J23 > 0 and nothing else of B2 (closed form: v^T M v = J23 "
-          "for v = e_phi3 - e_theta3 - e_theta4); validate() refuses J23 = 0 unless the platform is "
+          "for v = e_phi3 - e_theta3 - e_theta4), validate() refuses J23 = 0 unless the platform is "
           "massless", "[stewart][model]") {
   // With B1 at rest, phi3_dot = 1 and theta3_dot = theta4_dot = -1 turn B2 about its shaft while
   // the rotors stand still in space; C2, P1, P2 lie on the shaft and do not move. The kinetic
