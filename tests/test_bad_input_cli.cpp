@@ -310,7 +310,7 @@ std::vector<CliCase> acuavCases() {
   c.push_back({"simulate: --rk4-step 1e-300 (2e298 steps) is refused up front",
                hoverWith({"--integrator", "rk4", "--rk4-step", "1e-300"}, out), kBadInput, "makes 2e+298 steps", "", out});
   c.push_back({"simulate: --set integrator.rk4_step=1e-300 is refused up front",
-               hoverWith({"--set", "integrator.method=rk4", "--set", "integrator.rk4_step=1e-300"}, out), kBadInput,
+               simulate({"--scenario", rk4_file, "--set", "integrator.rk4_step=1e-300", "--out", out}), kBadInput,
                "integrator.rk4_step: a step of 1e-300 s", "", out});
   c.push_back({"simulate: a scenario file with rk4_step 1e-300 is refused up front",
                simulate({"--scenario", file("rk4_tiny.json", "{" + t + R"(, "integrator": {"method": "rk4", "rk4_step": 1e-300}})"),

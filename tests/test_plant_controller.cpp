@@ -52,7 +52,8 @@ std::string g17(double v) {
 using Sweep = acuav::test::SweepFile;
 
 Sweep sweep(const std::string& args, const std::string& name, std::string* err = nullptr) {
-  const Run r = cli("sweep " + args + " --quiet --out '" + file(name) + "'");
+  // --quiet silences the summary on stderr; a caller that reads it does not pass it.
+  const Run r = cli("sweep " + args + (err ? "" : " --quiet") + " --out '" + file(name) + "'");
   INFO("acuav sweep " << args << "\n" << r.err);
   REQUIRE(r.status == 0);
   if (err) *err = r.err;
@@ -203,7 +204,8 @@ TEST_CASE("acuav sweep --vary PATH*=SPEC and PATH+=SPEC: the value used is the s
   if (!acuav::test::haveCli()) return;
   const Sweep s = sweep("--scenario altitude-yaw --t-end 0.02 --vary 'params.m1*=0.9,1.1' --vary 'model.m2+=0.01'",
                         "rel.csv");
-  CHECK_THAT(s.first, Contains(" vary=params.m1*=0.9,1.1 vary=model.m2+=0.01"));
+  // The first line writes each value as 17 significant digits, as every sweep header does.
+  CHECK_THAT(s.first, Contains(" vary=params.m1*=" + g17(0.9) + "," + g17(1.1) + " vary=model.m2+=" + g17(0.01)));
   REQUIRE(s.rows.size() == 2);
   const acuav::Model m;
   CHECK(s.at(0, "params.m1") == g17(m.m1 * 0.9));

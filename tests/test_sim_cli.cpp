@@ -142,6 +142,7 @@ TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", 
     std::ofstream f(bad_file);
     f << R"({"time": {"t_end": 1, "dt_out": 0.1}, "torques": {"Tc22": {"points": [[0, "a"]]}}})";
   }
+  std::ofstream(workDir() / "file_not_folder") << "a regular file\n";  // an output under it cannot be created
   const std::pair<std::string, std::string> cases[] = {
       {"--scenario hover --t-end -1" + o, "--t-end"},
       {"--scenario hover --t-end nan" + o, "--t-end"},
@@ -151,7 +152,7 @@ TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", 
       {"--scenario no_such_scenario" + o, "unknown scenario"},
       {"--scenario /no/such/file.json" + o, "no such scenario file"},
       {"--scenario '" + bad_file + "'" + o, "torques.Tc22.points[0][1]"},
-      {"--scenario hover --out /no/such/dir/x.csv", "--out"},
+      {"--scenario hover --out '" + (workDir() / "file_not_folder").string() + "/x.csv'", "not a folder"},
       {"--scenario hover --no-aero" + o, "initial.from"},
   };
   for (const auto& [args, needle] : cases) {

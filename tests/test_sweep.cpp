@@ -100,7 +100,7 @@ TEST_CASE("acuav sweep: a row equals the final state of acuav simulate of the sa
 
     // Reference: `acuav simulate` on a file that holds the value.
     const std::string traj = path("traj.csv");
-    const Run sim = runCli("simulate --scenario '" + openLoopWith(amplitude, "ol.json") + "' --t-end 2 --quiet --out '" + traj + "'");
+    const Run sim = runCli("simulate --scenario '" + openLoopWith(amplitude, "ol.json") + "' --t-end 2 --out '" + traj + "'");  // not --quiet: the counters on stderr
     INFO(sim.err);
     REQUIRE(sim.status == 0);
     const acuav::io::CsvTable t = acuav::io::readCsv(traj);
@@ -236,6 +236,7 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
   const std::string out = path("keep.csv");
   const std::string o = " --out '" + out + "'";
   const std::string ol = "sweep --scenario open-loop --t-end 0.5 --quiet ";
+  writeFile(path("file_not_folder"), "a regular file\n");  // an output under it cannot be created
   const std::pair<std::string, std::string> cases[] = {
       {ol + "--vary '" + kAmplitude + "'" + o, "expected PATH=SPEC"},
       {ol + "--vary '" + kAmplitude + "=1:2'" + o, "a:b:n"},
@@ -257,7 +258,7 @@ TEST_CASE("acuav sweep and sweep-merge: bad input exits 2 with one line and leav
       {ol + "--jobs=-1" + o, "--jobs"},
       {ol + "--t-end -1" + o, "--t-end"},
       {"sweep --scenario no_such_scenario" + o, "unknown scenario"},
-      {ol + "--out /no/such/dir/x.csv", "--out"},
+      {ol + "--out '" + path("file_not_folder") + "/x.csv'", "not a folder"},
   };
   for (const auto& [args, needle] : cases) {
     writeFile(out, "previous output\n");
