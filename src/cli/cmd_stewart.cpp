@@ -186,7 +186,7 @@ std::string runBatchRows(const StewartArgs& a, const CLI::App& sub, const stewar
       else if (joined == "s1,s2,s3") kind = BatchKind::kLengths;
       else
         throw UsageError(where + ": expected the header 'phi2,phi3', 'phi2,phi3,M1c1,M1c2,T1c3' or "
-                         "'s1,s2,s3', got '" + header + "'");
+                         "'s1,s2,s3', got '" + header + "'");  // NOLINT(performance-inefficient-string-concatenation): error path
       columns = fields;
       out = std::string(kind == BatchKind::kTilt         ? kBatchTiltOut
                         : kind == BatchKind::kTiltMoment ? kBatchTiltMomentOut

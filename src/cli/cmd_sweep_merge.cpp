@@ -88,6 +88,7 @@ int runMerge(const MergeArgs& a) {
         const std::string name(columns[c]);
         const std::string err = sweepFieldError(name, fields[c], runs);
         if (!err.empty())
+          // NOLINTNEXTLINE(performance-inefficient-string-concatenation): error path
           throw UsageError(where + ", column '" + name + "' (" + std::to_string(c + 1) + "): " + err + ", got '" +
                            csvSafe(std::string(fields[c].substr(0, 40))) + "'");
       }

@@ -111,7 +111,12 @@ struct SweepColumns {
   std::string header() const {
     std::string h = "run";
     for (const std::string& p : paths) h += "," + p;
-    for (const std::string& n : model_names) h += ",plant:" + n + ",controller:" + n;
+    for (const std::string& n : model_names) {
+      h += ",plant:";
+      h += n;
+      h += ",controller:";
+      h += n;
+    }
     h += ",status,reason,t_final,x,y,z,phi1p,phi2p,phi3p,max_abs_phi1p,max_abs_phi2p,max_abs_phi2,steps,rhs_evals";
     if (closed_loop) {
       for (const std::string& m : metricColumns()) h += "," + m;

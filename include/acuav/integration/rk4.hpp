@@ -205,7 +205,7 @@ class Rk4Integrator {
   double locateRoot(int r, double ta, double ga, double tb, double gb, const VecX& x_a, VecX& x) {
     const double g_tol = 1e-12 * std::max({1.0, std::abs(ga), std::abs(gb)});
     std::vector<double>& g = g_scratch_;
-    g.resize(static_cast<std::size_t>(events_.count() + 1));
+    g.resize(static_cast<std::size_t>(events_.count()) + 1);
     const double t_left = ta;
     double t = tb;
     int side = 0;
