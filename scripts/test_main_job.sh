@@ -6,7 +6,7 @@
 #     100 finite rows, and the six PNG figures of scripts/plot_trajectory.py plus reactions.png
 #     (the job simulates with --reactions), each a PNG file;
 #   - replay.html exists and loads in headless chromium with window.acuavReplay.ready and no
-#     console error, page error or failed request (web/replay/test/check_page.mjs).
+#     console error, page error or failed request (web/replay/check_page.mjs).
 # Prints the job's wall time.
 #
 #   bash scripts/test_main_job.sh [WORK_DIR]     (default: a new folder under ${TMPDIR:-/tmp})
@@ -64,7 +64,7 @@ PAGE="$OUT/replay.html"
 [[ -s "$PAGE" ]] || die "no $PAGE (the main job's log: $WORK/main_job.stderr)"
 MODULES="$WORK/acuav/build/web/replay/node_modules"
 [[ -d "$MODULES/puppeteer-core" ]] || die "no puppeteer-core in $MODULES (npm ci of the build)"
-ACUAV_NODE_MODULES="$MODULES" node "$ROOT/web/replay/test/check_page.mjs" "$PAGE" >"$WORK/check_page.json" ||
+ACUAV_NODE_MODULES="$MODULES" node "$ROOT/web/replay/check_page.mjs" "$PAGE" >"$WORK/check_page.json" ||
   die "the replay page did not load cleanly: $PAGE"
 say "replay.html loads: $(cat "$WORK/check_page.json")"
 say "main job passed in $(printf '%.0f' "$seconds") s"

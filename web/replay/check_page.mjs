@@ -1,9 +1,10 @@
 // Loads one `acuav replay` page in headless Debian chromium (puppeteer-core) and checks that it
 // becomes ready with no console error, no page error and no failed request. Used by
-// scripts/test_main_job.sh on the main job's replay.html; the full battery is replay.test.mjs.
+// scripts/test_main_job.sh on the main job's replay.html; the full battery is test/replay.test.mjs
+// (this file is not in test/: `node --test test/` runs every module there).
 //
 //   node check_page.mjs PAGE.html
-//   ACUAV_NODE_MODULES  where npm ci put puppeteer-core (default: ../node_modules)
+//   ACUAV_NODE_MODULES  where npm ci put puppeteer-core (default: ./node_modules)
 //   ACUAV_CHROMIUM      the browser (default /usr/bin/chromium)
 //
 // Prints one JSON line {"ready": true, "frames": N, "duration": D, "readyMs": T} and exits 0, or
@@ -18,7 +19,7 @@ if (!file) {
   console.error('usage: node check_page.mjs PAGE.html');
   process.exit(2);
 }
-const modules = process.env.ACUAV_NODE_MODULES || path.join(here, '..', 'node_modules');
+const modules = process.env.ACUAV_NODE_MODULES || path.join(here, 'node_modules');
 const puppeteer = createRequire(path.join(modules, 'noop.js'))('puppeteer-core');
 
 const browser = await puppeteer.launch({
