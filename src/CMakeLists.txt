@@ -4,6 +4,12 @@ find_package(CLI11 REQUIRED)
 file(GLOB ACUAV_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(acuav_cli ${ACUAV_CLI_SOURCES})
 set_target_properties(acuav_cli PROPERTIES OUTPUT_NAME acuav RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# The CLI's sources compiled four to a unity source: each parses Eigen, CLI11, nlohmann-json and the
+# acuav headers once per batch instead of once per file, and three batches still keep two cores
+# busy. A build that asks for unity builds itself (-DCMAKE_UNITY_BUILD=ON) keeps its own batches.
+if(NOT CMAKE_UNITY_BUILD)
+  set_target_properties(acuav_cli PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endif()
 target_link_libraries(acuav_cli PRIVATE acuav acuav_compiled acuav_runner acuav_io CLI11::CLI11 acuav_warnings
                       acuav_arch_check)
 if(NOT ACUAV_ARCH STREQUAL "")
