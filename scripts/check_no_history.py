@@ -7,10 +7,11 @@ Docs, comments and tests say what the code is, not how it came to be; history be
 git log. This scans README.md and the files under docs/, include/, src/, tests/, python/,
 scripts/, web/ and benchmarks/ for:
 
-  - a numbered work period: "session 12", "Session 8", "work period";
-  - an issue or pull-request number: "issue #7", "issue 13", "issues 13 and 17", "(#13)";
-  - a date of work: a date 20XX-XX-XX next to "measured", "on", "run", "since", "until",
-    "as of" or a time of day (UTC);
+  - a numbered work period: the word "session" followed by a number, or "work period";
+  - an issue or pull-request number: "issue", "issues", "PR" or "pull request" followed by a
+    number, or a number written after a hash sign;
+  - a date of work: an ISO date next to "measured", "on", "run", "since", "until", "as of" or
+    a time of day;
   - a commit of this repository: any token of 7 to 40 lowercase hex digits, with at least one
     digit and one letter, that `git cat-file --batch-check` resolves to a commit.
 
