@@ -8,7 +8,7 @@
 //    plant's, Kd g (1 - 1/1.1) / Ki (the dynamic extension, tests/test_control_scenarios.cpp),
 //    here reached through --set params.m1..m4 = m/1.1 with the controller left nominal;
 //  - products and the Wilson interval written out in the test;
-//  - the peak RSS of the child (getrusage) against a bound far below the plan's former array.
+//  - the peak RSS of the child (getrusage) against a bound (100 MB) far below what an array of 10^7 run plans would take.
 // Fails when the CLI is not built.
 #include <catch2/catch.hpp>
 
