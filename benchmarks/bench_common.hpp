@@ -64,10 +64,9 @@ struct BenchState {
 struct DenseLuPath {
   acuav::DenseDynamicsWorkspaceTpl<double> ws;
   acuav::DynamicsResult operator()(const acuav::Model& m, const VecQ<double>& q,
-                                   const VecQ<double>& qd, const VecTau<double>& Q,
-                                   const acuav::LoadOptions& opt) {
+                                   const VecQ<double>& qd, const VecTau<double>& Q) {
     acuav::computeKinematics(m, q, qd, ws.kin);
-    acuav::computeLoads(m, qd, ws.kin, opt, ws.loads);
+    acuav::computeLoads(m, qd, ws.kin, ws.loads);
     acuav::assembleAugmentedMatrix(m, ws.kin, ws.loads, ws.sys);
     ws.lu.compute(ws.sys.K);
     acuav::Vec30<double> rhs = ws.sys.f;
@@ -103,25 +102,22 @@ Eigen::Matrix<double, 10, 24> autodiffJacobian(const acuav::ModelTpl<AD>& m_ad,
 #ifdef ACUAV_BENCH_HAVE_RK4
 struct Rk4Step {
   static constexpr bool kLibrary = true;
-  explicit Rk4Step(const acuav::Model& m, const VecTau<double>& Q, const acuav::LoadOptions& opt)
-      : integ(m, acuav::ConstantTorque{Q}, opt) {}
+  Rk4Step(const acuav::Model& m, const VecTau<double>& Q) : integ(m, acuav::ConstantTorque{Q}) {}
   acuav::Rk4Integrator<acuav::ConstantTorque> integ;
   void operator()(acuav::VecX& x, double h) { integ.step(0.0, x, h); }
 };
 #else
 struct Rk4Step {
   static constexpr bool kLibrary = false;
-  Rk4Step(const acuav::Model& m, const VecTau<double>& Q, const acuav::LoadOptions& opt)
-      : model(m), tau(Q), loads(opt) {}
+  Rk4Step(const acuav::Model& m, const VecTau<double>& Q) : model(m), tau(Q) {}
   acuav::Model model;
   VecTau<double> tau;
-  acuav::LoadOptions loads;
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::Data ws;
   using VecX = Eigen::Matrix<double, 20, 1>;
   VecX f(const VecX& x) {
     VecX xd;
     const VecQ<double> q = x.head<10>(), qd = x.tail<10>();
-    xd << qd, acuav::forwardDynamics(model, q, qd, tau, loads, ws).qdd;
+    xd << qd, acuav::forwardDynamics(model, ws, q, qd, tau).qdd;
     return xd;
   }
   void operator()(VecX& x, double h) {
@@ -192,7 +188,7 @@ struct OpenLoopCvode {
     o.jacobian = c.jacobian;
     o.nonlinear_solver = c.nonlinear_solver;
     o.optimized_kernels = c.optimized_kernels;
-    sim = std::make_unique<acuav::CvodeIntegrator<acuav::TorqueSchedule>>(s.model, s.torques, s.loads, o);
+    sim = std::make_unique<acuav::CvodeIntegrator<acuav::TorqueSchedule>>(s.model, s.torques, o);
     if (c.jacobian == acuav::CvodeJacobian::kExact) acuav::useExactJacobian(*sim);
     sim->setBreakpoints(s.torques.breakpoints());
     sim->setEvents(s.events.build());
@@ -237,9 +233,11 @@ inline void checkAgreementOrAbort(bool verbose) {
   const acuav::Model thesis;
   DenseLuPath dense;
   for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
-    const auto ref = dense(thesis, s.q, s.qd, s.Q, opt);
-    const auto st = acuav::forwardDynamicsStructured(thesis, s.q, s.qd, s.Q, opt);
-    const auto red = acuav::reducedDynamics(thesis, s.q, s.qd, s.Q, opt);
+    const acuav::Model m = thesis.withLoads(opt);
+    acuav::Data data;
+    const auto ref = dense(m, s.q, s.qd, s.Q);
+    const auto st = acuav::forwardDynamics(m, data, s.q, s.qd, s.Q);
+    const VecQ<double> red = acuav::reducedDynamics(m, data, s.q, s.qd, s.Q);
     const double e1 = relErr(st.qdd, ref.qdd), e2 = relErr(st.R, ref.R), e3 = relErr(red, ref.qdd);
     if (verbose)
       std::fprintf(stderr, "check acuav structured vs dense LU: qdd %.2e, R %.2e; reduced qdd %.2e\n",
@@ -262,11 +260,13 @@ inline void checkAgreementOrAbort(bool verbose) {
                        Case{"all loads on, Q on", acuav::LoadOptions::all(), true}}) {
     const VecTau<double> Q = c.actuated ? s.Q : VecTau<double>::Zero();
     acuav::LoadsTpl<double> loads;
-    acuav::computeLoads(cm, s.qd, kin, c.opt, loads);
+    const acuav::Model mc = cm.withLoads(c.opt);
+    acuav::computeLoads(mc, s.qd, kin, loads);
     peer.setState(s.q, s.qd, Q, kin, &loads);
     mj_forward(peer.model(), peer.data());
     const VecQ<double> qdd_mj = peer.qddFromQacc(kin);
-    const VecQ<double> qdd = acuav::forwardDynamics(cm, s.q, s.qd, Q, c.opt).qdd;
+    acuav::Data data;
+    const VecQ<double> qdd = acuav::forwardDynamics(mc, data, s.q, s.qd, Q).qdd;
     const double e = relErr(qdd_mj, qdd);
     if (verbose) std::fprintf(stderr, "check MuJoCo vs acuav (%s): qdd rel. diff %.2e\n", c.name, e);
     if (!(e <= kTolMujoco)) {

@@ -11,60 +11,37 @@
 namespace {
 
 using namespace acuav_bench;
-using acuav::LoadOptions;
 
 const acuav::Model kModel;  // Table 6.1
-const LoadOptions kLoads = LoadOptions::all();
 
 void BM_ForwardDynamics(benchmark::State& st) {  // acuav::forwardDynamics as shipped
   BenchState s;
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::Data ws;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    auto r = acuav::forwardDynamics(kModel, s.q, s.qd, s.Q, kLoads, ws);
+    auto r = acuav::forwardDynamics(kModel, ws, s.q, s.qd, s.Q);
     benchmark::DoNotOptimize(r);
   }
 }
 BENCHMARK(BM_ForwardDynamics);
-
-void BM_ModelCheck(benchmark::State& st) {  // detail::requireValidModel alone: every entry point runs it
-  acuav::Model m = kModel;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(&m);
-    acuav::detail::requireValidModel(m);
-    benchmark::ClobberMemory();
-  }
-}
-BENCHMARK(BM_ModelCheck);
 
 void BM_ForwardDynamicsDenseLU(benchmark::State& st) {  // assemble 30x30 + PartialPivLU
   BenchState s;
   DenseLuPath path;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    auto r = path(kModel, s.q, s.qd, s.Q, kLoads);
+    auto r = path(kModel, s.q, s.qd, s.Q);
     benchmark::DoNotOptimize(r);
   }
 }
 BENCHMARK(BM_ForwardDynamicsDenseLU);
 
-void BM_ForwardDynamicsStructured(benchmark::State& st) {  // qdd and R, structured
-  BenchState s;
-  acuav::ReducedWorkspace ws;
-  for (auto _ : st) {
-    benchmark::DoNotOptimize(s.q.data());
-    auto r = acuav::forwardDynamicsStructured(kModel, s.q, s.qd, s.Q, kLoads, ws);
-    benchmark::DoNotOptimize(r);
-  }
-}
-BENCHMARK(BM_ForwardDynamicsStructured);
-
 void BM_ReducedDynamics(benchmark::State& st) {  // qdd only
   BenchState s;
-  acuav::ReducedWorkspace ws;
+  acuav::Data ws;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
-    auto r = acuav::reducedDynamics(kModel, s.q, s.qd, s.Q, kLoads, ws);
+    auto r = acuav::reducedDynamics(kModel, ws, s.q, s.qd, s.Q);
     benchmark::DoNotOptimize(r);
   }
 }
@@ -84,12 +61,12 @@ BENCHMARK(BM_ControllerEval);
 void BM_ClosedLoopRhs(benchmark::State& st) {  // controller + plant: one RHS of CVODE / RK4
   BenchState s;
   acuav::ComputedTorqueController ctrl = missionController(kModel);
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::Data ws;
   acuav::VecX x, xd;
   x << s.q, s.qd;
   for (auto _ : st) {
     benchmark::DoNotOptimize(x.data());
-    acuav::detail::evaluateRhs(kModel, kLoads, ctrl, 5.0, x, xd, ws);
+    acuav::detail::evaluateRhs(kModel, ctrl, 5.0, x, xd, ws);
     benchmark::DoNotOptimize(xd.data());
   }
 }
@@ -112,7 +89,7 @@ void BM_Loads(benchmark::State& st) {
   acuav::LoadsTpl<double> loads;
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.qd.data());
-    acuav::computeLoads(kModel, s.qd, kin, kLoads, loads);
+    acuav::computeLoads(kModel, s.qd, kin, loads);
     benchmark::DoNotOptimize(loads);
   }
 }
@@ -124,9 +101,9 @@ BENCHMARK(BM_Loads);
 void BM_AutodiffJacobian(benchmark::State& st) {
   BenchState s;
   const acuav::ModelTpl<AD> m_ad = kModel.cast<AD>();
-  acuav::ReducedWorkspaceTpl<AD> ws;
+  acuav::DataTpl<AD> ws;
   auto solver = [&](const acuav::ModelTpl<AD>& m, const VecQ<AD>& q, const VecQ<AD>& qd,
-                    const VecTau<AD>& Q) { return acuav::reducedDynamics(m, q, qd, Q, kLoads, ws); };
+                    const VecTau<AD>& Q) { return acuav::reducedDynamics(m, ws, q, qd, Q); };
   for (auto _ : st) {
     benchmark::DoNotOptimize(s.q.data());
     auto J = autodiffJacobian(m_ad, s.q, s.qd, s.Q, solver);
@@ -141,7 +118,7 @@ BENCHMARK(BM_AutodiffJacobian);
 // reactions of recoverReactions and four linear solves): BM_LinearizeWithReactions.
 void linearizeLoop(benchmark::State& st, bool reactions) {
   BenchState s;
-  acuav::PlantLinearizer lin(kModel, kLoads);
+  acuav::PlantLinearizer lin(kModel);
   acuav::PlantJacobians J;
   const acuav::VecX x = acuav::stackState(s.q, s.qd);
   for (auto _ : st) {
@@ -157,7 +134,7 @@ BENCHMARK(BM_LinearizeWithReactions);
 
 void BM_Rk4Step(benchmark::State& st) {  // one RK4 step (4 x forwardDynamics), h = 1 ms
   const BenchState s0;
-  Rk4Step step(kModel, s0.Q, kLoads);
+  Rk4Step step(kModel, s0.Q);
   StateX x0;
   x0 << s0.q, s0.qd;
   for (auto _ : st) {
@@ -179,7 +156,7 @@ void BM_MujocoForward(benchmark::State& st) {
   MujocoPeer peer(cm);
   const auto kin = acuav::computeKinematics(cm, s.q, s.qd);
   acuav::LoadsTpl<double> loads;
-  acuav::computeLoads(cm, s.qd, kin, kLoads, loads);
+  acuav::computeLoads(cm, s.qd, kin, loads);
   peer.setState(s.q, s.qd, s.Q, kin, &loads);
   for (auto _ : st) {
     benchmark::DoNotOptimize(peer.data()->qpos);

@@ -1,7 +1,7 @@
 // acuav_callgrind_driver PATH N: calls one path N times on the benchmark state, for
 // instruction counts with valgrind --tool=callgrind (see run_callgrind.sh, which takes the
 // difference of two runs, N2 - N1 calls, so that start-up and the agreement check cancel).
-// PATH: forward | dense | structured | reduced | model-check | kinematics | loads | autodiff | rk4 | mujoco
+// PATH: forward | dense | reduced | kinematics | loads | autodiff | rk4 | mujoco
 //       | controller (one computed-torque evaluation) | closed-loop-rhs (controller + plant)
 //       | mission | altitude-yaw: N complete runs of the 15 s closed-loop mission (10 s
 //         altitude-yaw) through runScenario(), CVODE
@@ -24,30 +24,17 @@ int main(int argc, char** argv) {
   const long n = std::atol(argv[2]);
   checkAgreementOrAbort(false);
   const acuav::Model model;
-  const acuav::LoadOptions opt = acuav::LoadOptions::all();
   BenchState s;
   volatile double sink = 0;
   if (path == "forward") {
-    acuav::DynamicsWorkspaceTpl<double> ws;
-    for (long i = 0; i < n; ++i) sink = sink + acuav::forwardDynamics(model, s.q, s.qd, s.Q, opt, ws).qdd[0];
+    acuav::Data ws;
+    for (long i = 0; i < n; ++i) sink = sink + acuav::forwardDynamics(model, ws, s.q, s.qd, s.Q).qdd[0];
   } else if (path == "dense") {
     DenseLuPath p;
-    for (long i = 0; i < n; ++i) sink = sink + p(model, s.q, s.qd, s.Q, opt).qdd[0];
-  } else if (path == "structured") {
-    acuav::ReducedWorkspace ws;
-    for (long i = 0; i < n; ++i)
-      sink = sink + acuav::forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws).qdd[0];
+    for (long i = 0; i < n; ++i) sink = sink + p(model, s.q, s.qd, s.Q).qdd[0];
   } else if (path == "reduced") {
-    acuav::ReducedWorkspace ws;
-    for (long i = 0; i < n; ++i) sink = sink + acuav::reducedDynamics(model, s.q, s.qd, s.Q, opt, ws)[0];
-  } else if (path == "model-check") {  // detail::requireValidModel alone (every solve runs it)
-    volatile double m1 = model.m1;  // a fresh load each time: the check cannot be hoisted
-    acuav::Model m = model;
-    for (long i = 0; i < n; ++i) {
-      m.m1 = m1;
-      acuav::detail::requireValidModel(m);
-      sink = sink + m.m1;
-    }
+    acuav::Data ws;
+    for (long i = 0; i < n; ++i) sink = sink + acuav::reducedDynamics(model, ws, s.q, s.qd, s.Q)[0];
   } else if (path == "kinematics") {
     acuav::KinematicsTpl<double> k;
     for (long i = 0; i < n; ++i) {
@@ -58,17 +45,17 @@ int main(int argc, char** argv) {
     const auto k = acuav::computeKinematics(model, s.q, s.qd);
     acuav::LoadsTpl<double> L;
     for (long i = 0; i < n; ++i) {
-      acuav::computeLoads(model, s.qd, k, opt, L);
+      acuav::computeLoads(model, s.qd, k, L);
       sink = sink + L.force[0][0];
     }
   } else if (path == "autodiff") {
     const acuav::ModelTpl<AD> m_ad = model.cast<AD>();
-    acuav::ReducedWorkspaceTpl<AD> ws;
+    acuav::DataTpl<AD> ws;
     auto solver = [&](const acuav::ModelTpl<AD>& m, const VecQ<AD>& q, const VecQ<AD>& qd,
-                      const VecTau<AD>& Q) { return acuav::reducedDynamics(m, q, qd, Q, opt, ws); };
+                      const VecTau<AD>& Q) { return acuav::reducedDynamics(m, ws, q, qd, Q); };
     for (long i = 0; i < n; ++i) sink = sink + autodiffJacobian(m_ad, s.q, s.qd, s.Q, solver)(0, 0);
   } else if (path == "rk4") {
-    Rk4Step step(model, s.Q, opt);
+    Rk4Step step(model, s.Q);
     StateX x0;
     x0 << s.q, s.qd;
     for (long i = 0; i < n; ++i) {
@@ -81,11 +68,11 @@ int main(int argc, char** argv) {
     for (long i = 0; i < n; ++i) sink = sink + ctrl(5.0, s.q, s.qd)[0];
   } else if (path == "closed-loop-rhs") {
     acuav::ComputedTorqueController ctrl = missionController(model);
-    acuav::DynamicsWorkspaceTpl<double> ws;
+    acuav::Data ws;
     acuav::VecX x, xd;
     x << s.q, s.qd;
     for (long i = 0; i < n; ++i) {
-      acuav::detail::evaluateRhs(model, opt, ctrl, 5.0, x, xd, ws);
+      acuav::detail::evaluateRhs(model, ctrl, 5.0, x, xd, ws);
       sink = sink + xd[15];
     }
 #ifdef ACUAV_BENCH_CVODE
@@ -122,7 +109,7 @@ int main(int argc, char** argv) {
     MujocoPeer peer(cm);
     const auto k = acuav::computeKinematics(cm, s.q, s.qd);
     acuav::LoadsTpl<double> L;
-    acuav::computeLoads(cm, s.qd, k, opt, L);
+    acuav::computeLoads(cm, s.qd, k, L);
     peer.setState(s.q, s.qd, s.Q, k, &L);
     for (long i = 0; i < n; ++i) {
       mj_forward(peer.model(), peer.data());

@@ -43,10 +43,10 @@ namespace acuav_bench {
 /// Table 6.1 with a physically consistent rotor inertia (erratum 5): J31 = J32 = J33 / 2 + 1e-7
 /// (and the same for B4), so that J31 + J32 > J33. Used by both engines in every comparison.
 inline acuav::Model consistentModel() {
-  acuav::Model m;
-  m.J31 = m.J32 = 0.5 * m.J33 + 1e-7;
-  m.J41 = m.J42 = 0.5 * m.J43 + 1e-7;
-  return m;
+  return acuav::Model().with([](acuav::ModelParameters& p) {
+    p.J31 = p.J32 = 0.5 * p.J33 + 1e-7;
+    p.J41 = p.J42 = 0.5 * p.J43 + 1e-7;
+  });
 }
 
 /// The MJCF text of the vehicle for an acuav model.
@@ -59,19 +59,19 @@ inline std::string mjcf(const acuav::Model& m) {
   };
   x << "<mujoco model='acuav'>"
     << "<compiler angle='radian' inertiafromgeom='false'/>"
-    << "<option timestep='0.001' gravity='0 0 " << -m.g << "' integrator='Euler'>"
+    << "<option timestep='0.001' gravity='0 0 " << -m.g() << "' integrator='Euler'>"
     << "<flag contact='disable' constraint='disable' equality='disable' frictionloss='disable'"
     << " limit='disable'/></option>"
     << "<worldbody><body name='B1' pos='0 0 0'><freejoint name='base'/>";
-  inertial(m.c1, m.m1, m.J11, m.J12, m.J13);
-  x << "<body name='B2' pos='0 0 " << m.l0 << "'>"
+  inertial(m.c1(), m.m1(), m.J11(), m.J12(), m.J13());
+  x << "<body name='B2' pos='0 0 " << m.l0() << "'>"
     << "<joint name='phi3' type='hinge' axis='0 0 1'/><joint name='phi2' type='hinge' axis='0 1 0'/>";
-  inertial(m.c2, m.m2, m.J21, m.J22, m.J23);
-  x << "<body name='B3' pos='0 0 " << m.h0 << "'><joint name='theta3' type='hinge' axis='0 0 1'/>";
-  inertial(0.0, m.m3, m.J31, m.J32, m.J33);
-  x << "</body><body name='B4' pos='0 0 " << m.h0 + m.h1 << "'>"
+  inertial(m.c2(), m.m2(), m.J21(), m.J22(), m.J23());
+  x << "<body name='B3' pos='0 0 " << m.h0() << "'><joint name='theta3' type='hinge' axis='0 0 1'/>";
+  inertial(0.0, m.m3(), m.J31(), m.J32(), m.J33());
+  x << "</body><body name='B4' pos='0 0 " << m.h0() + m.h1() << "'>"
     << "<joint name='theta4' type='hinge' axis='0 0 1'/>";
-  inertial(0.0, m.m4, m.J41, m.J42, m.J43);
+  inertial(0.0, m.m4(), m.J41(), m.J42(), m.J43());
   x << "</body></body></body></worldbody></mujoco>";
   return x.str();
 }

@@ -49,14 +49,14 @@ int main(int argc, char** argv) {
     while (in.read(reinterpret_cast<char*>(&v), sizeof v)) rows.push_back(v);
     const std::size_t n = rows.size() / 24;
     std::vector<double> qdd(n * 10), R(n * 20);  // the layout of the Python result
-    acuav::DynamicsWorkspaceTpl<double> ws;
+    acuav::Data ws;
     for (int r = 0; r < repeats; ++r) {
       const auto t0 = clock::now();
       for (std::size_t i = 0; i < n; ++i) {
         const acuav::VecQ<double> q = Eigen::Map<const acuav::VecQ<double>>(&rows[i * 24]);
         const acuav::VecQ<double> qd = Eigen::Map<const acuav::VecQ<double>>(&rows[i * 24 + 10]);
         const acuav::VecTau<double> Q = Eigen::Map<const acuav::VecTau<double>>(&rows[i * 24 + 20]);
-        const acuav::DynamicsResult res = acuav::forwardDynamics(model, q, qd, Q, {}, ws);
+        const acuav::DynamicsResult res = acuav::forwardDynamics(model, ws, q, qd, Q);
         Eigen::Map<acuav::VecQ<double>>(qdd.data() + i * 10) = res.qdd;
         Eigen::Map<acuav::VecR<double>>(R.data() + i * 20) = res.R;
       }

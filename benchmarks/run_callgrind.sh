@@ -11,7 +11,7 @@ shift
 driver="$build/benchmarks/acuav_callgrind_driver"
 [[ -x "$driver" ]] || { echo "no $driver (configure with -DACUAV_BUILD_BENCHMARKS=ON)" >&2; exit 1; }
 paths=("$@")
-[[ ${#paths[@]} -gt 0 ]] || paths=(forward dense structured reduced kinematics loads autodiff rk4 mujoco cvode5 cvode10)
+[[ ${#paths[@]} -gt 0 ]] || paths=(forward dense reduced kinematics loads autodiff rk4 mujoco cvode5 cvode10)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 ir() {  # total instructions of one run

@@ -45,7 +45,6 @@ int main(int argc, char** argv) {
 
   SimulatorOptions opt;
   opt.method = rk4 ? SimulatorMethod::kRk4 : SimulatorMethod::kCvode;  // RK4: 1 ms substeps
-  opt.loads = LoadOptions::all();
   Simulator sim(model, q0, qd0, opt);
 
   TiltPid pid;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   acuav::CvodeOptions opt;  // BDF
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
-  acuav::CvodeIntegrator<acuav::ConstantTorque> sim(model, torque, acuav::LoadOptions::all(), opt);
+  acuav::CvodeIntegrator<acuav::ConstantTorque> sim(model, torque, opt);  // every load on: the model's
 
   std::ofstream file(out_path);
   acuav::io::TrajectoryCsvWriter csv(file);

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     // and its events, through the library's runner; the rows stream into the CSV.
     std::ofstream file(out_path);
     acuav::io::ScenarioCsvObserver csv(file, /*closed_loop=*/false);
-    acuav::io::addReactionColumns(csv.writer(), s.model, s.loads);  // F1c1 ... M242 after the torques
+    acuav::io::addReactionColumns(csv.writer(), s.model);  // F1c1 ... M242 after the torques
     csv.writeHeader();
     const auto r = acuav::runScenario(s, csv).integration;
 

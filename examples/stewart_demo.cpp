@@ -19,11 +19,12 @@
 namespace st = acuav::stewart;
 
 int main(int argc, char** argv) {
-  acuav::Model model;  // Table 6.1
-  model.phi3pp = argc > 1 ? std::atof(argv[1]) : 3.14159265358979323846 / 3;
+  // Table 6.1 with the platform offset phi3'' of the command line (default pi / 3).
+  const double phi3pp = argc > 1 ? std::atof(argv[1]) : 3.14159265358979323846 / 3;
+  const acuav::Model model = acuav::Model().with([&](acuav::ModelParameters& p) { p.phi3pp = phi3pp; });
   const st::Geometry geom = st::Geometry::fromModel(model);
   const acuav::HoverTrim trim = acuav::hoverTrim(model);
-  const double lever = model.m2 * model.c2 + model.m3 * model.h0 + model.m4 * (model.h0 + model.h1);
+  const double lever = model.m2() * model.c2() + model.m3() * model.h0() + model.m4() * (model.h0() + model.h1());
 
   std::printf("Stewart mechanism: b0 = %g m, d0 = %g m, l0 = %g m, gamma = %.4f rad, phi3'' = %.4f rad\n",
               geom.b0, geom.d0, geom.l0, geom.gamma, geom.phi3pp);
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
       const st::Legs legs = st::computeLegs(geom, phi2, phi3);
       const Eigen::Vector3d u3_2 = legs.C12.col(2);  // shaft axis u3^(2) in F1
       const Eigen::Vector3d M1c =
-          model.g * lever * u3_2.cross(Eigen::Vector3d::UnitZ()) + (trim.T233 + trim.T243) * u3_2;
+          model.g() * lever * u3_2.cross(Eigen::Vector3d::UnitZ()) + (trim.T233 + trim.T243) * u3_2;
       std::printf("%6.2f %6.2f | %8.3f %8.3f %8.3f | %9.5f %9.5f %9.5f | ", phi2, phi3,
                   1e3 * legs.s(0), 1e3 * legs.s(1), 1e3 * legs.s(2), M1c(0), M1c(1), M1c(2));
       try {

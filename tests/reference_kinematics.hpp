@@ -87,8 +87,8 @@ template <class S> struct Pose {
 
 template <class S, class P> Pose<S> pose(const P& m, const V10<S>& q) {
   const double kPi = 3.14159265358979323846;
-  const S l0(m.l0), h0(m.h0), h1(m.h1), c1(m.c1), c2(m.c2), b0(m.b0);
-  const S fin_drop(m.c1 + 0.5 * (m.tp + m.hf));
+  const S l0(m.l0()), h0(m.h0()), h1(m.h1()), c1(m.c1()), c2(m.c2()), b0(m.b0());
+  const S fin_drop(m.c1() + 0.5 * (m.tp() + m.hf()));
   const M3<S> C01 = rotZ<S>(q(iYaw)) * rotY<S>(q(iPitch)) * rotX<S>(q(iRoll));
   const M3<S> C0c = C01 * rotZ<S>(q(iPhi3));
   const M3<S> C02 = C0c * rotY<S>(q(iPhi2));
@@ -171,15 +171,15 @@ template <class S, class P> Kinematics<S> kinematics(const P& m, const V10<S>& q
 }
 
 template <class S, class P> std::array<S, kNumMassive> masses(const P& m) {
-  return {S(m.m1), S(m.m2), S(m.m3), S(m.m4)};
+  return {S(m.m1()), S(m.m2()), S(m.m3()), S(m.m4())};
 }
 /// Principal inertia of each massive body in its own body-fixed frame (B3, B4 spinning).
 template <class S, class P> std::array<M3<S>, kNumMassive> inertias(const P& m) {
   std::array<M3<S>, kNumMassive> J;
-  J[kB1] = V3<S>(S(m.J11), S(m.J12), S(m.J13)).asDiagonal();
-  J[kB2] = V3<S>(S(m.J21), S(m.J22), S(m.J23)).asDiagonal();
-  J[kB3] = V3<S>(S(m.J31), S(m.J32), S(m.J33)).asDiagonal();
-  J[kB4] = V3<S>(S(m.J41), S(m.J42), S(m.J43)).asDiagonal();
+  J[kB1] = V3<S>(S(m.J11()), S(m.J12()), S(m.J13())).asDiagonal();
+  J[kB2] = V3<S>(S(m.J21()), S(m.J22()), S(m.J23())).asDiagonal();
+  J[kB3] = V3<S>(S(m.J31()), S(m.J32()), S(m.J33())).asDiagonal();
+  J[kB4] = V3<S>(S(m.J41()), S(m.J42()), S(m.J43())).asDiagonal();
   return J;
 }
 
@@ -221,7 +221,7 @@ inline V10d velocityTerms(const std::array<M10d, kN>& dM, const V10d& qd) {
 template <class P> V10d gravityGradient(const P& m, const Kinematics<double>& K) {
   const auto mass = ref::masses<double>(m);
   V10d gq = V10d::Zero();
-  for (int b = 0; b < kNumMassive; ++b) gq += mass[b] * m.g * K.Jv[b].row(2).transpose();
+  for (int b = 0; b < kNumMassive; ++b) gq += mass[b] * m.g() * K.Jv[b].row(2).transpose();
   return gq;
 }
 
@@ -242,13 +242,13 @@ inline V10d actuationForces(const Kinematics<double>& K, const V4d& tau) {
 
 /// Lift magnitude F_L(w) = pF2 w^2 + pF1 |w|, Eq. (3.48).
 template <class P> double liftMagnitude(const P& m, double w) {
-  return m.pF2 * w * w + m.pF1 * std::abs(w);
+  return m.pF2() * w * w + m.pF1() * std::abs(w);
 }
 /// Drag-moment magnitude M_D(|w|): low-speed fit up to omega_switch, high-speed fit above.
 template <class P> double dragMagnitude(const P& m, double w) {
   const double a = std::abs(w);
-  if (a <= m.omega_switch) return m.pM2 * a * a + m.pM1 * a;
-  return m.pM2h * a * a + m.pM1h * a + m.pM0h;
+  if (a <= m.omega_switch()) return m.pM2() * a * a + m.pM1() * a;
+  return m.pM2h() * a * a + m.pM1h() * a + m.pM0h();
 }
 
 /// Generalized forces of the external loads, Q_k = sum F . dr/dq_k + M . dw/dqd_k (virtual
@@ -271,8 +271,8 @@ V10d loadForces(const P& m, const Kinematics<double>& K, const V10d& qd, const O
     Q += K.Jw0[kB4].transpose() * (-sgn(w4) * ref::dragMagnitude(m, w4) * u23);
   }
   if (opts.downwash) {
-    const double hz = m.h1 / 2 + m.h0 + m.l0 + (m.tp + m.hf) / 2;
-    const double f_dw = 50.0 * m.CD * m.lf * m.hf * (FL3 + FL4) / (kPi * hz * hz);
+    const double hz = m.h1() / 2 + m.h0() + m.l0() + (m.tp() + m.hf()) / 2;
+    const double f_dw = 50.0 * m.CD() * m.lf() * m.hf() * (FL3 + FL4) / (kPi * hz * hz);
     const V3d n_dw = -u23;
     for (int k = 0; k < 4; ++k) {
       const double d = n_dw.dot(K.pose.n_fin[k]);
@@ -280,12 +280,12 @@ V10d loadForces(const P& m, const Kinematics<double>& K, const V10d& qd, const O
     }
   }
   if (opts.damping) {
-    const V3d M1d = -m.Kd * (qd(iRoll) * u11 + qd(iPitch) * u12);
+    const V3d M1d = -m.Kd() * (qd(iRoll) * u11 + qd(iPitch) * u12);
     Q += K.Jw0[kB1].transpose() * M1d;
   }
   if (opts.translational_drag) {
     const V3d v = K.Jv[kB1] * qd;
-    Q += K.Jv[kB1].transpose() * (-m.cDrag * v.norm() * v);
+    Q += K.Jv[kB1].transpose() * (-m.cDrag() * v.norm() * v);
   }
   return Q;
 }
@@ -310,7 +310,7 @@ template <class P> double energy(const P& m, const V10d& q, const V10d& qd) {
   double E = 0;
   for (int b = 0; b < kNumMassive; ++b) {
     const V3d v = K.Jv[b] * qd, w = K.Jw[b] * qd;
-    E += 0.5 * mass[b] * v.squaredNorm() + 0.5 * w.dot(J[b] * w) + mass[b] * m.g * K.pose.p[b](2);
+    E += 0.5 * mass[b] * v.squaredNorm() + 0.5 * w.dot(J[b] * w) + mass[b] * m.g() * K.pose.p[b](2);
   }
   return E;
 }

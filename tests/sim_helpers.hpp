@@ -37,12 +37,12 @@ struct Energy {
 inline Energy mechanicalEnergy(const Model& m, const VecX& x) {
   const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
   const KinematicsTpl<double> k = computeKinematics(m, q, qd);
-  const double mass[4] = {m.m1, m.m2, m.m3, m.m4};
+  const double mass[4] = {m.m1(), m.m2(), m.m3(), m.m4()};
   const Mat3<double> J[4] = {m.J1(), m.J2(), m.J3(), m.J4()};
   Energy e;
   for (int b = 0; b < 4; ++b) {
     e.kinetic += 0.5 * mass[b] * k.v[b].squaredNorm() + 0.5 * k.omega[b].dot(J[b] * k.omega[b]);
-    e.potential += mass[b] * m.g * k.rC[b][2];
+    e.potential += mass[b] * m.g() * k.rC[b][2];
   }
   return e;
 }

@@ -105,11 +105,11 @@ inline Frames frames(const acuav::Model& m, const Vq& q, const Vq& qd, const Vq&
   f.C04 = f.C02 * axisRotation(2, s[9]);
   f.rB = V3(s[0], s[1], s[2]);
   const V3 u31 = f.C01.col(2), u32 = f.C02.col(2);
-  f.rQ = f.rB + u31 * T2(m.l0);
-  f.rP1 = f.rQ + u32 * T2(m.h0);
-  f.rP2 = f.rP1 + u32 * T2(m.h1);
-  f.r[0] = f.rB + u31 * T2(m.c1);
-  f.r[1] = f.rQ + u32 * T2(m.c2);
+  f.rQ = f.rB + u31 * T2(m.l0());
+  f.rP1 = f.rQ + u32 * T2(m.h0());
+  f.rP2 = f.rP1 + u32 * T2(m.h1());
+  f.r[0] = f.rB + u31 * T2(m.c1());
+  f.r[1] = f.rQ + u32 * T2(m.c2());
   f.r[2] = f.rP1;
   f.r[3] = f.rP2;
   return f;

@@ -104,44 +104,29 @@ TEST_CASE("the counting hooks see an allocation (self-test of this file)", "[all
   v.setZero();
 }
 
-TEST_CASE("forwardDynamics with a workspace makes no heap allocation", "[allocation]") {
-  const acuav::Model model;
+TEST_CASE("forwardDynamics with a data makes no heap allocation", "[allocation]") {
   const State s;
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::Data data;
   double sink = 0;
   for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
-    const Counts c = countAllocations(
-        [&] { sink += acuav::forwardDynamics(model, s.q, s.qd, s.Q, opt, ws).qdd[0]; });
-    CHECK(c.news == 0);
-    CHECK(c.eigen == 0);
-  }
-  CHECK(std::isfinite(sink));
-}
-
-TEST_CASE("reducedDynamics with a workspace makes no heap allocation", "[allocation]") {
-  const acuav::Model model;
-  const State s;
-  acuav::ReducedWorkspace ws;
-  double sink = 0;
-  for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
-    const Counts c =
-        countAllocations([&] { sink += acuav::reducedDynamics(model, s.q, s.qd, s.Q, opt, ws)[0]; });
-    CHECK(c.news == 0);
-    CHECK(c.eigen == 0);
-  }
-  CHECK(std::isfinite(sink));
-}
-
-TEST_CASE("forwardDynamicsStructured with a workspace makes no heap allocation", "[allocation]") {
-  const acuav::Model model;
-  const State s;
-  acuav::ReducedWorkspace ws;
-  double sink = 0;
-  for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
+    const acuav::Model model = acuav::Model().withLoads(opt);
     const Counts c = countAllocations([&] {
-      const auto r = acuav::forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws);
+      const auto r = acuav::forwardDynamics(model, data, s.q, s.qd, s.Q);
       sink += r.qdd[0] + r.R[0];
     });
+    CHECK(c.news == 0);
+    CHECK(c.eigen == 0);
+  }
+  CHECK(std::isfinite(sink));
+}
+
+TEST_CASE("reducedDynamics with a data makes no heap allocation", "[allocation]") {
+  const State s;
+  acuav::Data data;
+  double sink = 0;
+  for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
+    const acuav::Model model = acuav::Model().withLoads(opt);
+    const Counts c = countAllocations([&] { sink += acuav::reducedDynamics(model, data, s.q, s.qd, s.Q)[0]; });
     CHECK(c.news == 0);
     CHECK(c.eigen == 0);
   }
@@ -171,8 +156,7 @@ TEST_CASE("one evaluation of the computed-torque controller makes no heap alloca
 TEST_CASE("one Rk4Integrator step makes no heap allocation", "[allocation]") {
   const acuav::Model model;
   const State s;
-  acuav::Rk4Integrator<acuav::ConstantTorque> rk4(model, acuav::ConstantTorque{s.Q},
-                                                  acuav::LoadOptions::all());
+  acuav::Rk4Integrator<acuav::ConstantTorque> rk4(model, acuav::ConstantTorque{s.Q});
   acuav::VecX x;
   x << s.q, s.qd;
   const Counts c = countAllocations([&] { rk4.step(0.0, x, 1e-4); });

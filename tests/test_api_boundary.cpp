@@ -1,10 +1,9 @@
-// The API boundary of the core: every entry point checks the model
-// and names the parameter; Eigen expressions bind to the entry points and give the same result
-// as the evaluated vectors; messages about q, qd and Q name the coordinate.
+// The API boundary of the core: a model cannot be built with an invalid parameter, and the
+// error names it; Eigen expressions bind to the entry points and give the same result as the
+// evaluated vectors; messages about q, qd and Q name the coordinate.
 //
-// References: model.hpp's validate() (the slow, string-based check; the entry points must accept
-// exactly what validate({allow_massless_platform = true}) accepts: an independent formulation of
-// the fast check), and the identity f(expression) == f(expression.eval()) bit for bit.
+// References: the rules of each parameter kind written out here (an independent formulation of
+// model.hpp's validation), and the identity f(expression) == f(expression.eval()) bit for bit.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 #include "acuav/integration/rk4.hpp"
@@ -27,11 +27,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Field {
   const char* name;
-  double Model::*member;
+  double ModelParameters::*member;
+  const char* kind;  ///< mass, inertia, length, speed (> 0), nonneg (>= 0), offset, coeff (finite)
 };
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
-#define ACUAV_TEST_FIELD(name, def, kind) {#name, &Model::name},
+#define ACUAV_TEST_FIELD(name, def, kind) {#name, &ModelParameters::name, #kind},
       ACUAV_MODEL_PARAMETERS(ACUAV_TEST_FIELD)
 #undef ACUAV_TEST_FIELD
   };
@@ -44,117 +45,88 @@ void genericState(VecQ<double>& q, VecQ<double>& qd) {
   qd << 0.1, 0.2, -0.1, 0.02, 0.03, -0.05, 0.1, -0.2, -620, 630;
 }
 
-bool validateThrows(const Model& m) {
-  Model::ValidateOptions o;
-  o.allow_massless_platform = true;
+/// Builds Table 6.1 with one parameter changed; true when the model refuses it.
+bool buildThrows(const Field& f, double v, std::string* message = nullptr) {
   try {
-    (void)m.validate(o);
+    (void)Model().with([&](ModelParameters& p) { p.*f.member = v; });
     return false;
-  } catch (const InvalidParameterError&) {
+  } catch (const InvalidParameterError& e) {
+    if (message) *message = e.what();
     return true;
   }
 }
+
+/// The rule of the parameter's kind, written out (docs/model.md): finite always; mass, inertia,
+/// length and speed > 0; nonneg >= 0; a rotor's transverse inertias equal (J31 = J32, J41 = J42).
+bool ruleRefuses(const Field& f, double v) {
+  const std::string kind = f.kind, name = f.name;
+  if (!std::isfinite(v)) return true;
+  if ((kind == "mass" || kind == "inertia" || kind == "length" || kind == "speed") && !(v > 0)) return true;
+  if (kind == "nonneg" && v < 0) return true;
+  const Model ref;
+  if (name == "J31" || name == "J41") return v != ref.J32();
+  if (name == "J32" || name == "J42") return v != ref.J31();
+  return false;
+}
 }  // namespace
 
-TEST_CASE("The entry-point check accepts exactly what validate(allow_massless_platform) accepts, for every "
-          "parameter set to -1, 0, NaN, +Inf and a small positive value (independent formulation)",
+TEST_CASE("A model cannot hold an invalid parameter: Table 6.1 with each parameter set to -1, 0, "
+          "NaN, +Inf and 1e-3 is refused, naming the parameter, exactly when the rule of its kind "
+          "refuses the value (independent formulation)",
           "[api][model]") {
-  int rejected = 0;
-  for (const Field& f : fields())
-    for (const double v : {-1.0, 0.0, kNaN, kInf, 1e-3}) {
-      Model m;
-      m.*f.member = v;
-      INFO(f.name << " = " << v);
-      if (validateThrows(m)) {
-        ++rejected;
-        CHECK_THROWS_AS(detail::requireValidModel(m), InvalidParameterError);
-        CHECK_THROWS_WITH(detail::requireValidModel(m), Contains("parameter '") && Contains(f.name));
-      } else {
-        CHECK_NOTHROW(detail::requireValidModel(m));
-      }
-    }
-  CHECK(rejected >= 2 * static_cast<int>(fields().size()));  // NaN and Inf at least, for every key
-  Model asym;
-  asym.J32 = 2 * asym.J31;
-  CHECK_THROWS_WITH(detail::requireValidModel(asym), Contains("'J32'"));
-}
-
-TEST_CASE("Every entry point refuses a negative J22, l0 or m1 with InvalidParameterError naming it (no wrong "
-          "accelerations, no 'not positive definite', no NaN in hoverTrim)",
-          "[api][model]") {
-  VecQ<double> q, qd;
-  genericState(q, qd);
-  const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
-  for (const char* key : {"J22", "l0", "m1"}) {
-    Model m;
-    for (const Field& f : fields())
-      if (f.name == std::string(key)) m.*f.member = -std::abs(m.*f.member);
-    const std::string named = std::string("'") + key + "'";
-    INFO(key);
-    const std::vector<std::function<void()>> calls = {
-        [&] { (void)forwardDynamics(m, q, qd, Q); },
-        [&] { (void)reducedDynamics(m, q, qd, Q); },
-        [&] { (void)forwardDynamicsStructured(m, q, qd, Q); },
-        [&] { (void)forwardDynamicsDense(m, q, qd, Q); },
-        [&] { (void)affineSplit(m, q, qd); },
-        [&] { (void)controlMatrices(m, q, qd); },
-        [&] { (void)hoverTrim(m); },
-        [&] { Rk4Integrator<ConstantTorque> rk(m, ConstantTorque{Q}); },
-    };
-    for (std::size_t i = 0; i < calls.size(); ++i) {
-      INFO("entry point #" << i);
-      CHECK_THROWS_AS(calls[i](), InvalidParameterError);
-      CHECK_THROWS_WITH(calls[i](), Contains(named));
-    }
-  }
-  Model l0;
-  l0.l0 = -0.12;
-  CHECK_THROWS_WITH(stewart::Geometry::fromModel(l0), Contains("'l0'"));
-  Model no_lift;
-  no_lift.pF2 = -1e-5;  // a finite fit coefficient, but no thrust
-  CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
-  CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
-}
-
-TEST_CASE("A workspace checks its model once, and again after any parameter changes: every parameter set "
-          "to -1, NaN and +Inf after a valid call is refused exactly when validate() refuses it "
-          "(independent formulation)",
-          "[api][model]") {
-  VecQ<double> q, qd;
-  genericState(q, qd);
-  const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
   int refused = 0;
   for (const Field& f : fields())
-    for (const double v : {-1.0, kNaN, kInf}) {
-      Model m;
-      DynamicsWorkspaceTpl<double> ws;
-      ReducedWorkspace rws;
-      const DynamicsResult ref = forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws);  // checked, memoised
-      (void)reducedDynamics(m, q, qd, Q, LoadOptions::all(), rws);
-      m.*f.member = v;
+    for (const double v : {-1.0, 0.0, kNaN, kInf, 1e-3}) {
       INFO(f.name << " = " << v);
-      if (validateThrows(m)) {
-        ++refused;
-        CHECK_THROWS_WITH(forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws),
-                          Contains("parameter '") && Contains(f.name));
-        CHECK_THROWS_AS(reducedDynamics(m, q, qd, Q, LoadOptions::all(), rws), InvalidParameterError);
+      std::string message;
+      const bool thrown = buildThrows(f, v, &message);
+      const std::string name = f.name;
+      if (name.rfind("pM", 0) == 0 && std::isfinite(v)) {
+        // A finite drag fit is allowed; omega_switch, derived from the fits, may then not exist.
+        if (thrown) CHECK_THAT(message, Contains("omega_switch"));
+        continue;
       }
-      m.*f.member = Model().*f.member;  // back to Table 6.1: accepted, and the same result bit for bit
-      const DynamicsResult again = forwardDynamics(m, q, qd, Q, LoadOptions::all(), ws);
-      CHECK((again.qdd.array() == ref.qdd.array()).all());
+      CHECK(thrown == ruleRefuses(f, v));
+      if (thrown) {
+        ++refused;
+        CHECK_THAT(message, Contains("'" + name + "'"));
+      }
     }
   CHECK(refused >= 2 * static_cast<int>(fields().size()));  // NaN and Inf at least, for every key
 }
 
-TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) stays usable at the entry points", "[api][model]") {
-  Model m;
-  m.m2 = 0;
-  m.J21 = m.J22 = m.J23 = 0;
+TEST_CASE("A changed copy is checked again: with() refuses what the constructor refuses, and the "
+          "original model is unchanged (identity)",
+          "[api][model]") {
+  const Model m;
+  for (const Field& f : fields()) {
+    INFO(f.name);
+    CHECK_THROWS_AS(m.with([&](ModelParameters& p) { p.*f.member = kNaN; }), InvalidParameterError);
+    CHECK(m == Model());
+  }
+  CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0 = -0.12; }), Contains("'l0'"));
+  const Model no_lift = m.with([](ModelParameters& p) { p.pF2 = -1e-5; });  // finite, but no thrust
+  CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
+  CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
+}
+
+TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) is refused unless the model is built "
+          "with the opt-in, and is then usable at the entry points",
+          "[api][model]") {
+  ModelParameters p;
+  p.m2 = 0;
+  p.J21 = p.J22 = p.J23 = 0;
+  CHECK_THROWS_WITH(Model(p), Contains("'m2'"));
+  Model::ValidateOptions opt;
+  opt.allow_massless_platform = true;
+  const Model m(p, opt);
   VecQ<double> q, qd;
   genericState(q, qd);
-  const DynamicsResult r = forwardDynamics(m, q, qd, VecTau<double>(0, 0, -0.6, 0.6));
+  const DynamicsResult r = acuav::test::forwardDynamicsAt(m, q, qd, VecTau<double>(0, 0, -0.6, 0.6));
   CHECK(r.qdd.allFinite());
   CHECK(r.R.allFinite());
+  // A changed copy keeps the opt-in.
+  CHECK_NOTHROW(m.with([](ModelParameters& q2) { q2.m1 = 0.6; }));
 }
 
 TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and give the results of the "
@@ -170,19 +142,19 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   const VecQ<double> q1 = (q + d).eval();
   const VecTau<double> Z = VecTau<double>::Zero();
 
-  const DynamicsResult a = forwardDynamics(m, q + d, qd, VecTau<double>::Zero());
-  const DynamicsResult b = forwardDynamics(m, q1, qd, Z);
+  const DynamicsResult a = acuav::test::forwardDynamicsAt(m, q + d, qd, VecTau<double>::Zero());
+  const DynamicsResult b = acuav::test::forwardDynamicsAt(m, q1, qd, Z);
   CHECK(a.qdd == b.qdd);
   CHECK(a.R == b.R);
 
   Eigen::Matrix<double, 20, 1> x;
   x << q, qd;
-  CHECK(reducedDynamics(m, x.head<kNq>(), x.tail<kNq>(), 2.0 * Z) == reducedDynamics(m, q, qd, Z));
+  CHECK(acuav::test::reducedDynamicsAt(m, x.head<kNq>(), x.tail<kNq>(), 2.0 * Z) == acuav::test::reducedDynamicsAt(m, q, qd, Z));
   const Eigen::VectorXd qdyn = q, qddyn = qd;
-  CHECK(forwardDynamics(m, qdyn, qddyn, Z).qdd == forwardDynamics(m, q, qd, Z).qdd);
+  CHECK(acuav::test::forwardDynamicsAt(m, qdyn, qddyn, Z).qdd == acuav::test::forwardDynamicsAt(m, q, qd, Z).qdd);
   CHECK(forwardDynamicsDense(m, x.head<kNq>(), qd, Z).qdd == forwardDynamicsDense(m, q, qd, Z).qdd);
-  DynamicsWorkspaceTpl<double> ws;
-  CHECK(forwardDynamics(m, q + d, qd, Z, LoadOptions{}, ws).qdd == b.qdd);
+  Data ws;
+  CHECK(forwardDynamics(m, ws, q + d, qd, Z).qdd == b.qdd);
   const AffineSplitTpl<double> s1 = affineSplit(m, x.head<kNq>(), x.tail<kNq>());
   const AffineSplitTpl<double> s2 = affineSplit(m, q, qd);
   CHECK(s1.G == s2.G);
@@ -190,8 +162,8 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(controlMatrices(m, 1.0 * q, qd).Bhat == controlMatrices(m, q, qd).Bhat);
 
   const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(9);
-  CHECK_THROWS_AS(forwardDynamics(m, short_q, qd, Z), std::invalid_argument);
-  CHECK_THROWS_WITH(forwardDynamics(m, short_q, qd, Z), "q: expected a vector of dimension 10, got 9 x 1");
+  CHECK_THROWS_AS(acuav::test::forwardDynamicsAt(m, short_q, qd, Z), std::invalid_argument);
+  CHECK_THROWS_WITH(acuav::test::forwardDynamicsAt(m, short_q, qd, Z), "q: expected a vector of dimension 10, got 9 x 1");
 }
 
 TEST_CASE("Messages about non-finite q, qd and Q name the coordinate or torque beside the index", "[api][eigen]") {
@@ -200,8 +172,30 @@ TEST_CASE("Messages about non-finite q, qd and Q name the coordinate or torque b
   genericState(q, qd);
   VecQ<double> bad = q;
   bad[kPhi2] = kNaN;
-  CHECK_THROWS_WITH(forwardDynamics(m, bad, qd, VecTau<double>::Zero()),
+  CHECK_THROWS_WITH(acuav::test::forwardDynamicsAt(m, bad, qd, VecTau<double>::Zero()),
                     "q[6] (phi2): expected a finite number, got nan");
-  CHECK_THROWS_WITH(reducedDynamics(m, q, bad + qd, VecTau<double>::Zero()), Contains("qd[6] (phi2)"));
+  CHECK_THROWS_WITH(acuav::test::reducedDynamicsAt(m, q, bad + qd, VecTau<double>::Zero()), Contains("qd[6] (phi2)"));
   CHECK_THROWS_WITH(forwardDynamicsDense(m, q, qd, VecTau<double>(0, 0, kInf, 0)), Contains("Q[2] (T233)"));
+}
+
+TEST_CASE("Data holds the last results and carries nothing into the next call: data.qdd and "
+          "data.R are the returned ones, and a reused data gives the bits of a fresh one (identity)",
+          "[api][data]") {
+  const Model m;
+  VecQ<double> q, qd;
+  genericState(q, qd);
+  const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
+  Data data;
+  const DynamicsResult r = forwardDynamics(m, data, q, qd, Q);
+  CHECK((data.qdd.array() == r.qdd.array()).all());
+  CHECK((data.R.array() == r.R.array()).all());
+  // Another state through the same data, then the first again: the same bits as a fresh data.
+  (void)forwardDynamics(m, data, VecQ<double>(q * 0.5), qd, Q);
+  const DynamicsResult again = forwardDynamics(m, data, q, qd, Q);
+  Data fresh;
+  const DynamicsResult first = forwardDynamics(m, fresh, q, qd, Q);
+  CHECK((again.qdd.array() == first.qdd.array()).all());
+  CHECK((again.R.array() == first.R.array()).all());
+  const VecQ<double> qdd = reducedDynamics(m, data, q, qd, Q);
+  CHECK((qdd.array() == r.qdd.array()).all());
 }

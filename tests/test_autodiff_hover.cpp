@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include <unsupported/Eigen/AutoDiff>
 
@@ -36,9 +37,9 @@ TEST_CASE("Autodiff d qdd / d Q through the whole dynamics equals G of the affin
     acuav::VecQ<AD> qa = q.cast<AD>(), qda = qd.cast<AD>();
     acuav::VecTau<AD> Qa;
     for (int i = 0; i < 4; ++i) Qa[i] = AD(Q[i], 4, i);
-    const auto res = acuav::forwardDynamics(mad, qa, qda, Qa, acuav::LoadOptions{});
-    const auto split = acuav::affineSplit(m, q, qd, acuav::LoadOptions{});
-    const auto dbl = acuav::forwardDynamics(m, q, qd, Q, acuav::LoadOptions{});
+    const auto res = acuav::test::forwardDynamicsAt(mad, qa, qda, Qa);
+    const auto split = acuav::affineSplit(m, q, qd);
+    const auto dbl = acuav::test::forwardDynamicsAt(m, q, qd, Q);
     for (int i = 0; i < 10; ++i) {
       const double err = (res.qdd[i].derivatives().transpose() - split.G.row(i)).cwiseAbs().maxCoeff();
       worst = std::max(worst, err);
@@ -67,11 +68,11 @@ TEST_CASE("B-hat and f-bar of Eq. (4.11) equal central differences of the direct
       Tau Qp = Q, Qm = Q;
       Qp[j] += h;
       Qm[j] -= h;
-      const auto rp = acuav::forwardDynamics(m, q, qd, Qp), rm = acuav::forwardDynamics(m, q, qd, Qm);
+      const auto rp = acuav::test::forwardDynamicsAt(m, q, qd, Qp), rm = acuav::test::forwardDynamicsAt(m, q, qd, Qm);
       for (int i = 0; i < 4; ++i)
         REQUIRE(std::abs((rp.qdd[rows[i]] - rm.qdd[rows[i]]) / (2 * h) - cm.Bhat(i, j)) <= 1e-8);
     }
-    const auto r0 = acuav::forwardDynamics(m, q, qd, Tau(Tau::Zero()));
+    const auto r0 = acuav::test::forwardDynamicsAt(m, q, qd, Tau(Tau::Zero()));
     for (int i = 0; i < 4; ++i) REQUIRE(std::abs(r0.qdd[rows[i]] - cm.fbar[i]) <= 1e-10);
     const double colscale = cm.Bhat.col(2).norm();
     REQUIRE((cm.Bhat.col(2) - cm.Bhat.col(3)).norm() <= 1e-12 * std::max(1.0, colscale));
@@ -89,7 +90,7 @@ TEST_CASE("Hover trim reproduces Eqs. (6.1)-(6.2) to 4 significant figures, from
   REQUIRE(t.T243 == Approx(0.6101).epsilon(5e-5));
   REQUIRE(t.residual <= 1e-9);
   // Closed form: at zero tilt the thrust carries the weight, 2 F_L = (m1+m2+m3+m4) g.
-  REQUIRE(2 * acuav::liftMagnitude(m, t.omega4) == Approx(m.totalMass() * m.g).epsilon(1e-10));
+  REQUIRE(2 * acuav::liftMagnitude(m, t.omega4) == Approx(m.totalMass() * m.g()).epsilon(1e-10));
   WARN("trim: omega = " << t.omega4 << " rad/s, T = " << t.T243 << " N m, residual " << t.residual);
 }
 
@@ -99,13 +100,13 @@ TEST_CASE("The thesis' printed hover torques and speeds (Eqs. 6.1-6.2) give |qdd
   Vq q = Vq::Zero(), qd = Vq::Zero();
   qd[acuav::kTheta3] = -627.8005;
   qd[acuav::kTheta4] = 627.8005;
-  const auto res = acuav::forwardDynamics(m, q, qd, Tau(0, 0, -0.6101, 0.6101));
+  const auto res = acuav::test::forwardDynamicsAt(m, q, qd, Tau(0, 0, -0.6101, 0.6101));
   INFO("qdd = " << res.qdd.transpose());
   REQUIRE(res.qdd.head<8>().cwiseAbs().maxCoeff() <= 1e-3);
   // 0.6101 is rounded to 4 figures (exact trim 0.610090); with J33 = 3.4093e-5 kg m^2 half a unit
   // of the last printed digit, 5e-5 N m, moves a rotor by up to 5e-5 / J33 = 1.47 rad/s^2. The
   // measured 0.32 rad/s^2 is the rounding 1.03e-5 N m / J33 (docs/errata.md).
-  REQUIRE(res.qdd.tail<2>().cwiseAbs().maxCoeff() <= 5e-5 / m.J33);
+  REQUIRE(res.qdd.tail<2>().cwiseAbs().maxCoeff() <= 5e-5 / m.J33());
   WARN("printed trim: |qdd| base/tilt " << res.qdd.head<8>().cwiseAbs().maxCoeff() << ", rotors "
                                       << res.qdd.tail<2>().cwiseAbs().maxCoeff());
 }
@@ -115,14 +116,14 @@ TEST_CASE("Gimbal lock of the base (pitch = +-90 deg) and NaN input throw, never
   Vq q = Vq::Zero(), qd = Vq::Zero();
   for (double pitch : {M_PI / 2, -M_PI / 2, M_PI / 2 + 1e-9}) {
     q[acuav::kPitch] = pitch;
-    REQUIRE_THROWS_AS(acuav::forwardDynamics(m, q, qd, Tau(Tau::Zero())), acuav::SingularConfigurationError);
-    REQUIRE_THROWS_WITH(acuav::forwardDynamics(m, q, qd, Tau(Tau::Zero())), Catch::Contains("gimbal lock"));
+    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(m, q, qd, Tau(Tau::Zero())), acuav::SingularConfigurationError);
+    REQUIRE_THROWS_WITH(acuav::test::forwardDynamicsAt(m, q, qd, Tau(Tau::Zero())), Catch::Contains("gimbal lock"));
   }
   q[acuav::kPitch] = 0;
   qd[3] = std::nan("");
-  REQUIRE_THROWS_WITH(acuav::forwardDynamics(m, q, qd, Tau(Tau::Zero())), Catch::Contains("qd[3]"));
+  REQUIRE_THROWS_WITH(acuav::test::forwardDynamicsAt(m, q, qd, Tau(Tau::Zero())), Catch::Contains("qd[3]"));
   qd[3] = 0;
-  REQUIRE_THROWS_WITH(acuav::forwardDynamics(m, q, qd, Tau(0, 0, INFINITY, 0)), Catch::Contains("Q[2]"));
+  REQUIRE_THROWS_WITH(acuav::test::forwardDynamicsAt(m, q, qd, Tau(0, 0, INFINITY, 0)), Catch::Contains("Q[2]"));
 }
 
 namespace {
@@ -152,7 +153,7 @@ Eigen::Matrix<double, 10, 10> centralJacobian(const acuav::Model& m, const Vq& q
     const double h = 1e-5 * (wrt == 1 ? std::max(1.0, std::abs(qd[j])) : 1.0);
     (wrt == 0 ? qp : qdp)[j] += h;
     (wrt == 0 ? qm : qdm)[j] -= h;
-    J.col(j) = (acuav::forwardDynamics(m, qp, qdp, Q).qdd - acuav::forwardDynamics(m, qm, qdm, Q).qdd) / (2 * h);
+    J.col(j) = (acuav::test::forwardDynamicsAt(m, qp, qdp, Q).qdd - acuav::test::forwardDynamicsAt(m, qm, qdm, Q).qdd) / (2 * h);
   }
   return J;
 }
@@ -183,7 +184,7 @@ TEST_CASE("Autodiff d qdd / d(q, qd) of the structured and the dense solve equal
     torques.push_back(Q);
   }
   auto structured = [](const auto& mm, const auto& q, const auto& qd, const auto& Q) {
-    return acuav::forwardDynamics(mm, q, qd, Q);
+    return acuav::test::forwardDynamicsAt(mm, q, qd, Q);
   };
   auto dense = [](const auto& mm, const auto& q, const auto& qd, const auto& Q) {
     return acuav::forwardDynamicsDense(mm, q, qd, Q);

@@ -18,6 +18,7 @@
 #include <tuple>
 #include <vector>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/io/atomic_file.hpp"
 #include "acuav/io/params_json.hpp"
@@ -47,10 +48,9 @@ const std::string kTime = R"("time": {"t_end": 0.1, "dt_out": 0.05})";
 /// A valid open-loop scenario with `extra` (", ..." members) appended.
 std::string scenario(const std::string& extra) { return "{" + kTime + extra + "}"; }
 
-Model withParameter(double Model::*field, double v) {
-  Model m;
-  m.*field = v;
-  return m;
+/// Table 6.1 with one parameter changed (built, so validated: throws for an invalid value).
+Model withParameter(double ModelParameters::*field, double v) {
+  return Model().with([&](ModelParameters& p) { p.*field = v; });
 }
 
 VecQ<double> hoverQd() {
@@ -69,7 +69,7 @@ VecQ<double> qWith(int i, double v) {
 /// forwardDynamics; a NaN that came back without an exception is a failure of its own.
 void dynamicsAt(const VecQ<double>& q, const VecQ<double>& qd, const VecTau<double>& Q,
                 const Model& m = Model()) {
-  const DynamicsResult r = forwardDynamics(m, q, qd, Q);
+  const DynamicsResult r = acuav::test::forwardDynamicsAt(m, q, qd, Q);
   if (!r.qdd.allFinite() || !r.R.allFinite()) throw std::logic_error("NaN result returned silently");
 }
 
@@ -106,13 +106,13 @@ void addParameterCases(std::vector<BatteryCase>& c, const std::string& dir) {
                {"no_such.json", "No such file or directory"}});
   c.push_back({"parameter file: a directory", [dir] { io::loadModel(dir); }, kParam, {dir, "directory"}});
   // NaN / Inf in every kind of parameter (mass, inertia, offset, length, fit, >= 0), set in code.
-  const std::vector<std::tuple<std::string, double Model::*, double>> nan_params = {
-      {"m2", &Model::m2, kNaN}, {"J21", &Model::J21, kInf}, {"c1", &Model::c1, kNaN},
-      {"hf", &Model::hf, -kInf}, {"pF1", &Model::pF1, kNaN}, {"g", &Model::g, kInf},
-      {"gamma", &Model::gamma, kNaN}, {"Kd", &Model::Kd, kNaN}};
+  using P = ModelParameters;
+  const std::vector<std::tuple<std::string, double P::*, double>> nan_params = {
+      {"m2", &P::m2, kNaN}, {"J21", &P::J21, kInf}, {"c1", &P::c1, kNaN},
+      {"hf", &P::hf, -kInf}, {"pF1", &P::pF1, kNaN}, {"g", &P::g, kInf},
+      {"gamma", &P::gamma, kNaN}, {"Kd", &P::Kd, kNaN}};
   for (const auto& [key, field, v] : nan_params) {
-    const Model m = withParameter(field, v);
-    c.push_back({"Model::validate: non-finite " + key, [m] { m.validate(); }, kParam,
+    c.push_back({"Model: non-finite " + key, [field = field, v = v] { withParameter(field, v); }, kParam,
                  {"parameter '" + key + "'", "finite"}});
   }
   c.push_back({"modelFromJson: NaN in a json object built in code",
@@ -185,40 +185,43 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                  [=] { dynamicsAt(qWith(kPitch, pitch), hoverQd(), Q0); }, kSingular, {"gimbal lock", "phi2'"}});
   c.push_back({"forwardDynamicsDense: gimbal lock", [=] { forwardDynamicsDense(Model(), qWith(kPitch, -kHalfPi), z, Q0); },
                kSingular, {"gimbal lock"}});
-  // Every entry point checks the model: the parameter is named.
-  c.push_back({"forwardDynamics: a NaN parameter the caller did not validate",
-               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, kNaN)); }, kParam,
+  // No model holds an invalid parameter: building one names it.
+  c.push_back({"Model: a NaN parameter",
+               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&ModelParameters::m1, kNaN)); }, kParam,
                {"'m1'", "finite"}});
-  c.push_back({"hoverTrim: no lift", [] { hoverTrim(Model(), LoadOptions::none()); }, kArgument, {"lift"}});
+  c.push_back({"hoverTrim: no lift", [] { hoverTrim(Model().withLoads(LoadOptions::none())); }, kArgument, {"lift"}});
   // pF2 < 0: the lift pF2 w^2 + pF1 w peaks at pF1^2 / (4 |pF2|) = 0.25 N per rotor, far below
   // m g / 2 = 4.05 N, so z_dd = 0 has no root; hoverTrim refuses the fit up front, naming pF2.
   c.push_back({"hoverTrim: the lift cannot carry the weight", [] {
-                 Model m;
-                 m.pF2 = -1e-6;
-                 m.pF1 = 1e-3;
-                 hoverTrim(m);
+                 hoverTrim(Model().with([](ModelParameters& p) {
+                   p.pF2 = -1e-6;
+                   p.pF1 = 1e-3;
+                 }));
                }, kArgument, {"hoverTrim", "pF2"}});
   // The weight (m1 + m2 + m3 + m4) g overflows a double (1e308 * 9.81 > DBL_MAX = 1.8e308): the
   // mass is named, at every entry point, not the lift fit.
   c.push_back({"hoverTrim: a mass whose weight overflows",
-               [] { hoverTrim(withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
-  c.push_back({"forwardDynamics: a mass whose weight overflows",
-               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&Model::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
-  c.push_back({"forwardDynamics: a gravity whose weight overflows (m1 = 10 kg, g = 1e308)", [=] {
-                 Model m = withParameter(&Model::g, 1e308);
-                 m.m1 = 10;
-                 dynamicsAt(z, hoverQd(), Q0, m);
+               [] { hoverTrim(withParameter(&ModelParameters::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
+  c.push_back({"Model: a mass whose weight overflows",
+               [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&ModelParameters::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
+  c.push_back({"Model: a gravity whose weight overflows (m1 = 10 kg, g = 1e308)", [=] {
+                 dynamicsAt(z, hoverQd(), Q0, Model().with([](ModelParameters& p) {
+                   p.g = 1e308;
+                   p.m1 = 10;
+                 }));
                }, kParam, {"'g'", "weight"}});
   // g = 0: the lift that balances the weight is zero, so there is no hover to trim.
-  c.push_back({"hoverTrim: no gravity", [] { hoverTrim(withParameter(&Model::g, 0.0)); }, kArgument,
+  c.push_back({"hoverTrim: no gravity", [] { hoverTrim(withParameter(&ModelParameters::g, 0.0)); }, kArgument,
                {"'g'", "no hover trim exists without gravity"}});
   // m2 > 0 with J21 = J22 = J23 = 0 at hover: M has the null vector phi3_dot = 1,
   // theta3_dot = theta4_dot = -1 (B2 turns about its shaft, the rotors stand still in space;
   // closed form in tests/test_stewart.cpp), so it is refused up front, naming J23 and m2.
-  c.push_back({"forwardDynamics: a platform with mass and no axial inertia", [=] {
-                 Model m;
-                 m.J21 = m.J22 = m.J23 = 0;
-                 dynamicsAt(z, hoverQd(), Q0, m);
+  c.push_back({"Model: a platform with mass and no axial inertia", [=] {
+                 Model::ValidateOptions opt;
+                 opt.allow_massless_platform = true;
+                 ModelParameters p;
+                 p.J21 = p.J22 = p.J23 = 0;
+                 dynamicsAt(z, hoverQd(), Q0, Model(p, opt));
                }, kParam, {"'J23'", "m2 = ", "singular at phi2 = 0"}});
 }
 
@@ -244,9 +247,9 @@ void addStewartCases(std::vector<BatteryCase>& c) {
   c.push_back({"Stewart: NaN tilt", [g0] { stewart::computeLegs(g0, kNaN, 0.0); }, kArgument, {"phi2"}});
   c.push_back({"Stewart: Inf moment", [g0] { stewart::legForces(g0, 0.2, 0.5, Eigen::Vector3d(0, kInf, 0)); },
                kArgument, {"M1c"}});
-  c.push_back({"Stewart: non-positive d0", [] { stewart::Geometry::fromModel(withParameter(&Model::d0, 0.0)); },
+  c.push_back({"Stewart: non-positive d0", [] { stewart::Geometry::fromModel(withParameter(&ModelParameters::d0, 0.0)); },
                kParam, {"parameter 'd0'"}});
-  c.push_back({"Stewart: gamma outside (0, pi)", [] { stewart::Geometry::fromModel(withParameter(&Model::gamma, 4.0)); },
+  c.push_back({"Stewart: gamma outside (0, pi)", [] { stewart::Geometry::fromModel(withParameter(&ModelParameters::gamma, 4.0)); },
                kParam, {"parameter 'gamma'"}});
 }
 

@@ -48,7 +48,7 @@ ConstantTorque hoverTorque() {
 
 /// 0.1 s with CVODE from x0 with the given options and torques.
 void cvodeRun(const CvodeOptions& o, const ConstantTorque& a, const VecX& x0 = hoverX()) {
-  CvodeIntegrator<ConstantTorque> sim(Model(), a, LoadOptions(), o);
+  CvodeIntegrator<ConstantTorque> sim(Model(), a, o);
   sim.integrate(0.0, x0, outputTimes(0.0, 0.1, 0.05), [](double, const VecX& x) {
     if (!x.allFinite()) throw std::logic_error("a NaN state reached the observer");
   });
@@ -70,7 +70,7 @@ CvodeOptions withTolerances(double rtol, double atol) {
 }
 
 void rk4Run(double step, const VecX& x0, const std::vector<double>& t_out, long max_total_steps = kDefaultMaxTotalSteps) {
-  Rk4Integrator<ConstantTorque> sim(Model(), hoverTorque(), LoadOptions(), Rk4Options{step, max_total_steps});
+  Rk4Integrator<ConstantTorque> sim(Model(), hoverTorque(), Rk4Options{step, max_total_steps});
   sim.integrate(0.0, x0, t_out, [](double, const VecX&) {});
 }
 

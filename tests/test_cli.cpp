@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/io/params_json.hpp"
 
@@ -193,7 +194,7 @@ TEST_CASE("CLI dynamics prints {qdd[10], R[20]} equal to acuav::forwardDynamics 
       REQUIRE(j.at("R").is_array());
       CHECK(j["qdd"].size() == 10);
       CHECK(j["R"].size() == 20);
-      const auto api = acuav::forwardDynamics(model, s.q, s.qd, s.tau, opts);
+      const auto api = acuav::test::forwardDynamicsAt(model.withLoads(opts), s.q, s.qd, s.tau);
       checkClose(j["qdd"].get<std::vector<double>>(), api.qdd);
       checkClose(j["R"].get<std::vector<double>>(), api.R);
     }
@@ -220,7 +221,7 @@ TEST_CASE("CLI dynamics: each finer load flag matches the same LoadOptions in th
     const Run r = runCli(dynamicsArgs(s) + " " + f.name);
     REQUIRE(r.code == kExitOk);
     const nlohmann::json j = nlohmann::json::parse(r.out);
-    const auto api = acuav::forwardDynamics(model, s.q, s.qd, s.tau, opts);
+    const auto api = acuav::test::forwardDynamicsAt(model.withLoads(opts), s.q, s.qd, s.tau);
     checkClose(j["qdd"].get<std::vector<double>>(), api.qdd);
     checkClose(j["R"].get<std::vector<double>>(), api.R);
   }
@@ -248,7 +249,7 @@ TEST_CASE("CLI dynamics --batch writes one line of 30 numbers per input line, eq
     std::getline(lines, line);
     const std::vector<double> v = numbersOf(line);
     REQUIRE(v.size() == 30);
-    const auto api = acuav::forwardDynamics(model, s.q, s.qd, s.tau);
+    const auto api = acuav::test::forwardDynamicsAt(model, s.q, s.qd, s.tau);
     checkClose(std::vector<double>(v.begin(), v.begin() + 10), api.qdd);
     checkClose(std::vector<double>(v.begin() + 10, v.end()), api.R);
   }
@@ -308,7 +309,7 @@ TEST_CASE("CLI --params: overrides reach the dynamics, warnings go to stderr as 
     REQUIRE(r.code == kExitOk);
     CHECK(r.err.empty());  // consistent rotor inertia: no warning
     const acuav::Model m = acuav::io::loadModel(p);
-    const auto api = acuav::forwardDynamics(m, s.q, s.qd, s.tau);
+    const auto api = acuav::test::forwardDynamicsAt(m, s.q, s.qd, s.tau);
     const nlohmann::json j = nlohmann::json::parse(r.out);
     checkClose(j["qdd"].get<std::vector<double>>(), api.qdd);
   }

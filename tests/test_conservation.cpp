@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "reference_kinematics.hpp"
 
@@ -33,8 +34,7 @@ State initialState() {
 
 ref::V10d qdd(const acuav::Model& model, const ref::V10d& q, const ref::V10d& qd,
               const ref::V4d& tau) {
-  return acuav::forwardDynamics(model, acuav::VecQ<double>(q), acuav::VecQ<double>(qd),
-                                acuav::VecTau<double>(tau), acuav::LoadOptions::none())
+  return acuav::test::forwardDynamicsAt(model.withLoads(acuav::LoadOptions::none()), acuav::VecQ<double>(q), acuav::VecQ<double>(qd), acuav::VecTau<double>(tau))
       .qdd;
 }
 
@@ -74,8 +74,7 @@ struct EnergyDrift {
 EnergyDrift energyDrift(const acuav::Model& model, double dt) {
   const State s0 = initialState();
   const double E0 = ref::energy(model, s0.q, s0.qd);
-  acuav::Model no_gravity = model;
-  no_gravity.g = 0;
+  const acuav::Model no_gravity = model.with([](acuav::ModelParameters& p) { p.g = 0; });
   const double T0 = ref::energy(no_gravity, s0.q, s0.qd);  // kinetic energy at t = 0
   EnergyDrift d{0, 0};
   integrate(model, s0, ref::V4d::Zero(), 2.0, dt, 20, [&](const State& s) {
@@ -123,8 +122,7 @@ TEST_CASE("energy is conserved (loads off, zero torques, gravity on), RK4 over 2
 TEST_CASE("linear and angular momentum about the mass centre are conserved (loads off, zero "
           "torques, gravity off), RK4 over 2 s",
           "[conservation]") {
-  acuav::Model model;
-  model.g = 0;
+  const acuav::Model model = acuav::Model().with([](acuav::ModelParameters& p) { p.g = 0; });
   const MomentumDrift d = momentumDrift(model, ref::V4d::Zero(), 2.0);
   WARN("momentum drift over 2 s (dt = " << kDt << "): linear " << d.linear << " (scale "
                                         << d.linear_scale << " kg m/s), angular " << d.angular
@@ -136,8 +134,7 @@ TEST_CASE("linear and angular momentum about the mass centre are conserved (load
 TEST_CASE("an internal torque T233 alone leaves the angular momentum unchanged while the rotor "
           "spins up (loads off, gravity off)",
           "[conservation]") {
-  acuav::Model model;
-  model.g = 0;
+  const acuav::Model model = acuav::Model().with([](acuav::ModelParameters& p) { p.g = 0; });
   ref::V4d tau = ref::V4d::Zero();
   tau(2) = 0.05;  // T233 [N m]: B2 drives B3
   const double duration = 0.2;

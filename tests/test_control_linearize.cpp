@@ -25,9 +25,8 @@ TEST_CASE("closed-loop linearization: A + B dQ/dx equals StateJacobian of the lo
   const VecX x0 = s.x0();
   const VecQ<double> q = x0.head<kNq>(), qd = x0.tail<kNq>();
   LinearizeOptions opt;
-  opt.loads = L;
   const LinearModel lm = linearizeClosedLoop(plant, ctrl, s.t0, x0, opt);
-  StateJacobian<ComputedTorqueController> sj(plant, L);
+  StateJacobian<ComputedTorqueController> sj(plant.withLoads(L));
   const MatX J = sj(ctrl, s.t0, x0);
   for (int i = 0; i < kNx; ++i) {
     INFO("row " << stateNames()[static_cast<std::size_t>(i)]);

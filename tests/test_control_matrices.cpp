@@ -10,6 +10,7 @@
 #include <cmath>
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/control/computed_torque.hpp"
 
@@ -35,7 +36,7 @@ void offHover(std::mt19937& rng, Vq& q, Vq& qd) {
 
 /// qdd(q, qd, Q) of the plant.
 Vq qddOf(const acuav::Model& m, const Vq& q, const Vq& qd, const Tau& Q) {
-  return acuav::forwardDynamics(m, q, qd, Q).qdd;
+  return acuav::test::forwardDynamicsAt(m, q, qd, Q).qdd;
 }
 }  // namespace
 
@@ -76,7 +77,7 @@ TEST_CASE("The printed computed torque (4.13) is ill-posed: B-hat is singular at
   CHECK(h.Bhat.row(2).norm() <= 1e-12);  // z row: thrust depends on rotor speed, not torque
   // Yaw row: T1c3 acts on B1 about u3^(1) with the reaction -T1c3, and at hover nothing else
   // couples to phi1'_dd: d(phi1'_dd)/dT1c3 = -1/J13 (= -322.58 1/(kg m^2), Table 6.1).
-  CHECK(h.Bhat(3, acuav::kT1c3) == Approx(-1.0 / m.J13).epsilon(1e-9));
+  CHECK(h.Bhat(3, acuav::kT1c3) == Approx(-1.0 / m.J13()).epsilon(1e-9));
   // Regression value, not a closed form: d(x_dd)/dTc22 at hover = 7.656 (printed by this check
   // with the dense 30x30 controller path, Table 6.1 model). The entry itself is verified against central
   // differences of the direct dynamics by the first test case (k = 0 is the hover state).
@@ -148,8 +149,8 @@ TEST_CASE("Extended 4x4 at hover: the closed form of its structure and condition
   // d(z''')/dT243 = (dF/domega) (domega4/dT243) / m_tot with F = pF2 w^2 + pF1 w (Eq. 3.48)
   // and domega4/dT243 = 1/J43: (2 pF2 w + pF1) / (m_tot J43) = 458.34 at the trim speed w, the
   // root of 2 (pF2 w^2 + pF1 w) = m_tot g (two rotors carry the weight).
-  const double w = (-m.pF1 + std::sqrt(m.pF1 * m.pF1 + 2 * m.pF2 * m.totalMass() * m.g)) / (2 * m.pF2);
-  CHECK(e.M(0, acuav::kT243) == Approx((2 * m.pF2 * w + m.pF1) / (m.totalMass() * m.J43)).epsilon(1e-9));
+  const double w = (-m.pF1() + std::sqrt(m.pF1() * m.pF1() + 2 * m.pF2() * m.totalMass() * m.g())) / (2 * m.pF2());
+  CHECK(e.M(0, acuav::kT243) == Approx((2 * m.pF2() * w + m.pF1()) / (m.totalMass() * m.J43())).epsilon(1e-9));
   // At the trim the altitude jerk vanishes: L + M Q_trim = 0.
   const acuav::HoverTrim t = acuav::hoverTrim(m);
   CHECK(std::abs(e.L[0] + e.M.row(0).dot(Tau(0, 0, t.T233, t.T243))) <= 1e-9);

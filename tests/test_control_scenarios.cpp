@@ -94,7 +94,7 @@ TEST_CASE("Altitude loop with a wrong model (+10 % mass) converges - its steady 
   // The model over-estimates the weight, so its z'' estimate is -g (1 - 1/1.1) at the true hover;
   // the D term Kd (0 - z''_model) is balanced by Ki e.
   const auto& A = r.file.controller->options.altitude;
-  const double predicted = -A.kd * r.file.model.g * (1 - 1 / 1.1) / A.ki;
+  const double predicted = -A.kd * r.file.model.g() * (1 - 1 / 1.1) / A.ki;
   std::cout << "wrong model (+10 % mass): steady z error " << 1e3 * e_final << " mm (closed form "
             << 1e3 * predicted << " mm, relative difference " << std::abs(e_final / predicted - 1)
             << "), z RMS " << 1e3 * r.metrics.at("z_rms") << " mm\n";

@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/control/computed_torque.hpp"
 #include "acuav/integration/common.hpp"
 #include "random_states.hpp"
@@ -66,14 +67,14 @@ TEST_CASE("Reduced affine split qdd = G Q + h equals the dense affineSplit (30x3
           "states", "[control][structured]") {
   const acuav::Model m;
   std::mt19937 rng(1301);
-  acuav::ReducedWorkspace ws;
+  acuav::Data ws;
   acuav::ReducedSplit rs;
   double worst = 0;
   for (int n = 0; n < kStates; ++n) {
     const RandomState s = randomState(rng);
     const acuav::LoadOptions opt = n % 2 ? acuav::LoadOptions::all() : acuav::LoadOptions::none();
-    acuav::reducedAffineSplit(m, s.q, s.qd, opt, ws, rs);
-    const acuav::AffineSplitTpl<double> ref = acuav::affineSplit(m, s.q, s.qd, opt);
+    acuav::reducedAffineSplit(m.withLoads(opt), ws, s.q, s.qd, rs);
+    const acuav::AffineSplitTpl<double> ref = acuav::affineSplit(m.withLoads(opt), s.q, s.qd);
     const double e = std::max(relGroup(rs.G, ref.G), relGroup(rs.h, ref.h));
     worst = std::max(worst, e);
     INFO("state " << n << ": rel. error " << e);
@@ -87,11 +88,11 @@ TEST_CASE("reducedMassSolve: M x = r with the mass matrix of computeMassMatrix (
   const acuav::Model m;
   std::mt19937 rng(1303);
   std::normal_distribution<double> g(0.0, 1.0);
-  acuav::ReducedWorkspace ws;
+  acuav::Data ws;
   double worst = 0;
   for (int n = 0; n < kStates; ++n) {
     const RandomState s = randomState(rng);
-    acuav::reducedDynamics(m, s.q, s.qd, acuav::VecTau<double>::Zero(), acuav::LoadOptions::all(), ws);
+    acuav::reducedDynamics(m, ws, s.q, s.qd, acuav::VecTau<double>::Zero());
     acuav::MatQ<double> M;
     acuav::computeMassMatrix(m, ws.kin, M);
     acuav::VecQ<double> r;
@@ -127,8 +128,9 @@ TEST_CASE("Extended control matrices and the controller's torques: the structure
       const int bits = n % 32;
       opt = {(bits & 1) != 0, (bits & 2) != 0, (bits & 4) != 0, (bits & 8) != 0, (bits & 16) != 0};
     }
-    acuav::extendedControlMatrices(mad, s.q, s.qd, opt, ws, e);
-    const acuav::ExtendedControlMatrices d = acuav::extendedControlMatricesDense(mad, s.q, s.qd, opt);
+    const acuav::ExtendedControlModel mad_loads(mad.value.withLoads(opt));
+    acuav::extendedControlMatrices(mad_loads, s.q, s.qd, ws, e);
+    const acuav::ExtendedControlMatrices d = acuav::extendedControlMatricesDense(mad_loads, s.q, s.qd);
     // The structured path takes Gz to have no velocity part (M, and so G, depends on q only);
     // the dense path differentiates Gz along the velocity directions too and finds it so.
     CHECK(d.gz_qd_dependence == 0.0);
@@ -186,7 +188,7 @@ TEST_CASE("Computed torque: Q solves the rows of (ext), L + M Q = v (identity, t
       const RandomState s = flightState(rng);
       const double t = 0.041 * n;
       const acuav::ControlOutput u = ctrl.evaluate(t, s.q, s.qd);
-      acuav::extendedControlMatrices(f.mad, s.q, s.qd, ctrl.options().loads, f.ws, e);
+      acuav::extendedControlMatrices(f.mad, s.q, s.qd, f.ws, e);
       // The controller solves (M + kd e_0 Gz) Q = v - L (the altitude row carries z'' = hz + Gz Q
       // in its kd term, computed_torque.hpp) and reports v: so L + M Q (+ kd Gz Q in row 0) = v.
       for (int r = 0; r < 4; ++r) {
@@ -215,12 +217,11 @@ TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd 
           "solve at that Q to 1e-12), another model or other loads take the plant's solve",
           "[control][structured]") {
   const acuav::Model m;
-  acuav::Model heavier = m;
-  heavier.m1 *= 1.1;
+  const acuav::Model heavier = m.with([](acuav::ModelParameters& p) { p.m1 *= 1.1; });
+  const acuav::Model no_loads = m.withLoads(acuav::LoadOptions::none());
   acuav::ComputedTorqueController ctrl(m, movingReference());
-  const acuav::LoadOptions all = acuav::LoadOptions::all();
   std::mt19937 rng(4471);
-  acuav::DynamicsWorkspaceTpl<double> ws;
+  acuav::Data ws;
   double worst = 0;
   RandomState previous = flightState(rng);
   for (int n = 0; n < kStates; ++n) {
@@ -232,28 +233,28 @@ TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd 
     // split of its own call at s, not a stale one.
     (void)ctrl(t, previous.q, previous.qd);
     acuav::VecX xd;
-    acuav::detail::evaluateRhs(m, all, ctrl, t, x, xd, ws);
+    acuav::detail::evaluateRhs(m, ctrl, t, x, xd, ws);
     const acuav::VecX xd_shared = xd;
     const acuav::VecTau<double> Q = ctrl(t, s.q, s.qd);
-    const acuav::ReducedSplit* split = ctrl.lastSplitFor(m, all);
+    const acuav::ReducedSplit* split = ctrl.lastSplitFor(m);
     REQUIRE(split != nullptr);
-    CHECK(ctrl.lastSplitFor(heavier, all) == nullptr);
-    CHECK(ctrl.lastSplitFor(m, acuav::LoadOptions::none()) == nullptr);
+    CHECK(ctrl.lastSplitFor(heavier) == nullptr);
+    CHECK(ctrl.lastSplitFor(no_loads) == nullptr);
     // The path taken: G Q + h of this state's split, bit for bit.
     acuav::VecQ<double> gqh = split->h;
     gqh.noalias() += split->G * Q;
     CHECK((xd_shared.tail<acuav::kNq>() - gqh).cwiseAbs().maxCoeff() == 0.0);
     CHECK((xd_shared.head<acuav::kNq>() - s.qd).cwiseAbs().maxCoeff() == 0.0);
     // The identity qdd(Q) = G Q + h against the plant's direct reduced solve.
-    const acuav::VecQ<double> ref_qdd = acuav::reducedDynamics(m, s.q, s.qd, Q, all);
+    const acuav::VecQ<double> ref_qdd = acuav::test::reducedDynamicsAt(m, s.q, s.qd, Q);
     const double err = relGroup(xd_shared.tail<acuav::kNq>(), ref_qdd);
     worst = std::max(worst, err);
     INFO("state " << n << ": G Q + h " << xd_shared.tail<acuav::kNq>().transpose() << " vs "
                   << ref_qdd.transpose());
     REQUIRE(err <= 1e-12);
     // Another plant: its own reduced solve, bit for bit.
-    acuav::detail::evaluateRhs(heavier, all, ctrl, t, x, xd, ws);
-    const acuav::VecQ<double> heavy_qdd = acuav::reducedDynamics(heavier, s.q, s.qd, Q, all);
+    acuav::detail::evaluateRhs(heavier, ctrl, t, x, xd, ws);
+    const acuav::VecQ<double> heavy_qdd = acuav::test::reducedDynamicsAt(heavier, s.q, s.qd, Q);
     CHECK((xd.tail<acuav::kNq>() - heavy_qdd).cwiseAbs().maxCoeff() == 0.0);
     previous = s;
   }

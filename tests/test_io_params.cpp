@@ -70,8 +70,8 @@ template <typename F> std::string errorOf(F&& f) {
   return "";
 }
 
-double lowFit(const Model& m, double w) { return m.pM2 * w * w + m.pM1 * w; }                 // (3.51)
-double highFit(const Model& m, double w) { return m.pM2h * w * w + m.pM1h * w + m.pM0h; }     // (3.52)
+double lowFit(const Model& m, double w) { return m.pM2() * w * w + m.pM1() * w; }                 // (3.51)
+double highFit(const Model& m, double w) { return m.pM2h() * w * w + m.pM1h() * w + m.pM0h(); }     // (3.52)
 
 }  // namespace
 
@@ -81,57 +81,57 @@ TEST_CASE("defaults equal Table 6.1 and Eqs. (3.48), (3.53), (4.23), (4.24) of t
   std::vector<std::string> warnings;
   const Model m = modelFromJson("{}", &warnings);
   // Table 6.1, left column.
-  CHECK(m.m1 == 0.5243);
-  CHECK(m.m2 == 0.2567);
-  CHECK(m.m3 == 0.0221);
-  CHECK(m.m4 == 0.0221);
-  CHECK(m.J11 == 0.0016);
-  CHECK(m.J12 == 0.0016);
-  CHECK(m.J13 == 0.0031);
-  CHECK(m.J21 == 6.1739e-4);
-  CHECK(m.J22 == 6.1739e-4);
-  CHECK(m.J23 == 6.7377e-4);
-  CHECK(m.J31 == 7.2749e-7);
-  CHECK(m.J32 == 7.2749e-7);
-  CHECK(m.J41 == 7.2749e-7);
-  CHECK(m.J42 == 7.2749e-7);
-  CHECK(m.J33 == 3.4093e-5);
-  CHECK(m.J43 == 3.4093e-5);
-  CHECK(m.c1 == 0.0010);
-  CHECK(m.c2 == 0.0076);
+  CHECK(m.m1() == 0.5243);
+  CHECK(m.m2() == 0.2567);
+  CHECK(m.m3() == 0.0221);
+  CHECK(m.m4() == 0.0221);
+  CHECK(m.J11() == 0.0016);
+  CHECK(m.J12() == 0.0016);
+  CHECK(m.J13() == 0.0031);
+  CHECK(m.J21() == 6.1739e-4);
+  CHECK(m.J22() == 6.1739e-4);
+  CHECK(m.J23() == 6.7377e-4);
+  CHECK(m.J31() == 7.2749e-7);
+  CHECK(m.J32() == 7.2749e-7);
+  CHECK(m.J41() == 7.2749e-7);
+  CHECK(m.J42() == 7.2749e-7);
+  CHECK(m.J33() == 3.4093e-5);
+  CHECK(m.J43() == 3.4093e-5);
+  CHECK(m.c1() == 0.0010);
+  CHECK(m.c2() == 0.0076);
   // Table 6.1, right column.
-  CHECK(m.b0 == 0.1100);
-  CHECK(m.l0 == 0.1200);
-  CHECK(m.d0 == 0.0750);
-  CHECK(m.h0 == 0.1100);
-  CHECK(m.h1 == 0.1100);
-  CHECK(m.h_hub == 0.0120);
-  CHECK(m.r_shaft == 0.0030);
-  CHECK(m.tp == 0.0050);
-  CHECK(m.hf == 0.0200);
-  CHECK(m.lf == 0.0569);
-  CHECK(m.CD == 1.17);
-  CHECK(m.g == 9.8100);
+  CHECK(m.b0() == 0.1100);
+  CHECK(m.l0() == 0.1200);
+  CHECK(m.d0() == 0.0750);
+  CHECK(m.h0() == 0.1100);
+  CHECK(m.h1() == 0.1100);
+  CHECK(m.h_hub() == 0.0120);
+  CHECK(m.r_shaft() == 0.0030);
+  CHECK(m.tp() == 0.0050);
+  CHECK(m.hf() == 0.0200);
+  CHECK(m.lf() == 0.0569);
+  CHECK(m.CD() == 1.17);
+  CHECK(m.g() == 9.8100);
   // Eq. (3.48).
-  CHECK(m.pF1 == 1.346e-10);
-  CHECK(m.pF2 == 1.027e-5);
+  CHECK(m.pF1() == 1.346e-10);
+  CHECK(m.pF2() == 1.027e-5);
   // Eq. (3.53).
-  CHECK(m.pM1 == 6.779e-5);
-  CHECK(m.pM2 == 1.44e-6);
-  CHECK(m.pM0h == 7.674);
-  CHECK(m.pM1h == -0.02154);
-  CHECK(m.pM2h == 1.508e-5);
+  CHECK(m.pM1() == 6.779e-5);
+  CHECK(m.pM2() == 1.44e-6);
+  CHECK(m.pM0h() == 7.674);
+  CHECK(m.pM1h() == -0.02154);
+  CHECK(m.pM2h() == 1.508e-5);
   // Eqs. (4.23), (4.24).
-  CHECK(m.Kd == 0.7);
-  CHECK(m.cDrag == 1.17);
+  CHECK(m.Kd() == 0.7);
+  CHECK(m.cDrag() == 1.17);
   // Chapter 5 / docs/model.md "Reference figures": legs 120 degrees apart, phi3'' = 0.
-  CHECK(m.gamma == Approx(2 * M_PI / 3).epsilon(1e-15));
-  CHECK(m.phi3pp == 0.0);
+  CHECK(m.gamma() == Approx(2 * M_PI / 3).epsilon(1e-15));
+  CHECK(m.phi3pp() == 0.0);
   // docs/model.md "Reference figures": total mass 0.8252 kg.
   CHECK(m.totalMass() == Approx(0.8252).epsilon(1e-12));
 
   // Every field equals the default-constructed model (nothing is lost on the way).
-#define ACUAV_CHECK_DEFAULT(name, def, kind) CHECK(m.name == Model().name);
+#define ACUAV_CHECK_DEFAULT(name, def, kind) CHECK(m.name() == Model().name());
   ACUAV_MODEL_PARAMETERS(ACUAV_CHECK_DEFAULT)
 #undef ACUAV_CHECK_DEFAULT
 }
@@ -140,19 +140,19 @@ TEST_CASE("omega_switch default is the upper root of Eq. (3.51) = Eq. (3.52) (cl
           "[io]") {
   const Model m = modelFromJson("{}");
   // docs/model.md, "Readings of the loads": the fits cross at about 538 and 1046 rad/s.
-  CHECK(m.omega_switch == Approx(1046.58).margin(0.01));
+  CHECK(m.omega_switch() == Approx(1046.58).margin(0.01));
   // Closed form of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0, typed from Eq. (3.53).
   const double a = 1.508e-5 - 1.44e-6, b = -0.02154 - 6.779e-5, c = 7.674;
   const double disc = b * b - 4 * a * c;
   REQUIRE(disc > 0);
   const double upper = (-b + std::sqrt(disc)) / (2 * a), lower = (-b - std::sqrt(disc)) / (2 * a);
-  CHECK(m.omega_switch == Approx(upper).epsilon(1e-12));
+  CHECK(m.omega_switch() == Approx(upper).epsilon(1e-12));
   CHECK(lower == Approx(537.6).margin(0.5));
   // Both fits give the same moment there: the hand-over is continuous.
-  CHECK(std::abs(lowFit(m, m.omega_switch) - highFit(m, m.omega_switch)) <=
-        kCrossingRelTol * lowFit(m, m.omega_switch));
+  CHECK(std::abs(lowFit(m, m.omega_switch()) - highFit(m, m.omega_switch())) <=
+        kCrossingRelTol * lowFit(m, m.omega_switch()));
   // ... and positive (the high-speed fit dips below zero near 714 rad/s, below the hand-over).
-  CHECK(lowFit(m, m.omega_switch) > 0);
+  CHECK(lowFit(m, m.omega_switch()) > 0);
   CHECK(highFit(m, 714.0) < 0);
 }
 
@@ -169,80 +169,80 @@ TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 read
   CHECK_FALSE(j.contains("omega_switch"));
   j["pM1"] = pM1;
   const Model other = modelFromJson(j);
-  CHECK(other.omega_switch == Approx(upper).epsilon(1e-12));
-  CHECK(other.omega_switch != m.omega_switch);
+  CHECK(other.omega_switch() == Approx(upper).epsilon(1e-12));
+  CHECK(other.omega_switch() != m.omega_switch());
   CHECK(other == modelFromJson(nlohmann::json{{"pM1", pM1}}));  // the same as a fresh model
-  // In place: updateDerived() derives it again from the changed fit.
-  Model in_place = m;
-  in_place.pM1 = pM1;
-  in_place.updateDerived();
-  CHECK(in_place.omega_switch == other.omega_switch);
+  // A changed copy (with()) derives it again from the changed fit.
+  const Model changed = m.with([&](ModelParameters& p) { p.pM1 = pM1; });
+  CHECK(changed.omega_switch() == other.omega_switch());
   // Given (the file's key, or setOmegaSwitch()): kept, written, and not derived again.
   const Model given = modelFromJson(R"({"omega_switch": 900})");
-  CHECK(given.omega_switch_given);
+  CHECK(given.omegaSwitchGiven());
   nlohmann::json g = toJson(given);
   CHECK(g["omega_switch"] == 900.0);
   g["pM1"] = pM1;
-  CHECK(modelFromJson(g).omega_switch == 900.0);
-  Model set = m;
-  set.setOmegaSwitch(950.0);
-  set.pM1 = pM1;
-  set.updateDerived();
-  CHECK(set.omega_switch == 950.0);
+  CHECK(modelFromJson(g).omega_switch() == 900.0);
+  const Model set = m.with([&](ModelParameters& p) {
+    p.setOmegaSwitch(950.0);
+    p.pM1 = pM1;
+  });
+  CHECK(set.omega_switch() == 950.0);
+  CHECK(set.with([&](ModelParameters& p) { p.pM1 = 2 * pM1; }).omega_switch() == 950.0);
 }
 
 TEST_CASE("a subset of keys overrides Table 6.1, the rest keeps its defaults", "[io]") {
   const Model d;
   const Model m = modelFromJson(R"({"m1": 0.6, "l0": 0.13, "phi3pp": 0.2, "g": 0})");
-  CHECK(m.m1 == 0.6);
-  CHECK(m.l0 == 0.13);
-  CHECK(m.phi3pp == 0.2);
-  CHECK(m.g == 0.0);  // g = 0 is allowed (conservation checks)
-  CHECK(m.m2 == d.m2);
-  CHECK(m.J33 == d.J33);
-  CHECK(m.omega_switch == d.omega_switch);
+  CHECK(m.m1() == 0.6);
+  CHECK(m.l0() == 0.13);
+  CHECK(m.phi3pp() == 0.2);
+  CHECK(m.g() == 0.0);  // g = 0 is allowed (conservation checks)
+  CHECK(m.m2() == d.m2());
+  CHECK(m.J33() == d.J33());
+  CHECK(m.omega_switch() == d.omega_switch());
 
   SECTION("integers are numbers") {
     const Model k = modelFromJson(R"({"m1": 1})");
-    CHECK(k.m1 == 1.0);
+    CHECK(k.m1() == 1.0);
   }
   SECTION("comments are allowed") {
     const Model k = modelFromJson("{\n  // measured on the prototype\n  \"m1\": 0.55 /* kg */\n}");
-    CHECK(k.m1 == 0.55);
+    CHECK(k.m1() == 0.55);
   }
   SECTION("omega_switch is recomputed from overridden drag fits (closed form)") {
     const Model k = modelFromJson(R"({"pM0h": 7.0})");
-    CHECK(k.omega_switch != d.omega_switch);
-    CHECK(k.omega_switch == Approx(k.dragFitCrossing()).epsilon(1e-15));
-    CHECK(std::abs(lowFit(k, k.omega_switch) - highFit(k, k.omega_switch)) <=
-          kCrossingRelTol * lowFit(k, k.omega_switch));
+    CHECK(k.omega_switch() != d.omega_switch());
+    CHECK(k.omega_switch() == Approx(k.dragFitCrossing()).epsilon(1e-15));
+    CHECK(std::abs(lowFit(k, k.omega_switch()) - highFit(k, k.omega_switch())) <=
+          kCrossingRelTol * lowFit(k, k.omega_switch()));
   }
   SECTION("an explicit omega_switch is kept") {
     const Model k = modelFromJson(R"({"pM0h": 7.0, "omega_switch": 900})");
-    CHECK(k.omega_switch == 900.0);
+    CHECK(k.omega_switch() == 900.0);
   }
   SECTION("drag fits that never cross need an explicit omega_switch") {
     const std::string msg = errorOf([] { modelFromJson(R"({"pM0h": 100})"); });
     CHECK_THAT(msg, Catch::Contains("omega_switch"));
-    CHECK(modelFromJson(R"({"pM0h": 100, "omega_switch": 800})").omega_switch == 800.0);
+    CHECK(modelFromJson(R"({"pM0h": 100, "omega_switch": 800})").omega_switch() == 800.0);
   }
   SECTION("the nlohmann::json overload") {
     const Model k = modelFromJson(nlohmann::json{{"m3", 0.03}, {"m4", 0.03}});
-    CHECK(k.m3 == 0.03);
-    CHECK(k.m4 == 0.03);
+    CHECK(k.m3() == 0.03);
+    CHECK(k.m4() == 0.03);
   }
 }
 
 TEST_CASE("round trip toJson -> modelFromJson reproduces every parameter exactly (identity)",
           "[io]") {
-  Model m;
   // Values that have no short decimal form, so that a lossy writer would show.
-  m.m1 = 1.0 / 3.0;
-  m.J13 = std::nextafter(0.0031, 1.0);
-  m.c2 = -1e-3 / 7.0;
-  m.pM1h = -0.02154 * (1 + 1e-15);
-  m.setOmegaSwitch(1046.5776665742942 + 1.0 / 9.0);  // given: written (a derived one is not)
-  m.phi3pp = M_PI / 7;
+  const Model m = Model().with([](ModelParameters& p) {
+    p.m1 = 1.0 / 3.0;
+    p.J13 = std::nextafter(0.0031, 1.0);
+    p.c2 = -1e-3 / 7.0;
+    p.pM1h = -0.02154 * (1 + 1e-15);
+    p.setOmegaSwitch(1046.5776665742942 + 1.0 / 9.0);  // given: written (a derived one is not)
+    p.phi3pp = M_PI / 7;
+  });
   const nlohmann::json j = toJson(m);
   // Every key is written.
 #define ACUAV_CHECK_KEY(name, def, kind) CHECK(j.contains(#name));
@@ -251,7 +251,7 @@ TEST_CASE("round trip toJson -> modelFromJson reproduces every parameter exactly
   CHECK(j.size() == acuav::io::detail::parameterNames().size());
 
   const Model back = modelFromJson(j.dump());
-#define ACUAV_CHECK_SAME(name, def, kind) CHECK(back.name == m.name);
+#define ACUAV_CHECK_SAME(name, def, kind) CHECK(back.name() == m.name());
   ACUAV_MODEL_PARAMETERS(ACUAV_CHECK_SAME)
 #undef ACUAV_CHECK_SAME
 
@@ -259,7 +259,7 @@ TEST_CASE("round trip toJson -> modelFromJson reproduces every parameter exactly
     TempFile f("roundtrip.json", "");
     acuav::io::saveModel(m, f.path);
     const Model fromFile = loadModel(f.path);
-#define ACUAV_CHECK_FILE(name, def, kind) CHECK(fromFile.name == m.name);
+#define ACUAV_CHECK_FILE(name, def, kind) CHECK(fromFile.name() == m.name());
     ACUAV_MODEL_PARAMETERS(ACUAV_CHECK_FILE)
 #undef ACUAV_CHECK_FILE
   }
@@ -494,7 +494,7 @@ TEST_CASE("the depth error names the keys down to the first array, at most 80 ch
     const std::string brackets(100000, '[');
     CHECK_THAT(errorOf([&] { modelFromJson("{\"m1\": \"" + brackets + "\"}"); }),
                Catch::StartsWith("parameter 'm1': expected a number, got string \"[[["));
-    CHECK(modelFromJson("// " + brackets + "\n{\"m1\": 0.6 /* " + brackets + " */}").m1 == 0.6);
+    CHECK(modelFromJson("// " + brackets + "\n{\"m1\": 0.6 /* " + brackets + " */}").m1() == 0.6);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "reference_kinematics.hpp"
 
@@ -63,7 +64,7 @@ double maxQddError(const acuav::Model& model, const acuav::LoadOptions& opts, un
     const acuav::VecQ<double> q = s.q, qd = s.qd;
     const acuav::VecTau<double> Q = s.tau;
     const ref::V10d expected = ref::forwardDynamicsLagrange(model, s.q, s.qd, s.tau, opts);
-    const ref::V10d lib = acuav::forwardDynamics(model, q, qd, Q, opts).qdd;
+    const ref::V10d lib = acuav::test::forwardDynamicsAt(model.withLoads(opts), q, qd, Q).qdd;
     const double err = relativeError(lib, expected);
     if (err > kQddRelTol) {
       INFO("state " << i << "\nq   = " << s.q.transpose() << "\nqd  = " << s.qd.transpose()
@@ -181,7 +182,7 @@ TEST_CASE("qdd equals Lagrange's equations (independent formulation), loads on, 
           "above omega_switch (high-speed drag fit)",
           "[lagrange]") {
   const acuav::Model model;
-  REQUIRE(model.omega_switch < 1100);
+  REQUIRE(model.omega_switch() < 1100);
   const double worst = maxQddError(model, acuav::LoadOptions{}, 2026, 1100, 1400, 40);
   WARN("loads on, |w| in [1100, 1400]: max relative qdd error vs Lagrange = " << worst);
   CHECK(worst <= kQddRelTol);
@@ -211,9 +212,10 @@ TEST_CASE("qdd equals Lagrange's equations (independent formulation), each load 
 TEST_CASE("qdd equals Lagrange's equations (independent formulation), physically consistent "
           "rotor inertia and gravity off",
           "[lagrange]") {
-  acuav::Model model;
-  model.J31 = model.J32 = model.J41 = model.J42 = 1.8e-5;  // J31 + J32 >= J33 (erratum 5)
-  model.g = 0;
+  const acuav::Model model = acuav::Model().with([](acuav::ModelParameters& p) {
+    p.J31 = p.J32 = p.J41 = p.J42 = 1.8e-5;  // J31 + J32 >= J33 (erratum 5)
+    p.g = 0;
+  });
   const double worst = maxQddError(model, acuav::LoadOptions{}, 2027, 400, 900, 40);
   WARN("consistent rotor inertia, g = 0: max relative qdd error vs Lagrange = " << worst);
   CHECK(worst <= kQddRelTol);

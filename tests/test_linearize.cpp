@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "dynamics_at.hpp"
 #include "acuav/analysis/linearize.hpp"
 #include "acuav/dynamics/trim.hpp"
 
@@ -22,7 +23,7 @@ using Jac = Eigen::Matrix<double, kNx + kNR, kNx + kNQ>;
 
 Stack evalPlant(const Model& m, const LoadOptions& L, const VecX& x, const VecTau<double>& u) {
   const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
-  const DynamicsResult r = forwardDynamics(m, q, qd, u, L);
+  const DynamicsResult r = acuav::test::forwardDynamicsAt(m.withLoads(L), q, qd, u);
   Stack s;
   s << qd, r.qdd, r.R;
   return s;
@@ -77,7 +78,7 @@ double worstRowError(const Jac& a, const Jac& b, int* where) {
 struct Hover {
   Model model;
   LoadOptions loads = LoadOptions::all();
-  HoverTrim trim = hoverTrim(model, loads);
+  HoverTrim trim = hoverTrim(model.withLoads(loads));
   VecX x;
   VecTau<double> u;
   Hover() {
@@ -102,7 +103,7 @@ TEST_CASE("linearize: A, B, dR/dx, dR/du equal central differences of forwardDyn
   const LoadOptions L = LoadOptions::all();
   const VecX x = genericState();
   const VecTau<double> u(0.01, -0.02, -0.61, 0.60);
-  PlantLinearizer lin(m, L);
+  PlantLinearizer lin(m.withLoads(L));
   PlantJacobians P;
   lin.compute(x, u, P);
   int row = -1;
@@ -117,7 +118,7 @@ TEST_CASE("linearize: A, B, dR/dx, dR/du equal central differences of forwardDyn
 
 TEST_CASE("linearize: A, B, dR/dx, dR/du equal (Richardson) central differences at the hover trim", "[linearize]") {
   const Hover h;
-  PlantLinearizer lin(h.model, h.loads);
+  PlantLinearizer lin(h.model.withLoads(h.loads));
   PlantJacobians P;
   lin.compute(h.x, h.u, P);
   int row = -1;
@@ -132,10 +133,10 @@ TEST_CASE("linearize: the structural zeros hold, and B's lower block equals G of
   const LoadOptions L = LoadOptions::all();
   for (const VecX& x : {genericState(), Hover().x}) {
     const VecTau<double> u(0.01, -0.02, -0.61, 0.60);
-    PlantLinearizer lin(m, L);
+    PlantLinearizer lin(m.withLoads(L));
     PlantJacobians P;
     lin.compute(x, u, P);
-    const AffineSplitTpl<double> a = affineSplit(m, VecQ<double>(x.head<kNq>()), VecQ<double>(x.tail<kNq>()), L);
+    const AffineSplitTpl<double> a = affineSplit(m.withLoads(L), VecQ<double>(x.head<kNq>()), VecQ<double>(x.tail<kNq>()));
     CHECK((P.B.bottomRows<kNq>() - a.G).cwiseAbs().maxCoeff() <= 1e-10 * a.G.cwiseAbs().maxCoeff());
     CHECK((P.dRdu - a.GR).cwiseAbs().maxCoeff() <= 1e-10 * a.GR.cwiseAbs().maxCoeff());
     CHECK(P.B.topRows<kNq>().isZero(0.0));
@@ -151,7 +152,7 @@ TEST_CASE("linearize: the structural zeros hold, and B's lower block equals G of
 
 TEST_CASE("linearize: f(x, u) = 0 at the hover trim, but for the rotor angles, which turn at omega", "[linearize]") {
   const Hover h;
-  const LinearModel lm = linearize(h.model, h.x, h.u, LinearizeOptions{h.loads, {}, {}, false, {}});
+  const LinearModel lm = linearize(h.model, h.x, h.u, LinearizeOptions{{}, {}, false, {}});
   for (int i = 0; i < kNx; ++i) {
     if (i == kTheta3 || i == kTheta4) continue;
     INFO(stateNames()[static_cast<std::size_t>(i)]);
@@ -164,7 +165,6 @@ TEST_CASE("linearize: f(x, u) = 0 at the hover trim, but for the rotor angles, w
 TEST_CASE("linearize: the tilt servo closes A + B K, equal to central differences of f(x, u0 + K x)", "[linearize]") {
   const Hover h;
   LinearizeOptions opt;
-  opt.loads = h.loads;
   opt.modal = false;
   opt.tilt_servo = TiltServoGains{2.0, 0.5};
   const VecX x = genericState();
@@ -193,7 +193,6 @@ TEST_CASE("linearize: the tilt servo closes A + B K, equal to central difference
 TEST_CASE("linearize: --remove drops rows and columns by CSV name, unknown names are rejected", "[linearize]") {
   const Hover h;
   LinearizeOptions opt;
-  opt.loads = h.loads;
   opt.modal = false;
   const LinearModel full = linearize(h.model, h.x, h.u, opt);
   opt.remove = {"x", "y", "phi3p", "theta3", "theta4"};

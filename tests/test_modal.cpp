@@ -43,11 +43,10 @@ double worstEigenResidual(const Eigen::MatrixXd& A, const ModalAnalysis& ma) {
 LinearModel hoverModel(std::optional<TiltServoGains> servo, std::vector<std::string> remove = {}) {
   const Model m;
   const LoadOptions L = LoadOptions::all();
-  const HoverTrim t = hoverTrim(m, L);
+  const HoverTrim t = hoverTrim(m.withLoads(L));
   VecQ<double> q, qd;
   hoverState(t, q, qd);
   LinearizeOptions opt;
-  opt.loads = L;
   opt.tilt_servo = servo;
   opt.remove = std::move(remove);
   return linearize(m, stackState(q, qd), VecTau<double>(0, 0, t.T233, t.T243), opt);

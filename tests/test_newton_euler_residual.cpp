@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "taylor_reference.hpp"
 
@@ -16,7 +17,7 @@ using M3d = Eigen::Matrix3d;
 
 double dragFit(const acuav::Model& m, double w) {
   const double a = std::abs(w);
-  return a <= m.omega_switch ? m.pM2 * a * a + m.pM1 * a : m.pM2h * a * a + m.pM1h * a + m.pM0h;
+  return a <= m.omega_switch() ? m.pM2() * a * a + m.pM1() * a : m.pM2h() * a * a + m.pM1h() * a + m.pM0h();
 }
 
 struct Residuals {
@@ -40,7 +41,7 @@ Residuals worldResiduals(const acuav::Model& m, const Vq& q, const Vq& qd, const
 
   // Loads in F0.
   const double w3 = qd[8], w4 = qd[9];
-  const double L3 = m.pF2 * w3 * w3 + m.pF1 * std::abs(w3), L4 = m.pF2 * w4 * w4 + m.pF1 * std::abs(w4);
+  const double L3 = m.pF2() * w3 * w3 + m.pF1() * std::abs(w3), L4 = m.pF2() * w4 * w4 + m.pF1() * std::abs(w4);
   const V3d FL3 = opt.lift ? V3d(L3 * u32) : V3d::Zero();
   const V3d FL4 = opt.lift ? V3d(L4 * u32) : V3d::Zero();
   const auto sgn = [](double x) { return double((x > 0) - (x < 0)); };
@@ -48,25 +49,25 @@ Residuals worldResiduals(const acuav::Model& m, const Vq& q, const Vq& qd, const
   const V3d MD4 = opt.drag_moment ? V3d(-sgn(w4) * dragFit(m, w4) * u32) : V3d::Zero();
   V3d F1 = V3d::Zero(), M1 = V3d::Zero();
   if (opt.downwash) {
-    const double hz = m.h1 / 2 + m.h0 + m.l0 + (m.tp + m.hf) / 2;
-    const double fdw = 50 * m.CD * m.lf * m.hf * (L3 + L4) / (M_PI * hz * hz);
+    const double hz = m.h1() / 2 + m.h0() + m.l0() + (m.tp() + m.hf()) / 2;
+    const double fdw = 50 * m.CD() * m.lf() * m.hf() * (L3 + L4) / (M_PI * hz * hz);
     for (int k = 0; k < 4; ++k) {
       const V3d n = C01 * acuav::Rz(k * M_PI / 2) * V3d::UnitX();
       const double proj = (-u32).dot(n);
       if (proj >= 0) continue;
       const V3d F = fdw * proj * n;
-      const V3d p = rC1 - (m.c1 + (m.tp + m.hf) / 2) * u31 + m.b0 * n;
+      const V3d p = rC1 - (m.c1() + (m.tp() + m.hf()) / 2) * u31 + m.b0() * n;
       F1 += F;
       M1 += (p - rC1).cross(F);
     }
   }
-  if (opt.damping) M1 -= m.Kd * (qd[3] * C01.col(0) + qd[4] * C01.col(1));
+  if (opt.damping) M1 -= m.Kd() * (qd[3] * C01.col(0) + qd[4] * C01.col(1));
   if (opt.translational_drag) {
     const V3d v = ref::firstV(f.r[0]);
-    F1 -= m.cDrag * v.norm() * v;
+    F1 -= m.cDrag() * v.norm() * v;
   }
 
-  const std::array<double, 4> mass = {m.m1, m.m2, m.m3, m.m4};
+  const std::array<double, 4> mass = {m.m1(), m.m2(), m.m3(), m.m4()};
   const std::array<M3d, 4> Jb = {m.J1(), m.J2(), m.J3(), m.J4()};
   const std::array<const ref::M3*, 4> C = {&f.C01, &f.C02, &f.C03, &f.C04};
   std::array<V3d, 4> a, dH;
@@ -77,7 +78,7 @@ Residuals worldResiduals(const acuav::Model& m, const Vq& q, const Vq& qd, const
     const V3d w = ref::omegaWorld(*C[b]), al = ref::alphaWorld(*C[b]);
     dH[b] = Jw * al + w.cross(Jw * w);  // Euler's equation about the mass centre, in F0
   }
-  const V3d g = -m.g * e3;
+  const V3d g = -m.g() * e3;
   std::array<V3d, 5> fr = {
       mass[0] * a[0] - (-F1c + mass[0] * g + F1),            // (3.3)
       F1c - Fc2,                                             // (3.4) cross-link
@@ -121,7 +122,7 @@ TEST_CASE("Newton-Euler residual in F0 with the solved qdd and R is zero, loads 
     acuav::VecTau<double> Q;
     randomState(rng, q, qd, Q);
     const acuav::LoadOptions opt = (t % 2) ? acuav::LoadOptions{} : acuav::LoadOptions::none();
-    const auto res = acuav::forwardDynamics(m, q, qd, Q, opt);
+    const auto res = acuav::test::forwardDynamicsAt(m.withLoads(opt), q, qd, Q);
     const Residuals r = worldResiduals(m, q, qd, res.qdd, Q, res.R, opt);
     worst_f = std::max(worst_f, r.force);
     worst_m = std::max(worst_m, r.moment);
@@ -139,12 +140,12 @@ TEST_CASE("Each load switch changes the dynamics, and the residual holds for it 
   Vq q, qd;
   acuav::VecTau<double> Q;
   randomState(rng, q, qd, Q);
-  const auto base = acuav::forwardDynamics(m, q, qd, Q, acuav::LoadOptions::none());
+  const auto base = acuav::test::forwardDynamicsAt(m.withLoads(acuav::LoadOptions::none()), q, qd, Q);
   for (int which = 0; which < 5; ++which) {
     acuav::LoadOptions opt = acuav::LoadOptions::none();
     bool* flags[5] = {&opt.lift, &opt.drag_moment, &opt.downwash, &opt.damping, &opt.translational_drag};
     *flags[which] = true;
-    const auto res = acuav::forwardDynamics(m, q, qd, Q, opt);
+    const auto res = acuav::test::forwardDynamicsAt(m.withLoads(opt), q, qd, Q);
     INFO("load switch " << which);
     REQUIRE((res.qdd - base.qdd).norm() > 1e-6);
     const Residuals r = worldResiduals(m, q, qd, res.qdd, Q, res.R, opt);

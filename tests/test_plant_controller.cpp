@@ -110,7 +110,7 @@ TEST_CASE("acuav params: every parameter, Table 6.1 without a scenario, omega_sw
   std::size_t count = 0;
 #define ACUAV_TEST_FIELD(name, def, kind) \
   ++count;                                \
-  CHECK(t["plant"][#name] == json(m.name));
+  CHECK(t["plant"][#name] == json(m.name()));
   ACUAV_MODEL_PARAMETERS(ACUAV_TEST_FIELD)
 #undef ACUAV_TEST_FIELD
   CHECK(t["plant"].size() == count);
@@ -146,7 +146,7 @@ TEST_CASE("acuav simulate --set params.m1: the summary and metrics.json name m1 
   m = json::parse(acuav::test::readText(file("m.json")))["model_differences"];
   CHECK(m.size() == 4);
   const acuav::Model nominal;
-  const double mass[] = {nominal.m1, nominal.m2, nominal.m3, nominal.m4};
+  const double mass[] = {nominal.m1(), nominal.m2(), nominal.m3(), nominal.m4()};
   for (int k = 0; k < 4; ++k) {
     CHECK(m[kMasses[k]]["plant"].get<double>() == mass[k]);
     CHECK(m[kMasses[k]]["controller"].get<double>() == mass[k] * 1.1);
@@ -157,7 +157,7 @@ TEST_CASE("acuav simulate --set params.m1..m4 = m/1.1 with the controller left n
           "error equals the closed form Kd g (1 - 1/1.1) / Ki", "[cli][params][control]") {
   if (!acuav::test::haveCli()) return;
   const acuav::Model nominal;
-  const double mass[] = {nominal.m1, nominal.m2, nominal.m3, nominal.m4};
+  const double mass[] = {nominal.m1(), nominal.m2(), nominal.m3(), nominal.m4()};
   std::string sets;
   for (int k = 0; k < 4; ++k) sets += std::string(" --set params.") + kMasses[k] + "=" + g17(mass[k] / 1.1);
   const Run r = cli("simulate --scenario altitude-yaw" + sets + " --metrics - --out '" + file("cf.csv") + "'");
@@ -166,7 +166,7 @@ TEST_CASE("acuav simulate --set params.m1..m4 = m/1.1 with the controller left n
   const json m = json::parse(r.out);
   // The gains of examples/scenarios/altitude_yaw.json (Eq. 6.3).
   const double kd = 98.4643, ki = 33457.1247;
-  const double predicted = kd * nominal.g * (1 - 1 / 1.1) / ki;
+  const double predicted = kd * nominal.g() * (1 - 1 / 1.1) / ki;
   // Converged by t = 10 s to well below 1e-6 of the error (the stationary rows of
   // test_control_scenarios.cpp); with the controller following the plant the error would be 0.
   CHECK(m["metrics"]["z_final"].get<double>() == Approx(predicted).epsilon(1e-6));
@@ -208,13 +208,13 @@ TEST_CASE("acuav sweep --vary PATH*=SPEC and PATH+=SPEC: the value used is the s
   CHECK_THAT(s.first, Contains(" vary=params.m1*=" + g17(0.9) + "," + g17(1.1) + " vary=model.m2+=" + g17(0.01)));
   REQUIRE(s.rows.size() == 2);
   const acuav::Model m;
-  CHECK(s.at(0, "params.m1") == g17(m.m1 * 0.9));
-  CHECK(s.at(1, "params.m1") == g17(m.m1 * 1.1));
-  CHECK(s.at(1, "plant:m1") == g17(m.m1 * 1.1));
-  CHECK(s.at(1, "controller:m1") == g17(m.m1));
-  CHECK(s.at(0, "model.m2") == g17(m.m2 + 0.01));
-  CHECK(s.at(0, "plant:m2") == g17(m.m2 + 0.01));
-  CHECK(s.at(0, "controller:m2") == g17(m.m2 + 0.01));
+  CHECK(s.at(0, "params.m1") == g17(m.m1() * 0.9));
+  CHECK(s.at(1, "params.m1") == g17(m.m1() * 1.1));
+  CHECK(s.at(1, "plant:m1") == g17(m.m1() * 1.1));
+  CHECK(s.at(1, "controller:m1") == g17(m.m1()));
+  CHECK(s.at(0, "model.m2") == g17(m.m2() + 0.01));
+  CHECK(s.at(0, "plant:m2") == g17(m.m2() + 0.01));
+  CHECK(s.at(0, "controller:m2") == g17(m.m2() + 0.01));
 }
 
 TEST_CASE("acuav sweep: the summary line gives the pass rate with its Wilson 95 % interval written out in the "

@@ -37,7 +37,7 @@ Eigen::Matrix<double, acuav::kNq, acuav::kNeq> kaneProjection(const acuav::Model
   using namespace acuav;
   Eigen::Matrix<double, kNq, kNeq> P;
   const Eigen::Matrix3d Cc1 = k.C1c.transpose();
-  const Eigen::Vector3d rC1Q(0, 0, m.l0 - m.c1);
+  const Eigen::Vector3d rC1Q(0, 0, m.l0() - m.c1());
   const Mat3x10<double> VQ1 = k.V[kB1] - ssm(rC1Q) * k.Omega[kB1];  // v_Q = v_C1 + w1 x r_C1Q
   Mat3x10<double> Wc = Cc1 * k.Omega[kB1];
   Wc(2, kPhi3) += 1.0;
@@ -59,14 +59,14 @@ TEST_CASE("reduced dynamics agrees with the 30x30 augmented system (independent 
           "[reduced]") {
   const acuav::Model model;
   std::mt19937 rng(20240611);
-  acuav::ReducedWorkspace rws;
+  acuav::Data rws;
   acuav::DenseDynamicsWorkspaceTpl<double> dws;
   double worst = 0;
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);
     for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
-      const Vq ref = acuav::forwardDynamicsDense(model, s.q, s.qd, s.Q, opt, dws).qdd;
-      const Vq qdd = acuav::reducedDynamics(model, s.q, s.qd, s.Q, opt, rws);
+      const Vq ref = acuav::forwardDynamicsDense(model.withLoads(opt), s.q, s.qd, s.Q, dws).qdd;
+      const Vq qdd = acuav::reducedDynamics(model.withLoads(opt), rws, s.q, s.qd, s.Q);
       const double e = relErr(qdd, ref);
       worst = std::max(worst, e);
       INFO("state " << n << " loads " << (opt.lift ? "on" : "off") << ": rel. error " << e);
@@ -87,8 +87,8 @@ TEST_CASE("Kane projection of the 30x30 equations: P [N -D] = [M 0], P A = S, P 
   std::mt19937 rng(7);
   for (int n = 0; n < 50; ++n) {
     const RandomState s = randomState(rng);
-    ReducedWorkspace ws;
-    prepareReducedDynamics(model, s.q, s.qd, LoadOptions::all(), ws);
+    Data ws;
+    prepareReducedDynamics(model, ws, s.q, s.qd);
     AugmentedSystemTpl<double> sys;
     assembleAugmentedMatrix(model, ws.kin, ws.loads, sys);
     const auto P = kaneProjection(model, ws.kin);
@@ -112,7 +112,7 @@ TEST_CASE("Kane projection of the 30x30 equations: P [N -D] = [M 0], P A = S, P 
     const Eigen::LLT<Eigen::Matrix<double, kNq, kNq>> llt(M);
     REQUIRE(llt.info() == Eigen::Success);
     const Vq rhs = h + generalizedActuation(s.Q);
-    const Vq qdd = reducedDynamics(model, s.q, s.qd, s.Q, LoadOptions::all(), ws);
+    const Vq qdd = reducedDynamics(model, ws, s.q, s.qd, s.Q);
     CHECK(relErr(qdd, llt.solve(rhs)) <= kAgreeTol);
     // The 5x5 attitude Schur complement built directly (two-body form) equals the one of M
     // after eliminating translations {x, y, z} and rotor spins {theta3, theta4}.
@@ -150,9 +150,9 @@ TEST_CASE("reduced dynamics passes Eigen::AutoDiffScalar: dqdd/dQ equals G of th
       qd[i].derivatives().setZero();
     }
     for (int i = 0; i < kNQ; ++i) Q[i] = AD(s.Q[i], kNQ, i);
-    ReducedWorkspaceTpl<AD> ws;
-    const VecQ<AD> qdd = reducedDynamics(model.cast<AD>(), q, qd, Q, LoadOptions::all(), ws);
-    const AffineSplitTpl<double> split = affineSplit(model, s.q, s.qd, LoadOptions::all());
+    DataTpl<AD> ws;
+    const VecQ<AD> qdd = reducedDynamics(model.cast<AD>(), ws, q, qd, Q);
+    const AffineSplitTpl<double> split = affineSplit(model, s.q, s.qd);
     Eigen::Matrix<double, kNq, kNQ> G;
     Vq val;
     for (int i = 0; i < kNq; ++i) {
@@ -169,30 +169,23 @@ TEST_CASE("reduced dynamics has the input checks of forwardDynamics", "[reduced]
   const Model model;
   Vq q = Vq::Zero(), qd = Vq::Zero();
   Vt Q = Vt::Zero();
-  ReducedWorkspace ws;
+  Data ws;
   SECTION("non-finite input names the vector and the index") {
     q[kPhi2] = std::numeric_limits<double>::quiet_NaN();
-    REQUIRE_THROWS_WITH(reducedDynamics(model, q, qd, Q, {}, ws), Catch::Contains("q[6]"));
+    REQUIRE_THROWS_WITH(reducedDynamics(model, ws, q, qd, Q), Catch::Contains("q[6]"));
     q[kPhi2] = 0;
     qd[kTheta4] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), std::invalid_argument);
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), std::invalid_argument);
     qd[kTheta4] = 0;
     Q[kT243] = std::numeric_limits<double>::quiet_NaN();
-    REQUIRE_THROWS_WITH(reducedDynamics(model, q, qd, Q, {}, ws), Catch::Contains("Q[3]"));
+    REQUIRE_THROWS_WITH(reducedDynamics(model, ws, q, qd, Q), Catch::Contains("Q[3]"));
   }
   SECTION("gimbal lock of the base") {
     q[kPitch] = 1.5707963267948966;
-    REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), SingularConfigurationError);
-  }
-  SECTION("a negative inertia: refused by the model check at the entry point, naming it") {
-    Model bad;
-    bad.J23 = -1.0;
-    q[kPhi2] = 0.3;
-    REQUIRE_THROWS_AS(reducedDynamics(bad, q, qd, Q, {}, ws), InvalidParameterError);
-    REQUIRE_THROWS_WITH(reducedDynamics(bad, q, qd, Q, {}, ws), Catch::Contains("'J23'"));
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("a non-finite result") {
     qd[kRoll] = 1e200;  // finite input whose squares overflow
-    REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), SingularConfigurationError);
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
 }

@@ -96,7 +96,7 @@ TEST_CASE("acuav simulate --scenario hover writes the CSV of docs/scenarios.md a
   // theta4_dot at the trim: the root of 2 (pF2 w^2 + pF1 w) = m g (Eq. 3.48, two rotors carry
   // the weight; Table 6.1), 627.7892708527... rad/s, written with 17 significant digits.
   const acuav::Model m;
-  const double w = (-m.pF1 + std::sqrt(m.pF1 * m.pF1 + 2 * m.pF2 * m.totalMass() * m.g)) / (2 * m.pF2);
+  const double w = (-m.pF1() + std::sqrt(m.pF1() * m.pF1() + 2 * m.pF2() * m.totalMass() * m.g())) / (2 * m.pF2());
   std::size_t pos = 0;
   for (int i = 0; i < 20; ++i) pos = row0.find(',', pos) + 1;  // column 20: theta4_dot
   const std::string field = row0.substr(pos, row0.find(',', pos) - pos);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "dynamics_at.hpp"
 #include "acuav/io/scenario_json.hpp"
 #include "acuav/scenario/run.hpp"
 #include "acuav/io/trajectory_csv.hpp"
@@ -95,8 +96,7 @@ TEST_CASE("acuav simulate --stewart: legs equal Eq. (5.39) in closed form at the
   REQUIRE(t.header.back() == "f_defined");
   REQUIRE(t.header[ns - 20] == "F1c1");
 
-  acuav::Model model;
-  model.phi3pp = phi3pp;
+  const acuav::Model model = acuav::Model().with([&](acuav::ModelParameters& p) { p.phi3pp = phi3pp; });
   const acuav::stewart::Geometry g = acuav::stewart::Geometry::fromModel(model);
   // Row 0 is the hover pose phi2 = phi3 = 0: s = sqrt(l0^2 + b0^2 + d0^2 - 2 b0 d0 cos phi3'').
   const double s0 = std::sqrt(g.l0 * g.l0 + g.b0 * g.b0 + g.d0 * g.d0 - 2 * g.b0 * g.d0 * std::cos(phi3pp));
@@ -113,7 +113,7 @@ TEST_CASE("acuav simulate --stewart: legs equal Eq. (5.39) in closed form at the
     }
     for (int k = 0; k < 4; ++k) Q[k] = row[21 + k];
     const acuav::stewart::Legs legs = acuav::stewart::computeLegs(g, qv[acuav::kPhi2], qv[acuav::kPhi3]);
-    const acuav::DynamicsResult dr = acuav::forwardDynamics(model, qv, qdv, Q);
+    const acuav::DynamicsResult dr = acuav::test::forwardDynamicsAt(model, qv, qdv, Q);
     const acuav::Vec3<double> f = acuav::stewart::legForces(g, legs, acuav::stewart::m1cFromReactions(dr.R, Q));
     for (int k = 0; k < 3; ++k) {
       CHECK(row[ns + k] == Approx(legs.s[k]).epsilon(1e-14));

@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "dynamics_at.hpp"
 #include "acuav/integration/cvode.hpp"
 #include "acuav/integration/cvode_jacobian.hpp"
 #include "acuav/integration/rk4.hpp"
@@ -76,7 +77,7 @@ TEST_CASE("An exception of the actuation comes out of integrate() unchanged, and
   for (const auto jac : {CvodeJacobian::kDifferenceQuotient, CvodeJacobian::kExact}) {
     CvodeOptions opt;
     opt.jacobian = jac;
-    CvodeIntegrator<ThrowingTorque> sim(m, Q, LoadOptions::all(), opt);
+    CvodeIntegrator<ThrowingTorque> sim(m, Q, opt);
     if (jac == CvodeJacobian::kExact) useExactJacobian(sim);
     long rows = 0;
     auto count = [&](double, const VecX&) { ++rows; };
@@ -93,7 +94,7 @@ TEST_CASE("An exception of the actuation comes out of integrate() unchanged, and
 
 TEST_CASE("An exception of an event function or of the dynamics comes out of integrate() unchanged", "[sim][cvode][errors]") {
   const Model m;
-  CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{}, LoadOptions::none());
+  CvodeIntegrator<ConstantTorque> sim(m.withLoads(LoadOptions::none()), ConstantTorque{});
   Events ev;
   ev.add("throws", [](double t, const VecQ<double>&, const VecQ<double>&) -> double {
     if (t > 0.1) throw std::logic_error("event function failed");
@@ -114,7 +115,7 @@ TEST_CASE("A forced CVODE failure (max_steps 5) throws CvodeError naming CV_TOO_
   const Model m;
   CvodeOptions opt;
   opt.max_steps = 5;
-  CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{VecTau<double>(0.01, 0.01, -0.6, 0.6)}, LoadOptions::all(), opt);
+  CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{VecTau<double>(0.01, 0.01, -0.6, 0.6)}, opt);
   auto none = [](double, const VecX&) {};
   try {
     sim.integrate(0.0, test::randomState(11u), {0.0, 1.0}, none);
@@ -141,7 +142,7 @@ TEST_CASE("Step budget: a budget of exactly the steps a run takes gives the same
   auto run = [&](long budget, Trajectory& rows) {
     CvodeOptions opt;
     opt.max_total_steps = budget;
-    CvodeIntegrator<ConstantTorque> sim(m, Q, LoadOptions::all(), opt);
+    CvodeIntegrator<ConstantTorque> sim(m, Q, opt);
     try {
       sim.integrate(0.0, x0, times, rows);
     } catch (const StepBudgetError& e) {
@@ -155,7 +156,7 @@ TEST_CASE("Step budget: a budget of exactly the steps a run takes gives the same
   };
   Trajectory full;
   REQUIRE(run(kDefaultMaxTotalSteps, full));
-  CvodeIntegrator<ConstantTorque> probe(m, Q, LoadOptions::all());
+  CvodeIntegrator<ConstantTorque> probe(m, Q);
   const long n = probe.integrate(0.0, x0, times, [](double, const VecX&) {}).stats.steps;
   REQUIRE(n > 50);  // several output intervals need steps: the remainder is set more than once
   Trajectory exact, short_of_one;
@@ -182,7 +183,7 @@ TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t an
       return VecTau<double>(0, t > 0.05 ? 1e306 : 0.0, 0, 0);
     }
   };
-  CvodeIntegrator<Huge> blow(m, Huge{}, LoadOptions::none());
+  CvodeIntegrator<Huge> blow(m.withLoads(LoadOptions::none()), Huge{});
   bool all_finite = true;
   auto check_rows = [&](double, const VecX& xi) { all_finite = all_finite && xi.allFinite(); };
   // The RHS refuses the overflowing accelerations (reducedDynamics: "non-finite result"), or
@@ -197,7 +198,7 @@ TEST_CASE("Exact Jacobian (AutoDiff) equals central differences of the RHS at a 
   const Model m;
   const ConstantTorque Q{VecTau<double>(0.01, 0.02, -0.6, 0.62)};
   auto fd = [&](const LoadOptions& loads, const VecX& x0) {
-    CvodeIntegrator<ConstantTorque> sim(m, Q, loads);
+    CvodeIntegrator<ConstantTorque> sim(m.withLoads(loads), Q);
     MatX J;
     for (int j = 0; j < kNx; ++j) {
       const double h = 1e-6 * std::max(1.0, std::abs(x0[j]));
@@ -212,18 +213,18 @@ TEST_CASE("Exact Jacobian (AutoDiff) equals central differences of the RHS at a 
   };
   // Generic state, all loads.
   const VecX x1 = test::randomState(99u);
-  StateJacobian<ConstantTorque> jac_all(m, LoadOptions::all());
+  StateJacobian<ConstantTorque> jac_all(m);
   ConstantTorque Qc = Q;
   const MatX J1 = jac_all(Qc, 0.0, x1);
   CHECK((J1 - fd(LoadOptions::all(), x1)).cwiseAbs().maxCoeff() <= 1e-6 * J1.cwiseAbs().maxCoeff());
   // Hover: many exact zeros. Downwash off, since its fins switch on at zero tilt (a kink).
   LoadOptions nodw;
   nodw.downwash = false;
-  const HoverTrim trim = hoverTrim(m, nodw);
+  const HoverTrim trim = hoverTrim(m.withLoads(nodw));
   VecQ<double> q, qd;
   hoverState(trim, q, qd);
   const VecX x2 = stackState(q, qd);
-  StateJacobian<ConstantTorque> jac_h(m, nodw);
+  StateJacobian<ConstantTorque> jac_h(m.withLoads(nodw));
   const MatX J2 = jac_h(Qc, 0.0, x2);
   CHECK((J2 - fd(nodw, x2)).cwiseAbs().maxCoeff() <= 1e-6 * J2.cwiseAbs().maxCoeff());
 }
@@ -233,7 +234,7 @@ TEST_CASE("Exact Jacobian of a state-dependent torque (differences of Q) matches
   const Model m;
   const VecX x = test::randomState(123u);
   TiltPd Q;
-  StateJacobian<TiltPd> jac(m, LoadOptions::all());
+  StateJacobian<TiltPd> jac(m);
   static_assert(!StateJacobian<TiltPd>::kActuationDifferentiable, "double-only callable");
   static_assert(StateJacobian<ConstantTorque>::kActuationDifferentiable, "template callable");
   const MatX J = jac(Q, 0.0, x);
@@ -260,7 +261,7 @@ TEST_CASE("forwardDynamics<AutoDiffScalar> at hover matches central differences,
   const Model m;
   LoadOptions nodw;
   nodw.downwash = false;
-  const HoverTrim trim = hoverTrim(m, nodw);
+  const HoverTrim trim = hoverTrim(m.withLoads(nodw));
   VecQ<double> q, qd;
   hoverState(trim, q, qd);
   const VecTau<double> Q(0, 0, trim.T233, trim.T243);
@@ -270,13 +271,13 @@ TEST_CASE("forwardDynamics<AutoDiffScalar> at hover matches central differences,
     qa[i] = AD(q[i], kNq, i);
     qda[i] = AD(qd[i], VecQ<double>::Zero());
   }
-  const auto r = forwardDynamics(mad, qa, qda, VecTau<AD>(Q.cast<AD>()), nodw);
+  const auto r = acuav::test::forwardDynamicsAt(mad.withLoads(nodw), qa, qda, VecTau<AD>(Q.cast<AD>()));
   double worst = 0;
   for (int j = 0; j < kNq; ++j) {
     VecQ<double> qp = q, qm = q;
     qp[j] += 1e-6;
     qm[j] -= 1e-6;
-    const VecQ<double> col = (forwardDynamics(m, qp, qd, Q, nodw).qdd - forwardDynamics(m, qm, qd, Q, nodw).qdd) / 2e-6;
+    const VecQ<double> col = (acuav::test::forwardDynamicsAt(m.withLoads(nodw), qp, qd, Q).qdd - acuav::test::forwardDynamicsAt(m.withLoads(nodw), qm, qd, Q).qdd) / 2e-6;
     for (int i = 0; i < kNq; ++i) worst = std::max(worst, std::abs(r.qdd[i].derivatives()[j] - col[i]));
   }
   INFO("largest |d qdd / d q| error of the AutoDiff solve: " << worst);
@@ -296,7 +297,7 @@ std::pair<IntegratorStats, IntegratorStats> runAgainstExact(CvodeJacobian jacobi
   dq.jacobian = jacobian;
   CvodeOptions ex = dq;
   ex.jacobian = CvodeJacobian::kExact;
-  CvodeIntegrator<ConstantTorque> a(m, Q, {}, dq), b(m, Q, {}, ex);
+  CvodeIntegrator<ConstantTorque> a(m, Q, dq), b(m, Q, {}, ex);
   useExactJacobian(b);
   Trajectory ta, tb;
   a.integrate(0, x0, outputTimes(0, 1, 0.5), ta);
@@ -327,8 +328,8 @@ TEST_CASE("Scaled difference quotients equal the exact (AutoDiff) Jacobian withi
           "and leave the state unchanged (derivative, an independent formulation)", "[sim][jacobian]") {
   const Model m;
   const ConstantTorque Q{VecTau<double>(0.01, 0.02, -0.6, 0.62)};
-  CvodeIntegrator<ConstantTorque> sim(m, Q, LoadOptions::all());
-  StateJacobian<ConstantTorque> exact(m, LoadOptions::all());
+  CvodeIntegrator<ConstantTorque> sim(m, Q);
+  StateJacobian<ConstantTorque> exact(m);
   ConstantTorque Qc = Q;
   for (unsigned seed : {99u, 7u}) {
     VecX x = test::randomState(seed);
@@ -357,9 +358,9 @@ TEST_CASE("A torque step at a breakpoint: CVODE restarts there and agrees with R
   CvodeOptions opt;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
-  CvodeIntegrator<Step> cv(m, Step{}, {}, opt);
+  CvodeIntegrator<Step> cv(m, Step{}, opt);
   cv.setBreakpoints({0.3});
-  Rk4Integrator<Step> rk(m, Step{}, {}, Rk4Options{2e-4});
+  Rk4Integrator<Step> rk(m, Step{}, Rk4Options{2e-4});
   rk.setBreakpoints({0.3});
   Trajectory a, b;
   const IntegrationResult ra = cv.integrate(0, x0, outputTimes(0, 0.6, 0.1), a);
@@ -374,10 +375,10 @@ TEST_CASE("Bad options and requests are rejected with std::invalid_argument nami
   const Model m;
   CvodeOptions bad;
   bad.rtol = 0;
-  CHECK_THROWS_WITH((CvodeIntegrator<ConstantTorque>(m, ConstantTorque{}, {}, bad)), Contains("rtol"));
+  CHECK_THROWS_WITH((CvodeIntegrator<ConstantTorque>(m, ConstantTorque{}, bad)), Contains("rtol"));
   bad = CvodeOptions{};
   bad.max_steps = 0;
-  CHECK_THROWS_WITH((CvodeIntegrator<ConstantTorque>(m, ConstantTorque{}, {}, bad)), Contains("max_steps"));
+  CHECK_THROWS_WITH((CvodeIntegrator<ConstantTorque>(m, ConstantTorque{}, bad)), Contains("max_steps"));
   CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{});
   auto none = [](double, const VecX&) {};
   CHECK_THROWS_WITH(sim.integrate(0.0, VecX::Zero(), {0.5, 0.2}, none), Contains("t_out[1]"));

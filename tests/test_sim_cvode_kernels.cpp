@@ -192,7 +192,7 @@ struct OpenLoopRun {
     o.jacobian = jac;
     o.nonlinear_solver = nls;
     o.optimized_kernels = kernels;
-    CvodeIntegrator<io::TorqueSchedule> sim(s.model, s.torques, s.loads, o);
+    CvodeIntegrator<io::TorqueSchedule> sim(s.model, s.torques, o);
     if (jac == CvodeJacobian::kExact) useExactJacobian(sim);
     sim.setBreakpoints(s.torques.breakpoints());
     sim.setEvents(s.events.build());

@@ -20,7 +20,7 @@ double relativeEnergyDrift(const Model& m, double rtol, const VecX& x0) {
   CvodeOptions opt;
   opt.rtol = rtol;
   opt.atol = rtol * 1e-2;
-  CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{}, LoadOptions::none(), opt);
+  CvodeIntegrator<ConstantTorque> sim(m.withLoads(LoadOptions::none()), ConstantTorque{}, opt);
   Trajectory tr;
   sim.integrate(0.0, x0, outputTimes(0.0, 10.0, 0.05), tr);
   const double e0 = test::mechanicalEnergy(m, x0).total();

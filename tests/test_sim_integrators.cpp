@@ -82,11 +82,11 @@ TEST_CASE("CVODE BDF at rtol 1e-10 and RK4 at h = 2e-4 agree to 1e-7 on a 2 s fr
   CvodeOptions opt;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
-  CvodeIntegrator<ConstantTorque> cvode(model, Q, LoadOptions::all(), opt);
+  CvodeIntegrator<ConstantTorque> cvode(model, Q, opt);
   Trajectory a;
   const IntegrationResult ra = cvode.integrate(0.0, x0, times, a);
 
-  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{2e-4});
+  Rk4Integrator<ConstantTorque> rk4(model, Q, Rk4Options{2e-4});
   Trajectory b;
   const IntegrationResult rb = rk4.integrate(0.0, x0, times, b);
 
@@ -120,9 +120,9 @@ TEST_CASE("CVODE Adams (Newton and fixed point) agrees with BDF at rtol 1e-10 (i
   CvodeOptions fixed = adams;
   fixed.nonlinear_solver = CvodeNonlinearSolver::kFixedPoint;
   Trajectory tb, ta, tf;
-  CvodeIntegrator<ConstantTorque>(model, Q, {}, bdf).integrate(0.0, x0, times, tb);
-  CvodeIntegrator<ConstantTorque>(model, Q, {}, adams).integrate(0.0, x0, times, ta);
-  CvodeIntegrator<ConstantTorque> sf(model, Q, {}, fixed);
+  CvodeIntegrator<ConstantTorque>(model, Q, bdf).integrate(0.0, x0, times, tb);
+  CvodeIntegrator<ConstantTorque>(model, Q, adams).integrate(0.0, x0, times, ta);
+  CvodeIntegrator<ConstantTorque> sf(model, Q, fixed);
   sf.integrate(0.0, x0, times, tf);
   CHECK(sf.stats().jacobian_evals == 0);
   for (std::size_t i = 0; i < times.size(); ++i) {
@@ -134,7 +134,7 @@ TEST_CASE("CVODE Adams (Newton and fixed point) agrees with BDF at rtol 1e-10 (i
 TEST_CASE("RK4 step makes exactly four RHS calls and no heap allocation (allocation counter)", "[sim][rk4]") {
   const Model model;
   const ConstantTorque Q{VecTau<double>(0, 0, -0.6, 0.6)};
-  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{1e-3});
+  Rk4Integrator<ConstantTorque> rk4(model, Q, Rk4Options{1e-3});
   VecX x = test::randomState(3u);
   rk4.step(0.0, x, 1e-3);  // warm-up
   rk4.resetStats();
@@ -150,7 +150,7 @@ TEST_CASE("RK4 step makes exactly four RHS calls and no heap allocation (allocat
 TEST_CASE("RK4 lands exactly on output times off its grid and on breakpoints", "[sim][rk4]") {
   const Model model;
   const ConstantTorque Q{VecTau<double>(0, 0, -0.6, 0.6)};
-  Rk4Integrator<ConstantTorque> rk4(model, Q, LoadOptions::all(), Rk4Options{1e-3});
+  Rk4Integrator<ConstantTorque> rk4(model, Q, Rk4Options{1e-3});
   rk4.setBreakpoints({0.0105, 0.0305});
   const std::vector<double> times = {0.0, 0.0025, 0.01, 0.0333, 0.05};
   Trajectory tr;
@@ -165,7 +165,7 @@ TEST_CASE("Ground event: free fall from h hits z = 0 at sqrt(2 h / g) in CVODE a
           "[sim][events]") {
   const Model model;
   const double h = 2.0;
-  const double t_hit = std::sqrt(2 * h / model.g);
+  const double t_hit = std::sqrt(2 * h / model.g());
   VecX x0 = VecX::Zero();
   x0[kZ] = h;
   Events ev;
@@ -174,7 +174,7 @@ TEST_CASE("Ground event: free fall from h hits z = 0 at sqrt(2 h / g) in CVODE a
   CvodeOptions opt;
   opt.rtol = 1e-10;
   opt.atol = 1e-12;
-  CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::none(), opt);
+  CvodeIntegrator<ConstantTorque> cvode(model.withLoads(LoadOptions::none()), ConstantTorque{}, opt);
   cvode.setEvents(ev);
   Trajectory a;
   const IntegrationResult ra = cvode.integrate(0.0, x0, outputTimes(0, 5, 0.1), a);
@@ -185,7 +185,7 @@ TEST_CASE("Ground event: free fall from h hits z = 0 at sqrt(2 h / g) in CVODE a
   CHECK(std::abs(a.x.back()[kZ]) < 1e-8);
   CHECK(ra.stats.root_evals > 0);
 
-  Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+  Rk4Integrator<ConstantTorque> rk4(model.withLoads(LoadOptions::none()), ConstantTorque{}, Rk4Options{1e-3});
   rk4.setEvents(ev);
   Trajectory b;
   const IntegrationResult rb = rk4.integrate(0.0, x0, outputTimes(0, 5, 0.1), b);
@@ -212,7 +212,7 @@ TEST_CASE("Base-tilt and platform-tilt events fire where the tilt, computed inde
   // CVODE from x0 with the events, all loads off, zero torques, the rows in tr; checks that the
   // event `index` named `name` stopped the run inside (0, 5) s.
   const auto run = [&](const VecX& x0, const Events& ev, Trajectory& tr, int index, const char* name) {
-    CvodeIntegrator<ConstantTorque> sim(model, ConstantTorque{}, LoadOptions::none(), opt);
+    CvodeIntegrator<ConstantTorque> sim(model.withLoads(LoadOptions::none()), ConstantTorque{}, opt);
     sim.setEvents(ev);
     const IntegrationResult r = sim.integrate(0.0, x0, outputTimes(0, 5, 0.01), tr);
     REQUIRE(r.event);
@@ -245,7 +245,7 @@ TEST_CASE("Base-tilt and platform-tilt events fire where the tilt, computed inde
     CHECK(r.x_final[kPhi2] == Approx(-0.2).epsilon(1e-8));
     for (std::size_t i = 0; i + 1 < tr.size(); ++i) CHECK(std::abs(tr.x[i][kPhi2]) < 0.2);
     // RK4 finds the same root (its own bracketing, docs/scenarios.md).
-    Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+    Rk4Integrator<ConstantTorque> rk4(model.withLoads(LoadOptions::none()), ConstantTorque{}, Rk4Options{1e-3});
     rk4.setEvents(ev);
     Trajectory b;
     const IntegrationResult rb = rk4.integrate(0.0, x0, outputTimes(0, 5, 0.01), b);
@@ -330,14 +330,14 @@ TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops between (acos(1e-6)
   const Model model;
   const double t_star = gimbalCrossingTime();
   SECTION("RK4") {
-    Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::none(), Rk4Options{1e-3});
+    Rk4Integrator<ConstantTorque> rk4(model.withLoads(LoadOptions::none()), ConstantTorque{}, Rk4Options{1e-3});
     CHECK(std::abs(runIntoGimbalLock(rk4) - t_star) < kCrossingTimeTol);  // the band's edge
   }
   SECTION("CVODE") {
     CvodeOptions opt;
     opt.rtol = 1e-10;
     opt.atol = 1e-12;
-    CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::none(), opt);
+    CvodeIntegrator<ConstantTorque> cvode(model.withLoads(LoadOptions::none()), ConstantTorque{}, opt);
     CHECK(inGimbalBand(runIntoGimbalLock(cvode)));
   }
   SECTION("Simulator (RK4, step(0.01) at a time)") {
@@ -364,9 +364,9 @@ TEST_CASE("The gimbal-lock root changes no step: RK4 integrate() ends where the 
   const double h = 1e-3;
   const long n = 300;
   const VecX x0 = test::randomState(11u, 0.1);
-  Rk4Integrator<ConstantTorque> by_integrate(model, Q, LoadOptions::all(), Rk4Options{h});
+  Rk4Integrator<ConstantTorque> by_integrate(model, Q, Rk4Options{h});
   const IntegrationResult r = by_integrate.integrate(0.0, x0, {0.0, static_cast<double>(n) * h}, [](double, const VecX&) {});
-  Rk4Integrator<ConstantTorque> by_step(model, Q, LoadOptions::all(), Rk4Options{h});
+  Rk4Integrator<ConstantTorque> by_step(model, Q, Rk4Options{h});
   VecX x = x0;
   double t = 0;
   for (long k = 0; k < n; ++k) {  // the grid of integrate(): t0 + (k + 1) h
@@ -382,12 +382,12 @@ TEST_CASE("The gimbal-lock root changes no step: RK4 integrate() ends where the 
 TEST_CASE("formatStats of an RK4 run names only RK4's counters, of a CVODE run, CVODE's as well", "[sim][rk4]") {
   const Model model;
   const VecX x0 = test::randomState(2u, 0.1);
-  Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, LoadOptions::all(), Rk4Options{1e-3});
+  Rk4Integrator<ConstantTorque> rk4(model, ConstantTorque{}, Rk4Options{1e-3});
   const std::string a = formatStats(rk4.integrate(0.0, x0, {0.0, 0.01}, [](double, const VecX&) {}).stats);
   CHECK(a.find("steps 10, rhs evals 40") == 0);
   CHECK(a.find("Jacobian") == std::string::npos);
   CHECK(a.find("nonlinear") == std::string::npos);
-  CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{}, LoadOptions::all());
+  CvodeIntegrator<ConstantTorque> cvode(model, ConstantTorque{});
   const std::string b = formatStats(cvode.integrate(0.0, x0, {0.0, 0.01}, [](double, const VecX&) {}).stats);
   CHECK(b.find("Jacobian evals") != std::string::npos);
   CHECK(b.find("nonlinear iterations") != std::string::npos);

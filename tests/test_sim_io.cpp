@@ -10,6 +10,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "dynamics_at.hpp"
 #include "acuav/integration/cvode.hpp"
 #include "acuav/io/atomic_file.hpp"
 #include "acuav/io/scenario_json.hpp"
@@ -91,7 +92,7 @@ TEST_CASE("CSV round trip: exact header names, 25 (45 with reactions) columns, e
     CHECK(t.rows[r][21] == 1.0 / 7.0);
     CHECK(t.rows[r][22] == -2e-8 / 3.0);
     const VecQ<double> q = states[r].head<kNq>(), qd = states[r].tail<kNq>();
-    const auto dyn = forwardDynamics(m, q, qd, VecTau<double>(t.rows[r][21], t.rows[r][22], t.rows[r][23], t.rows[r][24]));
+    const auto dyn = acuav::test::forwardDynamicsAt(m, q, qd, VecTau<double>(t.rows[r][21], t.rows[r][22], t.rows[r][23], t.rows[r][24]));
     CHECK(t.rows[r][25] == dyn.R[0]);
   }
 }

@@ -170,8 +170,8 @@ TEST_CASE("The controller's own model: controller.params equal to the plant's gi
 
   j["controller"]["params"] = "thesis";  // plant m1 = 0.6, controller nominal
   const acuav::Scenario nominal = fromJson(j);
-  CHECK(nominal.model.m1 == 0.6);
-  CHECK(acuav::controllerModel(nominal).m1 == acuav::Model().m1);
+  CHECK(nominal.model.m1() == 0.6);
+  CHECK(acuav::controllerModel(nominal).m1 == acuav::Model().m1());
   const acuav::ScenarioResult c = acuav::runScenario(nominal);
   CHECK(c.integration.x_final != a.integration.x_final);
   CHECK(c.metrics.at("z_rms") > a.metrics.at("z_rms"));  // a wrong model tracks worse

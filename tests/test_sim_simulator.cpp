@@ -61,11 +61,10 @@ TEST_CASE("Simulator with CVODE, constant input, 100 steps of 10 ms: the traject
   SimulatorOptions so;
   so.method = SimulatorMethod::kCvode;
   so.cvode = tightCvode();
-  so.loads = LoadOptions::all();
   Simulator sim(s.m, s.q, s.qd, so);
   sim.setTorques(s.Q);
 
-  CvodeIntegrator<ConstantTorque> ref(s.m, ConstantTorque{s.Q}, LoadOptions::all(), tightCvode());
+  CvodeIntegrator<ConstantTorque> ref(s.m, ConstantTorque{s.Q}, tightCvode());
   Trajectory tr;
   const IntegrationResult r = ref.integrate(0.0, stackState(s.q, s.qd), outputTimes(0, 1, 0.01), tr);
   double worst = 0;
@@ -79,7 +78,7 @@ TEST_CASE("Simulator with CVODE, constant input, 100 steps of 10 ms: the traject
   CHECK(sim.stats().restarts == 0);
   // Measured: the same solver run; a loop of integrate() per 10 ms restarts CVODE 100 times.
   long loop_steps = 0;
-  CvodeIntegrator<ConstantTorque> loop(s.m, ConstantTorque{s.Q}, LoadOptions::all(), tightCvode());
+  CvodeIntegrator<ConstantTorque> loop(s.m, ConstantTorque{s.Q}, tightCvode());
   VecX x = stackState(s.q, s.qd);
   for (int k = 0; k < 100; ++k) {
     const IntegrationResult rk = loop.integrate(0.01 * k, x, {0.01 * k, 0.01 * (k + 1)}, [](double, const VecX&) {});
@@ -99,11 +98,10 @@ TEST_CASE("Simulator with RK4: step(h) is Rk4Integrator::step bit for bit, and 2
   const double h = 1.0 / 1024;  // exact in binary: t = k h without rounding
   SimulatorOptions so;
   so.rk4_step = h;
-  so.loads = LoadOptions::all();
   Simulator sim(s.m, s.q, s.qd, so);
   sim.setTorques(s.Q);
 
-  Rk4Integrator<ConstantTorque> rk4(s.m, ConstantTorque{s.Q}, LoadOptions::all(), Rk4Options{h});
+  Rk4Integrator<ConstantTorque> rk4(s.m, ConstantTorque{s.Q}, Rk4Options{h});
   VecX x = stackState(s.q, s.qd);
   rk4.step(0.0, x, h);
   sim.step(h);
@@ -129,7 +127,6 @@ TEST_CASE("A sampled 100 Hz PD with an integral term: CVODE (reinitialised at ea
           "[sim][simulator][jump]") {
   const Start s;
   auto run = [&](SimulatorOptions so) {
-    so.loads = LoadOptions::all();
     Simulator sim(s.m, s.q, s.qd, so);
     double integral = 0;
     for (int k = 0; k < 100; ++k) {
@@ -164,10 +161,6 @@ TEST_CASE("Simulator refuses bad input with one-line messages naming the value",
   VecQ<double> q = s.q;
   q[kPhi2] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(Simulator(s.m, q, s.qd), Contains("q0[6] (phi2)"));
-  Model neg = s.m;
-  neg.J22 = -6e-4;
-  CHECK_THROWS_AS(Simulator(neg, s.q, s.qd), InvalidParameterError);
-  CHECK_THROWS_WITH(Simulator(neg, s.q, s.qd), Contains("'J22'"));
   SimulatorOptions so;
   so.rk4_step = 0;
   CHECK_THROWS_WITH(Simulator(s.m, s.q, s.qd, so), Contains("rk4_step"));
@@ -206,7 +199,7 @@ TEST_CASE("Simulator accessors: qdd() and reactions() equal the dense 30x30 solv
     const DynamicsResult dense = forwardDynamicsDense(s.m, sim.q(), sim.qd(), s.Q);
     CHECK((sim.qdd() - dense.qdd).cwiseAbs().maxCoeff() <= 1e-9 * (1 + dense.qdd.cwiseAbs().maxCoeff()));
     CHECK((sim.reactions() - dense.R).cwiseAbs().maxCoeff() <= 1e-9 * (1 + dense.R.cwiseAbs().maxCoeff()));
-    CHECK(sim.model().m1 == s.m.m1);
+    CHECK(sim.model().m1() == s.m.m1());
     CHECK(sim.stats().steps > 0);
 
     // setState: the state is replaced, t stays; the next steps equal a Simulator started there

@@ -22,6 +22,7 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 #include "acuav/mechanism/stewart.hpp"
@@ -60,19 +61,17 @@ Eigen::Matrix3d aa(double angle, const Vector3d& axis) {
 
 TEST_CASE("Stewart geometry from the model: keys b0 d0 l0 gamma phi3pp (Table 6.1, Ch. 5)",
           "[stewart]") {
-  acuav::Model m;
-  m.phi3pp = 0.3;
+  const acuav::Model m = acuav::Model().with([](acuav::ModelParameters& p) { p.phi3pp = 0.3; });
   const st::Geometry g = st::Geometry::fromModel(m);
   CHECK(g.b0 == 0.11);
   CHECK(g.d0 == 0.075);
   CHECK(g.l0 == 0.12);
   CHECK(g.gamma == Approx(2 * kPi / 3).epsilon(1e-15));
   CHECK(g.phi3pp == 0.3);
-  m.gamma = 4.0;  // legs 2 and 3 would swap sides
-  CHECK_THROWS_AS(st::Geometry::fromModel(m), acuav::InvalidParameterError);
-  m.gamma = 2 * kPi / 3;
-  m.d0 = -1;
-  CHECK_THROWS_WITH(st::Geometry::fromModel(m), Catch::Contains("'d0'"));
+  // legs 2 and 3 would swap sides: a valid model, but no Stewart geometry
+  const acuav::Model swapped = m.with([](acuav::ModelParameters& p) { p.gamma = 4.0; });
+  CHECK_THROWS_AS(st::Geometry::fromModel(swapped), acuav::InvalidParameterError);
+  CHECK_THROWS_WITH(m.with([](acuav::ModelParameters& p) { p.d0 = -1; }), Catch::Contains("'d0'"));
 }
 
 TEST_CASE("Zero tilt, phi3''=0: closed form s = sqrt(l0^2 + (d0 - b0)^2), three-fold symmetry "
@@ -596,16 +595,16 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
           "[stewart][core]") {
   acuav::Model::ValidateOptions vopt;
   vopt.allow_massless_platform = true;
-  acuav::Model massless;  // the assumption of Section 5.1: m2 = 0, J2 = 0
-  massless.m2 = 0;
-  massless.J21 = massless.J22 = massless.J23 = 0;
-  massless.validate(vopt);
-  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0: refused (singular at phi2 = 0, see below)
-  no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
-  CHECK_THROWS_AS(no_J2.validate(vopt), acuav::InvalidParameterError);
-  acuav::Model no_m2;  // J2 of Table 6.1, m2 = 0
-  no_m2.m2 = 0;
-  no_m2.validate(vopt);
+  acuav::ModelParameters p_massless;  // the assumption of Section 5.1: m2 = 0, J2 = 0
+  p_massless.m2 = 0;
+  p_massless.J21 = p_massless.J22 = p_massless.J23 = 0;
+  const acuav::Model massless(p_massless, vopt);
+  acuav::ModelParameters p_no_J2;  // m2 of Table 6.1, J2 = 0: refused (singular at phi2 = 0, see below)
+  p_no_J2.J21 = p_no_J2.J22 = p_no_J2.J23 = 0;
+  CHECK_THROWS_AS(acuav::Model(p_no_J2, vopt), acuav::InvalidParameterError);
+  acuav::ModelParameters p_no_m2;  // J2 of Table 6.1, m2 = 0
+  p_no_m2.m2 = 0;
+  const acuav::Model no_m2(p_no_m2, vopt);
   const acuav::Model real;  // Table 6.1
 
   // The largest |M1c(5.29-5.31) - M1c(R)| over the states, absolute [N m] and relative.
@@ -617,7 +616,7 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
                           const std::vector<acuav::VecTau<double>>& Qs) {
     Diff d;
     for (std::size_t i = 0; i < qs.size(); ++i) {
-      const auto res = acuav::forwardDynamics(m, qs[i], qds[i], Qs[i], acuav::LoadOptions{});
+      const auto res = acuav::test::forwardDynamicsAt(m, qs[i], qds[i], Qs[i]);
       const Vector3d from_R = st::m1cFromReactions(res.R, Qs[i]);
       const Vector3d from_act = st::m1cFromActuation(qs[i](acuav::kPhi2), qs[i](acuav::kPhi3), Qs[i]);
       d.abs = std::max(d.abs, (from_act - from_R).norm());
@@ -656,7 +655,7 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
   const Diff real_hover = compare(real, q_hover, qd_hover, Q_hover);
   // With the real platform the error is exactly |Mc23 - (T233 + T243)| / |sin(phi2)|.
   for (std::size_t i = 0; i < q_rand.size(); ++i) {
-    const auto res = acuav::forwardDynamics(real, q_rand[i], qd_rand[i], Q_rand[i], acuav::LoadOptions{});
+    const auto res = acuav::test::forwardDynamicsAt(real, q_rand[i], qd_rand[i], Q_rand[i]);
     const double delta = res.R(acuav::kMc23) - (Q_rand[i](acuav::kT233) + Q_rand[i](acuav::kT243));
     const double err = (st::m1cFromActuation(q_rand[i](acuav::kPhi2), q_rand[i](acuav::kPhi3), Q_rand[i]) -
                         st::m1cFromReactions(res.R, Q_rand[i])).norm();
@@ -693,32 +692,35 @@ TEST_CASE("The mass matrix at phi2 = 0 needs J23 > 0 and nothing else of B2 (clo
   opt.allow_massless_platform = true;
   const double eps = std::numeric_limits<double>::epsilon();
 
-  acuav::Model no_J2;  // m2 of Table 6.1, J2 = 0
+  acuav::ModelParameters no_J2;  // m2 of Table 6.1, J2 = 0
   no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
-  acuav::Model massless = no_J2;  // Section 5.1: m2 = 0, J2 = 0
-  massless.m2 = 0;
-  acuav::Model only_J23 = acuav::Model();  // J23 = 0, the rest Table 6.1
+  acuav::ModelParameters p_massless = no_J2;  // Section 5.1: m2 = 0, J2 = 0
+  p_massless.m2 = 0;
+  acuav::ModelParameters only_J23;  // J23 = 0, the rest Table 6.1
   only_J23.J23 = 0;
-  for (const acuav::Model* m : {&no_J2, &massless, &only_J23}) {
-    const acuav::MatQ<double> M = massMatrix(*m, 0.0);
+  // The massless platform is the opt-in's idealisation and is accepted (usable only away from
+  // phi2 = 0): v is a null vector of its M at phi2 = 0.
+  const acuav::Model massless(p_massless, opt);
+  {
+    const acuav::MatQ<double> M = massMatrix(massless, 0.0);
     const double scale = M.cwiseAbs().maxCoeff();
     CHECK((M * v).cwiseAbs().maxCoeff() <= 16 * eps * scale);  // v is a null vector of M
-    CHECK(Eigen::LLT<acuav::MatQ<double>>(massMatrix(*m, 0.2)).info() == Eigen::Success);  // regular off phi2 = 0
+    CHECK(Eigen::LLT<acuav::MatQ<double>>(massMatrix(massless, 0.2)).info() == Eigen::Success);  // regular off phi2 = 0
   }
-  for (const double J23 : {6.7377e-4, 1e-7}) {  // J23 > 0, J21 = J22 = 0: positive definite
-    acuav::Model m = no_J2;
-    m.J23 = J23;
+  // With m2 of Table 6.1 and J21 = J22 = 0, v^T M v = J23 (the closed form above), for J23 > 0
+  // positive definite; M is linear in J23, so J23 = 0 makes v a null vector.
+  for (const double J23 : {6.7377e-4, 1e-7}) {
+    acuav::ModelParameters p = no_J2;
+    p.J23 = J23;
+    const acuav::Model m(p, opt);
     const acuav::MatQ<double> M = massMatrix(m, 0.0);
     CHECK(v.dot(M * v) == Approx(J23).epsilon(1e-9));
     CHECK(Eigen::LLT<acuav::MatQ<double>>(M).info() == Eigen::Success);
-    CHECK_NOTHROW(m.validate(opt));
   }
-  // The parameter check refuses the singular models up front, naming J23 and m2; the massless
-  // platform is the opt-in's idealisation and is accepted (usable only away from phi2 = 0).
-  CHECK_THROWS_WITH(no_J2.validate(opt), Catch::Contains("'J23'") && Catch::Contains("m2 = 0.2566") &&
-                                             Catch::Contains("singular at phi2 = 0"));
-  CHECK_THROWS_AS(only_J23.validate(opt), acuav::InvalidParameterError);
-  CHECK_NOTHROW(massless.validate(opt));
+  // The parameter check refuses the singular models when they are built, naming J23 and m2.
+  CHECK_THROWS_WITH(acuav::Model(no_J2, opt), Catch::Contains("'J23'") && Catch::Contains("m2 = 0.2566") &&
+                                                  Catch::Contains("singular at phi2 = 0"));
+  CHECK_THROWS_AS(acuav::Model(only_J23, opt), acuav::InvalidParameterError);
 }
 
 namespace {

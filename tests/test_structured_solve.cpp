@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "dynamics_at.hpp"
 #include "acuav/acuav.hpp"
 #include "acuav/dynamics/structured_solve.hpp"
 
@@ -28,14 +29,14 @@ TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on ra
           "[structured]") {
   const acuav::Model model;
   std::mt19937 rng(424242);
-  acuav::ReducedWorkspace ws;
+  acuav::Data ws;
   acuav::DenseDynamicsWorkspaceTpl<double> dws;
   double worst_qdd = 0, worst_R = 0;
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);
     for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
-      const acuav::DynamicsResult ref = acuav::forwardDynamicsDense(model, s.q, s.qd, s.Q, opt, dws);
-      const acuav::DynamicsResult st = acuav::forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws);
+      const acuav::DynamicsResult ref = acuav::forwardDynamicsDense(model.withLoads(opt), s.q, s.qd, s.Q, dws);
+      const acuav::DynamicsResult st = acuav::forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
       const double eq = relErr(st.qdd, ref.qdd), eR = relErr(st.R, ref.R);
       worst_qdd = std::max(worst_qdd, eq);
       worst_R = std::max(worst_R, eR);
@@ -54,12 +55,12 @@ TEST_CASE("the structured (qdd, R) solves the 30x30 system: residual K x - (A Q 
   using namespace acuav;
   const Model model;
   std::mt19937 rng(99);
-  ReducedWorkspace ws;
+  Data ws;
   double worst = 0;
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);
     for (const LoadOptions opt : {LoadOptions::none(), LoadOptions::all()}) {
-      const DynamicsResult r = forwardDynamicsStructured(model, s.q, s.qd, s.Q, opt, ws);
+      const DynamicsResult r = forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
       AugmentedSystemTpl<double> sys;
       assembleAugmentedMatrix(model, ws.kin, ws.loads, sys);
       Vec30<double> x;
@@ -84,13 +85,13 @@ TEST_CASE("structured solve: hover trim gives qdd = 0 and the reactions carry th
   const HoverTrim t = hoverTrim(model);
   Vq q, qd;
   hoverState(t, q, qd);
-  const DynamicsResult r = forwardDynamicsStructured(model, q, qd, Vt(0, 0, t.T233, t.T243));
+  const DynamicsResult r = acuav::test::forwardDynamicsAt(model, q, qd, Vt(0, 0, t.T233, t.T243));
   CHECK(r.qdd.cwiseAbs().maxCoeff() <= 1e-9);
   // At rest with zero tilt the upper assembly is in equilibrium under Fc2 (= F1c, the force of
   // B1 on the cross-link), its weight and the lift: F1c3 = (m2 + m3 + m4) g - lift = -m1 g.
   const double lift = liftMagnitude(model, t.omega3) + liftMagnitude(model, t.omega4);
-  CHECK(r.R[kF1c3] == Approx((model.m2 + model.m3 + model.m4) * model.g - lift).epsilon(1e-9));
-  CHECK(r.R[kF1c3] == Approx(-model.m1 * model.g).epsilon(1e-6));
+  CHECK(r.R[kF1c3] == Approx((model.m2() + model.m3() + model.m4()) * model.g() - lift).epsilon(1e-9));
+  CHECK(r.R[kF1c3] == Approx(-model.m1() * model.g()).epsilon(1e-6));
 }
 
 TEST_CASE("structured solve: singular and invalid configurations", "[structured][errors]") {
@@ -98,27 +99,18 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
   const Model model;
   Vq q = Vq::Zero(), qd = Vq::Zero();
   const Vt Q = Vt::Zero();
-  ReducedWorkspace ws;
+  Data ws;
   SECTION("gimbal lock of the base") {
     q[kPitch] = -1.5707963267948966;
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), SingularConfigurationError);
-  }
-  SECTION("a negative mass or inertia: refused by the model check, naming it (was: the LLT fails)") {
-    Model bad;
-    bad.m1 = -2.0;
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), InvalidParameterError);
-    REQUIRE_THROWS_WITH(forwardDynamicsStructured(bad, q, qd, Q, {}, ws), Catch::Contains("'m1'"));
-    Model bad2;
-    bad2.J11 = -1.0;
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(bad2, q, qd, Q, {}, ws), InvalidParameterError);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("a non-finite result") {
     qd[kPitch] = 1e200;
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), SingularConfigurationError);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("non-finite input") {
     q[kX] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), std::invalid_argument);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), std::invalid_argument);
   }
 }
 
@@ -127,21 +119,21 @@ TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a n
           "[dynamics][errors]") {
   const acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
   SECTION("no mass and no inertia anywhere: the qdd columns of [N -D] vanish, rcond = 0") {
-    acuav::Model m;
-    m.m1 = m.m2 = m.m3 = m.m4 = 0;
-    m.J11 = m.J12 = m.J13 = m.J21 = m.J22 = m.J23 = 0;
-    m.J31 = m.J32 = m.J33 = m.J41 = m.J42 = m.J43 = 0;
-    // The entry point refuses such a model by name ...
-    CHECK_THROWS_AS(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
-                    acuav::InvalidParameterError);
-    CHECK_THROWS_WITH(acuav::forwardDynamicsDense(m, q, qd, acuav::VecTau<double>::Zero()),
-                      Catch::Contains("'m1'"));
-    // ... and the factorisation stage behind it still refuses the singular matrix: the stages
-    // run by hand, without the model check, as prepareDynamics() runs them.
+    acuav::ModelParameters p;
+    p.m1 = p.m2 = p.m3 = p.m4 = 0;
+    p.J11 = p.J12 = p.J13 = p.J21 = p.J22 = p.J23 = 0;
+    p.J31 = p.J32 = p.J33 = p.J41 = p.J42 = p.J43 = 0;
+    // No model can be built so, naming the first parameter ...
+    CHECK_THROWS_WITH(acuav::Model(p), Catch::Contains("'m1'"));
+    // ... and the factorisation stage still refuses the singular matrix: the stages run by hand
+    // as prepareDynamics() runs them, with the qdd columns of [N -D] (the mass and inertia terms,
+    // Eq. 3.85) set to zero, which is the matrix such a model would give.
+    const acuav::Model m;
     acuav::DenseDynamicsWorkspaceTpl<double> ws;
     acuav::computeKinematics(m, q, qd, ws.kin);
-    acuav::computeLoads(m, qd, ws.kin, acuav::LoadOptions{}, ws.loads);
+    acuav::computeLoads(m, qd, ws.kin, ws.loads);
     acuav::assembleAugmentedMatrix(m, ws.kin, ws.loads, ws.sys);
+    ws.sys.K.leftCols<acuav::kNq>().setZero();
     CHECK_THROWS_AS(acuav::detail::factorise(ws, q), acuav::SingularConfigurationError);
     CHECK_THROWS_WITH(acuav::detail::factorise(ws, q), Catch::Contains("ill-conditioned (rcond = 0"));
   }

@@ -29,7 +29,7 @@ double phi(const acuav::Model& m, const VecQ<double>& q, const VecQ<double>& qd,
   acuav::LoadsTpl<double> L;
   std::array<Vec3<double>, 4> f, n;
   acuav::computeKinematics(m, q, qd, k);
-  acuav::computeLoads(m, qd, k, opt, L);
+  acuav::computeLoads(m.withLoads(opt), qd, k, L);
   acuav::computeBodyLoads(m, k, L, f, n);
   double s = 0;
   for (int b = 0; b < 4; ++b) s += lf[b].dot(f[b]) + ln[b].dot(n[b]);
@@ -51,7 +51,7 @@ VecQ<double> forwardGradient(const acuav::Model& m, const acuav::KinematicsTpl<d
   Vec3<D> v1;
   v1.noalias() = k.V[acuav::kB1].leftCols<6>() * qdv.head<6>();
   acuav::LoadsTpl<D> L;
-  acuav::computeLoadsFrom(m, qdv, k.C12, v1, opt, L);
+  acuav::computeLoadsFrom(m.withLoads(opt), qdv, k.C12, v1, L);
   acuav::computeBodyLoadsFrom(m, k, omega, alpha0, a0, L, f, n);
   VecQ<double> g = VecQ<double>::Zero();
   for (int b = 0; b < 4; ++b)
@@ -96,7 +96,7 @@ TEST_CASE("bodyLoadsVelocityGradient equals forward mode (the core's templates i
     randomWeights(rng, lf, ln);
     acuav::KinematicsTpl<double> k;
     acuav::computeKinematics(m, s.q, s.qd, k);
-    const VecQ<double> rev = acuav::bodyLoadsVelocityGradient(m, k, s.qd, opt, lf, ln);
+    const VecQ<double> rev = acuav::bodyLoadsVelocityGradient(m.withLoads(opt), k, s.qd, lf, ln);
     const VecQ<double> fwd = forwardGradient(m, k, s.qd, opt, lf, ln);
     const double scale = std::max(fwd.cwiseAbs().maxCoeff(), 1.0);
     const double e_fwd = (rev - fwd).cwiseAbs().maxCoeff() / scale;
@@ -134,7 +134,7 @@ TEST_CASE("bodyLoadsVelocityGradient equals forward mode on both branches of the
   // translational drag and its gradient).
   // At the kinks (|w| = omega_switch, w = 0) only the one-sided slope that both modes take is
   // compared: central differences do not apply there.
-  const double w_lo = 0.5 * m.omega_switch, w_hi = 2.0 * m.omega_switch, w_sw = m.omega_switch;
+  const double w_lo = 0.5 * m.omega_switch(), w_hi = 2.0 * m.omega_switch(), w_sw = m.omega_switch();
   for (const auto& w : {std::array<double, 2>{w_lo, -w_hi}, std::array<double, 2>{-w_lo, w_hi},
                         std::array<double, 2>{w_sw, -w_sw}, std::array<double, 2>{0.0, -0.0}}) {
     for (const bool at_rest : {false, true}) {
@@ -143,7 +143,7 @@ TEST_CASE("bodyLoadsVelocityGradient equals forward mode on both branches of the
       if (at_rest) qd.head<8>().setZero();
       acuav::KinematicsTpl<double> k;
       acuav::computeKinematics(m, q, qd, k);
-      const VecQ<double> rev = acuav::bodyLoadsVelocityGradient(m, k, qd, acuav::LoadOptions::all(), lf, ln);
+      const VecQ<double> rev = acuav::bodyLoadsVelocityGradient(m, k, qd, lf, ln);
       const VecQ<double> fwd = forwardGradient(m, k, qd, acuav::LoadOptions::all(), lf, ln);
       INFO("rotor speeds " << w[0] << ", " << w[1] << (at_rest ? ", base at rest" : ""));
       CHECK((rev - fwd).cwiseAbs().maxCoeff() <= 1e-12 * std::max(fwd.cwiseAbs().maxCoeff(), 1.0));

@@ -34,7 +34,8 @@ template <typename S> using VecTau = Eigen::Matrix<S, kNQ, 1>;    ///< Q = [T1c3
 template <typename S> using VecR = Eigen::Matrix<S, kNR, 1>;      ///< R, order of Eq. (3.85) (docs/model.md)
 template <typename S> using Mat3x10 = Eigen::Matrix<S, 3, kNq>;   ///< one body's influence coefficients
 
-template <typename S> struct ModelTpl;
+template <typename S> class ModelTpl;
+template <typename S> struct ModelParametersTpl;
 using Model = ModelTpl<double>;
 
 /// Thrown when the augmented Newton-Euler system cannot be solved reliably (gimbal lock of the

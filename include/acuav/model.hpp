@@ -1,7 +1,12 @@
 /// \file model.hpp
-/// \brief ModelTpl<Scalar>: the immutable parameters of the vehicle (Table 6.1 + aerodynamics).
+/// \brief ModelTpl<Scalar>: the immutable parameters of the vehicle (Table 6.1 + aerodynamics)
+///        and its load switches.
 ///
-/// Built once, validated once (`validate()`), then passed as `const&` to every algorithm.
+/// A model is built from a ModelParametersTpl (plain, mutable: the builder), validated when it
+/// is built, and immutable after: every parameter is read through an accessor of the same name
+/// (`model.m1()`), and a changed copy comes from `with()` or `ModelTpl(parameters)`, which
+/// validate again and derive omega_switch again. So a model never holds an invalid parameter or a
+/// stale derived value, and algorithms take it as `const&` without checking it.
 /// Defaults are Table 6.1 and Eqs. (3.48), (3.53), (4.23), (4.24); see docs/model.md.
 #pragma once
 
@@ -62,42 +67,120 @@ namespace acuav {
   X(gamma, 2.0943951023931953, offset) /* Stewart leg spacing [rad], Chapter 5 */            \
   X(phi3pp, 0.0, offset)       /* Stewart platform offset phi3'' [rad], Chapter 5 */
 
-/// The vehicle's parameters. Field names are the JSON keys (see ACUAV_MODEL_PARAMETERS).
+/// Which aerodynamic loads are on (part of the model, as MuJoCo keeps mjOption in mjModel).
+/// Default: all of them (the thesis model).
+struct LoadOptions {
+  bool lift = true;                ///< Eqs. (3.47)-(3.50)
+  bool drag_moment = true;         ///< Eqs. (3.51)-(3.55)
+  bool downwash = true;            ///< Eqs. (3.28)-(3.46), with erratum 3
+  bool damping = true;             ///< Eq. (4.23)
+  bool translational_drag = true;  ///< Eq. (4.24), reading of docs/model.md
+  /// Every aerodynamic load off: only gravity and actuation remain (mechanics checks).
+  static constexpr LoadOptions none() { return {false, false, false, false, false}; }
+  static constexpr LoadOptions all() { return {}; }
+  constexpr bool operator==(const LoadOptions& o) const {
+    return lift == o.lift && drag_moment == o.drag_moment && downwash == o.downwash &&
+           damping == o.damping && translational_drag == o.translational_drag;
+  }
+  constexpr bool operator!=(const LoadOptions& o) const { return !(*this == o); }
+};
+
+namespace detail {
+struct UncheckedModel {};  ///< tag of ModelTpl's private constructor (cast() of a valid model)
+}  // namespace detail
+
+/// The parameters of a model as a plain, mutable struct: what a ModelTpl is built from
+/// (`ModelTpl(parameters)`, `model.with(...)`). Field names are the JSON keys
+/// (ACUAV_MODEL_PARAMETERS); defaults are Table 6.1. Nothing is checked or derived here.
 template <typename S>
-struct ModelTpl {
+struct ModelParametersTpl {
 #define ACUAV_DECLARE_FIELD(name, def, kind) S name = S(def);
   ACUAV_MODEL_PARAMETERS(ACUAV_DECLARE_FIELD)
 #undef ACUAV_DECLARE_FIELD
 
-  /// True when omega_switch was given explicitly (a parameter file's key, Model(omega_switch=...)
-  /// in Python, setOmegaSwitch()). False: it is derived from the drag fits (dragFitCrossing()),
-  /// and io::toJson() and Python's to_dict() leave it out, so that a model built from this one's
-  /// parameters with other fits derives it again. Not a parameter: operator== compares values.
+  /// True when omega_switch is given explicitly (a parameter file's key, Model(omega_switch=...)
+  /// in Python, setOmegaSwitch()). False: the model derives it from the drag fits
+  /// (dragFitCrossing()) when it is built, and io::toJson() and Python's to_dict() leave it out,
+  /// so that a model built from this one's parameters with other fits derives it again.
   bool omega_switch_given = false;
 
-  /// Table 6.1 with the aerodynamic fits; omega_switch is derived from the fits.
-  ModelTpl() { omega_switch = dragFitCrossing(); }
+  /// The aerodynamic loads that are on.
+  LoadOptions loads{};
 
   /// Gives omega_switch explicitly (it then no longer follows the fits).
   void setOmegaSwitch(const S& w) {
     omega_switch = w;
     omega_switch_given = true;
   }
+};
 
-  /// Derives omega_switch from the fits again (after a change of pM1 ... pM2h in place), unless it
-  /// was given. \throws InvalidParameterError if the fits do not cross.
-  void updateDerived() {
-    if (!omega_switch_given) omega_switch = dragFitCrossing();
+/// The vehicle's parameters and load switches, validated and immutable (see the file comment).
+/// Field accessors are named as the JSON keys (ACUAV_MODEL_PARAMETERS).
+///
+/// Thread safety: a model is a value with no mutable state; one model may be read by any number
+/// of threads at once (each with its own DataTpl).
+template <typename S>
+class ModelTpl {
+ public:
+  using Parameters = ModelParametersTpl<S>;
+
+  /// Validation options. The massless platform is an explicit opt-in for the thesis' Chapter-5
+  /// assumption (m2 = 0, J2 = 0); the CLI never sets it. With it m2, J21 and J22 may be 0, and
+  /// J23 = 0 only together with m2 = J21 = J22 = 0: the mass matrix needs J23 > 0 at phi2 = 0
+  /// (see validate()), so that idealisation is usable only away from phi2 = 0.
+  struct ValidateOptions {
+    bool allow_massless_platform = false;
+  };
+
+  /// Table 6.1 with the aerodynamic fits and every load on; omega_switch is derived from the fits.
+  ModelTpl() : ModelTpl(Parameters{}) {}
+
+  /// Builds a model from its parameters: derives omega_switch unless it is given, then checks
+  /// every parameter (validate()). \throws InvalidParameterError naming the key.
+  explicit ModelTpl(const Parameters& p, ValidateOptions opt = {}) : p_(p), validate_options_(opt) {
+    if (!p_.omega_switch_given) p_.omega_switch = dragFitCrossing();
+    warnings_ = validate(opt);
   }
 
   /// Table 6.1 (the same as a default-constructed model), for readability at call sites.
   static ModelTpl thesis() { return ModelTpl(); }
 
+#define ACUAV_DECLARE_ACCESSOR(name, def, kind) \
+  const S& name() const { return p_.name; }
+  ACUAV_MODEL_PARAMETERS(ACUAV_DECLARE_ACCESSOR)
+#undef ACUAV_DECLARE_ACCESSOR
+
+  /// True when omega_switch was given explicitly (ModelParametersTpl::omega_switch_given).
+  bool omegaSwitchGiven() const { return p_.omega_switch_given; }
+  /// The aerodynamic loads that are on.
+  const LoadOptions& loads() const { return p_.loads; }
+  /// The parameters this model was built from (omega_switch as derived): a copy to change and
+  /// build a new model from.
+  const Parameters& parameters() const { return p_; }
+  /// The validation options this model was built with (with() builds with the same ones).
+  ValidateOptions validateOptions() const { return validate_options_; }
+  /// The warnings of the validation (e.g. the rotor inertia of Table 6.1 violates the triangle
+  /// inequality, erratum 5).
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+  /// A changed copy: `change(parameters&)` edits a copy of the parameters, and the result is
+  /// built (validated, omega_switch derived again unless given) with this model's validation
+  /// options. Example: `Model heavy = model.with([](ModelParameters& p) { p.m1 = 0.6; });`
+  template <typename F> ModelTpl with(F&& change) const {
+    Parameters p = p_;
+    change(p);
+    return ModelTpl(p, validate_options_);
+  }
+  /// The same parameters with other load switches.
+  ModelTpl withLoads(const LoadOptions& loads) const {
+    return with([&](Parameters& p) { p.loads = loads; });
+  }
+
   /// The upper root of pM2 w^2 + pM1 w = pM2h w^2 + pM1h w + pM0h (docs/model.md, "Readings of the loads"; errata 15):
   /// about 1046 rad/s for Table 6.1. Throws if the fits never cross for w > 0.
   S dragFitCrossing() const {
     using std::sqrt;
-    const S a = pM2h - pM2, b = pM1h - pM1, c = pM0h;
+    const S a = p_.pM2h - p_.pM2, b = p_.pM1h - p_.pM1, c = p_.pM0h;
     const S disc = b * b - S(4) * a * c;
     if (!(a != S(0)) || !(disc >= S(0)))
       throw InvalidParameterError(
@@ -111,46 +194,50 @@ struct ModelTpl {
   }
 
   /// Total mass m1 + m2 + m3 + m4.
-  S totalMass() const { return m1 + m2 + m3 + m4; }
+  S totalMass() const { return p_.m1 + p_.m2 + p_.m3 + p_.m4; }
 
   /// Principal inertia matrices, B1 in F1 and B2..B4 in F2 (erratum 4).
-  Mat3<S> J1() const { return Vec3<S>(J11, J12, J13).asDiagonal(); }
-  Mat3<S> J2() const { return Vec3<S>(J21, J22, J23).asDiagonal(); }
-  Mat3<S> J3() const { return Vec3<S>(J31, J32, J33).asDiagonal(); }
-  Mat3<S> J4() const { return Vec3<S>(J41, J42, J43).asDiagonal(); }
+  Mat3<S> J1() const { return Vec3<S>(p_.J11, p_.J12, p_.J13).asDiagonal(); }
+  Mat3<S> J2() const { return Vec3<S>(p_.J21, p_.J22, p_.J23).asDiagonal(); }
+  Mat3<S> J3() const { return Vec3<S>(p_.J31, p_.J32, p_.J33).asDiagonal(); }
+  Mat3<S> J4() const { return Vec3<S>(p_.J41, p_.J42, p_.J43).asDiagonal(); }
 
-  /// Every parameter equal, as doubles compare (-0 == +0, NaN != NaN).
+  /// Every parameter and load switch equal, as doubles compare (-0 == +0, NaN != NaN).
   bool operator==(const ModelTpl& o) const {
-    bool same = true;
-#define ACUAV_COMPARE_FIELD(name, def, kind) same = same && this->name == o.name;
+    bool same = p_.loads == o.p_.loads;
+#define ACUAV_COMPARE_FIELD(name, def, kind) same = same && p_.name == o.p_.name;
     ACUAV_MODEL_PARAMETERS(ACUAV_COMPARE_FIELD)
 #undef ACUAV_COMPARE_FIELD
     return same;
   }
   bool operator!=(const ModelTpl& o) const { return !(*this == o); }
 
-  /// The same parameters in another scalar type (autodiff).
+  /// The same parameters in another scalar type (autodiff). Not validated again: the values are
+  /// this valid model's.
   template <typename T> ModelTpl<T> cast() const {
-    ModelTpl<T> out;
-#define ACUAV_CAST_FIELD(name, def, kind) out.name = T(name);
+    typename ModelTpl<T>::Parameters p;
+#define ACUAV_CAST_FIELD(name, def, kind) p.name = T(p_.name);
     ACUAV_MODEL_PARAMETERS(ACUAV_CAST_FIELD)
 #undef ACUAV_CAST_FIELD
-    out.omega_switch_given = omega_switch_given;
-    return out;
+    p.omega_switch_given = p_.omega_switch_given;
+    p.loads = p_.loads;
+    return ModelTpl<T>(p, typename ModelTpl<T>::ValidateOptions{validate_options_.allow_massless_platform},
+                       warnings_, detail::UncheckedModel{});
   }
 
-  /// Validation options. The massless platform is an explicit opt-in for the thesis' Chapter-5
-  /// assumption (m2 = 0, J2 = 0); the CLI never sets it. With it m2, J21 and J22 may be 0, and
-  /// J23 = 0 only together with m2 = J21 = J22 = 0: the mass matrix needs J23 > 0 at phi2 = 0
-  /// (see validate()), so that idealisation is usable only away from phi2 = 0.
-  struct ValidateOptions {
-    bool allow_massless_platform = false;
-  };
+ private:
+  template <typename T> friend class ModelTpl;
+  ModelTpl(const Parameters& p, ValidateOptions opt, std::vector<std::string> warnings, detail::UncheckedModel)
+      : p_(p), validate_options_(opt), warnings_(std::move(warnings)) {}
 
   /// Checks every parameter, and the derived weight (m1 + m2 + m3 + m4) g (finite); throws
   /// InvalidParameterError naming the key. Returns the warnings
   /// (e.g. the rotor inertia of Table 6.1 violates the triangle inequality, erratum 5).
-  std::vector<std::string> validate(ValidateOptions opt = {}) const {
+  std::vector<std::string> validate(ValidateOptions opt) const {
+    // The parameters by their names (the checks below read as the equations they guard).
+#define ACUAV_LOCAL_FIELD(name, def, kind) [[maybe_unused]] const S& name = p_.name;
+    ACUAV_MODEL_PARAMETERS(ACUAV_LOCAL_FIELD)
+#undef ACUAV_LOCAL_FIELD
     std::vector<std::string> warnings;
     auto fail = [](const char* key, const std::string& expected, double got) {
       std::ostringstream os;
@@ -236,11 +323,16 @@ struct ModelTpl {
     return warnings;
   }
 
- private:
   template <typename T> static double toDouble(const T& v) {
     if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(v);
     else return static_cast<double>(v.value());
   }
+
+  Parameters p_;
+  ValidateOptions validate_options_;
+  std::vector<std::string> warnings_;
 };
+
+using ModelParameters = ModelParametersTpl<double>;
 
 }  // namespace acuav

@@ -45,6 +45,8 @@ py::dict statsDict(const IntegratorStats& st);
 
 /// The load switches of a `loads=` argument (None: every load on).
 LoadOptions loadsOf(const py::handle& loads);
+/// The model `model_obj` with the loads `loads` (acuav.Loads), or with its own when `loads` is None.
+Model modelWithLoads(const py::handle& model_obj, const py::handle& loads);
 
 /// `obj` as a Model (\throws py::type_error naming `name` otherwise).
 const Model& modelOf(const py::handle& obj, const char* name = "model");

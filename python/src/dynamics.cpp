@@ -66,16 +66,15 @@ void forEachRow(const StateBatch& b, Kernel&& kernel) {
 PyDynamicsResult forwardDynamicsPy(const py::handle& model_obj, const py::handle& q,
                                    const py::handle& qd, const py::handle& tau,
                                    const py::handle& loads) {
-  const Model model = modelOf(model_obj);
-  const LoadOptions opt = loadsOf(loads);
+  const Model model = modelWithLoads(model_obj, loads);
   const StateBatch b = stateBatch(q, qd, tau);
   py::array qdd = outputArray(b, kNq), R = outputArray(b, kNR);
   double* pqdd = static_cast<double*>(qdd.mutable_data());
   double* pR = static_cast<double*>(R.mutable_data());
-  DynamicsWorkspaceTpl<double> ws;
+  Data data;
   forEachRow(b, [&](py::ssize_t i, const VecQ<double>& qi, const VecQ<double>& qdi,
                     const VecTau<double>& Qi) {
-    const DynamicsResult res = forwardDynamics(model, qi, qdi, Qi, opt, ws);
+    const DynamicsResult res = forwardDynamics(model, data, qi, qdi, Qi);
     Eigen::Map<VecQ<double>>(pqdd + i * kNq) = res.qdd;
     Eigen::Map<VecR<double>>(pR + i * kNR) = res.R;
   });
@@ -84,15 +83,14 @@ PyDynamicsResult forwardDynamicsPy(const py::handle& model_obj, const py::handle
 
 py::array reducedDynamicsPy(const py::handle& model_obj, const py::handle& q, const py::handle& qd,
                             const py::handle& tau, const py::handle& loads) {
-  const Model model = modelOf(model_obj);
-  const LoadOptions opt = loadsOf(loads);
+  const Model model = modelWithLoads(model_obj, loads);
   const StateBatch b = stateBatch(q, qd, tau);
   py::array qdd = outputArray(b, kNq);
   double* pqdd = static_cast<double*>(qdd.mutable_data());
-  ReducedWorkspaceTpl<double> ws;
+  Data data;
   forEachRow(b, [&](py::ssize_t i, const VecQ<double>& qi, const VecQ<double>& qdi,
                     const VecTau<double>& Qi) {
-    Eigen::Map<VecQ<double>>(pqdd + i * kNq) = reducedDynamics(model, qi, qdi, Qi, opt, ws);
+    Eigen::Map<VecQ<double>>(pqdd + i * kNq) = reducedDynamics(model, data, qi, qdi, Qi);
   });
   return qdd;
 }
@@ -173,7 +171,7 @@ void registerDynamics(py::module_& m) {
   m.def(
       "hover_trim",
       [](const py::handle& model, const py::handle& loads) {
-        return hoverTrim(modelOf(model), loadsOf(loads));
+        return hoverTrim(modelWithLoads(model, loads));
       },
       py::arg("model"), py::arg("loads") = py::none(),
       "hover_trim(model, loads=None) -> HoverTrim: solves z_dd = 0 and theta4_dd = 0 at rest "

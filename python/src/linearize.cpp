@@ -78,9 +78,8 @@ LinearModel linearizePy(const py::handle& model_obj, const py::handle& q_obj, co
                         const py::handle& tilt_servo, bool modal, double dominant_fraction, int max_dominant,
                         double zero_tolerance, double cluster_tolerance, double geometric_tolerance,
                         double pbh_tolerance, double rank_tolerance) {
-  const Model model = modelOf(model_obj);
+  const Model model = modelWithLoads(model_obj, loads);
   LinearizeOptions opt;
-  opt.loads = loadsOf(loads);
   const VecQ<double> q = singleVector<kNq>(q_obj, "q"), qd = singleVector<kNq>(qd_obj, "qd");
   const VecTau<double> tau = singleVector<kNQ>(tau_obj, "tau");
   opt.remove = removedStates(remove);

@@ -40,34 +40,19 @@ Model modelFromDict(const py::dict& kw) {
 
 py::dict toDict(const Model& m) {
   py::dict d;
-#define ACUAV_PY_DICT(name, def, kind) d[#name] = m.name;
+#define ACUAV_PY_DICT(name, def, kind) d[#name] = m.name();
   ACUAV_MODEL_PARAMETERS(ACUAV_PY_DICT)
 #undef ACUAV_PY_DICT
-  if (!m.omega_switch_given) PyDict_DelItemString(d.ptr(), "omega_switch");  // derived: Model(**d) derives it
+  if (!m.omegaSwitchGiven()) PyDict_DelItemString(d.ptr(), "omega_switch");  // derived: Model(**d) derives it
   return d;
 }
 
 bool sameModel(const Model& a, const Model& b) {
-  bool same = true;
-#define ACUAV_PY_EQ(name, def, kind) same = same && a.name == b.name;
+  bool same = a.loads() == b.loads();
+#define ACUAV_PY_EQ(name, def, kind) same = same && a.name() == b.name();
   ACUAV_MODEL_PARAMETERS(ACUAV_PY_EQ)
 #undef ACUAV_PY_EQ
   return same;
-}
-
-std::string modelRepr(const Model& m) {
-  // Python's repr of a float: the shortest string that reads back to the same double.
-  const Model ref;
-  std::string out = "acuav.Model(";
-  bool first = true;
-#define ACUAV_PY_REPR(name, def, kind)                                               \
-  if (m.name != ref.name && (std::string(#name) != "omega_switch" || m.omega_switch_given)) { \
-    out += std::string(first ? "" : ", ") + #name "=" + std::string(py::repr(py::float_(m.name))); \
-    first = false;                                                                   \
-  }
-  ACUAV_MODEL_PARAMETERS(ACUAV_PY_REPR)
-#undef ACUAV_PY_REPR
-  return out + ")";
 }
 
 std::string loadsRepr(const LoadOptions& o) {
@@ -76,6 +61,23 @@ std::string loadsRepr(const LoadOptions& o) {
          ", downwash=" + b(o.downwash) + ", damping=" + b(o.damping) +
          ", translational_drag=" + b(o.translational_drag) + ")";
 }
+
+std::string modelRepr(const Model& m) {
+  // Python's repr of a float: the shortest string that reads back to the same double.
+  const Model ref;
+  std::string out = "acuav.Model(";
+  bool first = true;
+#define ACUAV_PY_REPR(name, def, kind)                                               \
+  if (m.name() != ref.name() && (std::string(#name) != "omega_switch" || m.omegaSwitchGiven())) { \
+    out += std::string(first ? "" : ", ") + #name "=" + std::string(py::repr(py::float_(m.name()))); \
+    first = false;                                                                   \
+  }
+  ACUAV_MODEL_PARAMETERS(ACUAV_PY_REPR)
+#undef ACUAV_PY_REPR
+  if (m.loads() != LoadOptions::all()) out += std::string(first ? "" : ", ") + "loads=" + loadsRepr(m.loads());
+  return out + ")";
+}
+
 
 constexpr const char* kModelDoc = R"(The vehicle's parameters (immutable).
 
@@ -89,15 +91,77 @@ Model(**overrides)  Table 6.1 with some parameters replaced, by the names of the
                     Model(**{**m.to_dict(), "pM1": x}) derives it from the new fit.
 
 Every value is checked as in a parameter file: an unknown name, a value that is not a finite
-number, or one that Model.validate() rejects raises acuav.InvalidParameterError (a ValueError)
-whose message names the key. The parameters are read-only attributes (model.m1, ...).)";
+number, or one that the model's validation rejects raises acuav.InvalidParameterError (a
+ValueError) whose message names the key. A model is immutable: the parameters are read-only
+attributes (model.m1(), ...), and model.replace(**changes) builds a changed copy, checked again, with
+omega_switch derived again from the fits unless it was given.)";
+
+/// The unit and meaning of each parameter (the docstrings of the attributes; docs/model.md).
+const char* parameterDoc(const std::string& name) {
+  static const std::pair<const char*, const char*> docs[] = {
+      {"m1", "mass of the base platform B1 [kg] (Table 6.1)"},
+      {"m2", "mass of the upper platform B2 [kg] (Table 6.1)"},
+      {"m3", "mass of the lower propeller B3 [kg] (Table 6.1)"},
+      {"m4", "mass of the upper propeller B4 [kg] (Table 6.1)"},
+      {"J11", "principal inertia of B1 about u1^(1) [kg m^2]"},
+      {"J12", "principal inertia of B1 about u2^(1) [kg m^2]"},
+      {"J13", "principal inertia of B1 about u3^(1) [kg m^2]"},
+      {"J21", "principal inertia of B2 about u1^(2) [kg m^2]"},
+      {"J22", "principal inertia of B2 about u2^(2) [kg m^2]"},
+      {"J23", "principal inertia of B2 about u3^(2) [kg m^2]"},
+      {"J31", "transverse inertia of the rotor B3 in F2 [kg m^2] (equal to J32)"},
+      {"J32", "transverse inertia of the rotor B3 in F2 [kg m^2] (equal to J31)"},
+      {"J33", "axial inertia of the rotor B3 [kg m^2]"},
+      {"J41", "transverse inertia of the rotor B4 in F2 [kg m^2] (equal to J42)"},
+      {"J42", "transverse inertia of the rotor B4 in F2 [kg m^2] (equal to J41)"},
+      {"J43", "axial inertia of the rotor B4 [kg m^2]"},
+      {"c1", "offset B -> C1 along u3^(1) [m], Eq. (2.62)"},
+      {"c2", "offset Q -> C2 along u3^(2) [m]"},
+      {"b0", "base radius [m], Eq. (3.45)"},
+      {"l0", "B -> Q along u3^(1) [m], Eq. (2.61)"},
+      {"d0", "upper platform radius (Stewart) [m]"},
+      {"h0", "Q -> P1 along u3^(2) [m]"},
+      {"h1", "P1 -> P2 along u3^(2) [m]"},
+      {"h_hub", "propeller hub height [m] (geometry only)"},
+      {"r_shaft", "shaft radius [m] (geometry only)"},
+      {"tp", "platform plate thickness [m], Eq. (3.32)"},
+      {"hf", "fin height [m], Eq. (3.29)"},
+      {"lf", "fin length [m], Eq. (3.29)"},
+      {"CD", "fin drag coefficient [-], Eq. (3.33)"},
+      {"g", "gravity [m/s^2]"},
+      {"pF1", "lift fit, Eq. (3.48) [N s]"},
+      {"pF2", "lift fit, Eq. (3.48) [N s^2]"},
+      {"pM1", "low-speed drag-moment fit, Eq. (3.53) [N m s]"},
+      {"pM2", "low-speed drag-moment fit, Eq. (3.53) [N m s^2]"},
+      {"pM0h", "high-speed drag-moment fit, Eq. (3.53) [N m]"},
+      {"pM1h", "high-speed drag-moment fit, Eq. (3.53) [N m s]"},
+      {"pM2h", "high-speed drag-moment fit, Eq. (3.53) [N m s^2]"},
+      {"Kd", "passive roll/pitch damping, Eq. (4.23) [N m s]"},
+      {"cDrag", "translational drag, Eq. (4.24) [kg/m]"},
+      {"omega_switch", "rotor speed where the drag fits hand over [rad/s]; derived from the fits unless given"},
+      {"gamma", "Stewart leg spacing [rad] (Chapter 5)"},
+      {"phi3pp", "Stewart platform offset phi3'' [rad] (Chapter 5)"},
+  };
+  for (const auto& [key, doc] : docs)
+    if (name == key) return doc;
+  return "";
+}
 
 }  // namespace
 
 void registerModel(py::module_& m) {
   py::class_<Model> model(m, "Model", kModelDoc);
-  model.def(py::init([](const py::kwargs& kw) { return modelFromDict(kw); }),
-            "Model(**overrides): Table 6.1, with the given parameters replaced.")
+  model.def(py::init([](const py::kwargs& kw) {
+              py::dict params;
+              LoadOptions loads{};
+              for (auto item : kw) {
+                if (std::string(py::str(item.first)) == "loads") loads = loadsOf(item.second);
+                else params[item.first] = item.second;
+              }
+              return modelFromDict(params).withLoads(loads);
+            }),
+            "Model(**overrides, loads=None): Table 6.1, with the given parameters replaced, and the "
+            "given loads (acuav.Loads; default all) switched on.")
       .def_static(
           "from_json",
           [](const py::object& path) {
@@ -117,20 +181,40 @@ void registerModel(py::module_& m) {
            "to_dict() -> dict: every parameter by its name (the keys of the parameter file); "
            "omega_switch only when it was given (a derived one is derived again by Model(**d)); "
            "Model(**model.to_dict()) == model.")
-      .def("validate", [](const Model& self) { return self.validate(); },
-           "validate() -> list[str]: checks every parameter again (raises InvalidParameterError) "
-           "and returns the warnings (the Table 6.1 rotor inertia violates the triangle "
-           "inequality, erratum 5).")
+      .def(
+          "replace",
+          [](const Model& self, const py::kwargs& changes) {
+            py::dict d = toDict(self);
+            LoadOptions loads = self.loads();
+            for (auto item : changes) {
+              if (std::string(py::str(item.first)) == "loads") loads = loadsOf(item.second);
+              else d[item.first] = item.second;
+            }
+            return modelFromDict(d).withLoads(loads);
+          },
+          "replace(**changes) -> Model: a copy with the given parameters (and loads=acuav.Loads) "
+          "replaced, checked as Model(**overrides) checks them; omega_switch is derived again from "
+          "the fits unless this model's was given or `changes` gives it. The model itself does not "
+          "change.")
+      .def("validate", [](const Model& self) { return self.warnings(); },
+           "validate() -> list[str]: the warnings of the model's validation (the Table 6.1 rotor "
+           "inertia violates the triangle inequality, erratum 5). Every parameter was checked "
+           "when the model was built: an invalid one raised InvalidParameterError then.")
       .def_property_readonly("total_mass", &Model::totalMass, "m1 + m2 + m3 + m4 [kg]")
+      .def_property_readonly("loads", &Model::loads,
+                             "the aerodynamic loads this model switches on (acuav.Loads; default all); "
+                             "functions with a loads= argument use it in place of these")
       .def("__eq__", [](const Model& a, const py::object& b) {
         return py::isinstance<Model>(b) && sameModel(a, b.cast<const Model&>());
       })
       .def("__repr__", &modelRepr)
-      .def(py::pickle([](const Model& self) { return toDict(self); },
-                      [](const py::dict& d) { return modelFromDict(d); }));
+      .def(py::pickle([](const Model& self) { return py::make_tuple(toDict(self), self.loads()); },
+                      [](const py::tuple& t) {
+                        return modelFromDict(t[0].cast<py::dict>()).withLoads(t[1].cast<LoadOptions>());
+                      }));
   model.attr("__hash__") = py::none();
 #define ACUAV_PY_FIELD(name, def, kind) \
-  model.def_property_readonly(#name, [](const Model& self) { return self.name; });
+  model.def_property_readonly(#name, [](const Model& self) { return self.name(); }, parameterDoc(#name));
   ACUAV_MODEL_PARAMETERS(ACUAV_PY_FIELD)
 #undef ACUAV_PY_FIELD
   m.attr("PARAMETER_NAMES") = py::tuple(py::cast(io::detail::parameterNames()));

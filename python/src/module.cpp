@@ -46,6 +46,11 @@ LoadOptions loadsOf(const py::handle& loads) {
   return loads.cast<LoadOptions>();
 }
 
+Model modelWithLoads(const py::handle& model_obj, const py::handle& loads) {
+  const Model& m = modelOf(model_obj);
+  return loads.is_none() ? m : m.withLoads(loadsOf(loads));
+}
+
 const Model& modelOf(const py::handle& obj, const char* name) {
   if (!py::isinstance<Model>(obj))
     throw py::type_error(std::string(name) + ": expected acuav.Model, got " +

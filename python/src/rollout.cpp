@@ -25,8 +25,7 @@ struct HeldTorque {
 py::array rollout(const py::handle& model_obj, const py::handle& q0_obj, const py::handle& qd0_obj,
                   const py::handle& tau_obj, double dt, const std::string& integrator, int jobs,
                   const py::handle& loads_obj) {
-  const Model model = modelOf(model_obj);
-  const LoadOptions loads = loadsOf(loads_obj);
+  const Model model = modelWithLoads(model_obj, loads_obj);
   if (integrator != "rk4")
     throw py::value_error("integrator: expected \"rk4\" (fixed-step RK4), got \"" + integrator + "\"");
   if (!std::isfinite(dt) || !(dt > 0))
@@ -61,7 +60,7 @@ py::array rollout(const py::handle& model_obj, const py::handle& q0_obj, const p
     VecTau<double> current = VecTau<double>::Zero();
     Rk4Options opts;
     opts.step = dt;
-    Rk4Integrator<HeldTorque> rk4(model, HeldTorque{&current}, loads, opts);
+    Rk4Integrator<HeldTorque> rk4(model, HeldTorque{&current}, opts);
     for (py::ssize_t b = next++; b < B && !failed; b = next++) {
       try {
         VecX x;

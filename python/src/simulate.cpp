@@ -104,7 +104,7 @@ void runJob(Job& job) {
     io::TrajectoryColumns cols;
     const ControlOutput* current = nullptr;
     if (s.closedLoop()) io::addControlColumns(cols, current);
-    if (job.reactions) io::addReactionColumns(cols, s.model, s.loads);
+    if (job.reactions) io::addReactionColumns(cols, s.model);
     job.columns = cols.columns();
     const std::size_t n = cols.size();
     job.data.reserve(n * outputTimes(s.t0, s.t_end, s.dt_out).size());

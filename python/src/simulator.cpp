@@ -80,13 +80,12 @@ good one).)")
                        double rk4_step, double rtol, double atol, double max_step) {
              SimulatorOptions o;
              o.method = methodOf(integrator, o.cvode.method);
-             o.loads = loadsOf(loads);
              o.t0 = t0;
              o.rk4_step = rk4_step;
              o.cvode.rtol = rtol;
              o.cvode.atol = atol;
              o.cvode.max_step = max_step;
-             return new PySimulator(modelOf(model), vectorArg<kNq>(q0, "q0"), vectorArg<kNq>(qd0, "qd0"), o);
+             return new PySimulator(modelWithLoads(model, loads), vectorArg<kNq>(q0, "q0"), vectorArg<kNq>(qd0, "qd0"), o);
            }),
            py::arg("model"), py::arg("q0"), py::arg("qd0"), py::arg("integrator") = "cvode-bdf",
            py::kw_only(), py::arg("loads") = py::none(), py::arg("t0") = 0.0,

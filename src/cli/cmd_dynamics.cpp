@@ -38,8 +38,9 @@ int runSingle(const DynamicsArgs& a, CLI::App& sub) {
   const VecQ<double> q = parseVector<kNq>("--q", a.q, kCoordNames.data());
   const VecQ<double> qd = parseVector<kNq>("--qd", a.qd, kCoordNames.data());
   const VecTau<double> Q = parseVector<kNQ>("--torques", a.torques, kTorqueNames.data());
-  const Model model = a.model.load();
-  const DynamicsResult res = forwardDynamics(model, q, qd, Q, a.loads.options());
+  const Model model = a.model.load().withLoads(a.loads.options());
+  Data data;
+  const DynamicsResult res = forwardDynamics(model, data, q, qd, Q);
   requireFiniteOutput(res.qdd, "qdd");
   requireFiniteOutput(res.R, "R");
   const std::string out = "{\"qdd\": " + jsonArray(res.qdd) + ", \"R\": " + jsonArray(res.R) + "}\n";
@@ -48,9 +49,8 @@ int runSingle(const DynamicsArgs& a, CLI::App& sub) {
 }
 
 int runBatch(const DynamicsArgs& a) {
-  const Model model = a.model.load();
-  const LoadOptions opts = a.loads.options();
-  DynamicsWorkspaceTpl<double> ws;
+  const Model model = a.model.load().withLoads(a.loads.options());
+  Data data;
   VecQ<double> q, qd;
   VecTau<double> Q;
   Eigen::Matrix<double, kBatchOutputs, 1> row;
@@ -76,7 +76,7 @@ int runBatch(const DynamicsArgs& a) {
     for (int i = 0; i < kNQ; ++i) Q[i] = v[2 * kNq + i];
     DynamicsResult res;
     try {
-      res = forwardDynamics(model, q, qd, Q, opts, ws);
+      res = forwardDynamics(model, data, q, qd, Q);
       row << res.qdd, res.R;
       requireFiniteOutput(row, "output");
     } catch (const SingularConfigurationError& e) {

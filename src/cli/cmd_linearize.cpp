@@ -131,14 +131,14 @@ std::string modalTable(const LinearModel& m, const std::string& title) {
 }
 
 /// The operating point of --trim / --state / --torques: the state and the torques.
-void operatingPoint(const LinearizeArgs& a, const Model& model, const LoadOptions& loads, VecX& x,
-                    VecTau<double>& u, std::string& title) {
+void operatingPoint(const LinearizeArgs& a, const Model& model, VecX& x, VecTau<double>& u,
+                    std::string& title) {
   const bool have_state = !a.state.empty() || (a.state_opt && a.state_opt->count() > 0);
   const bool need_trim = !have_state || a.torques.empty();
   HoverTrim trim{};
   if (need_trim) {
     try {
-      trim = hoverTrim(model, loads);
+      trim = hoverTrim(model);
     } catch (const std::invalid_argument&) {
       throw;
     } catch (const std::runtime_error& e) {
@@ -202,15 +202,13 @@ int runLinearize(const LinearizeArgs& a) {
     const Model& plant = sc.model;
     const VecX x0 = sc.x0();
     ComputedTorqueController controller(controllerModel(sc), sc.controller->reference, sc.controller->options);
-    opt.loads = sc.loads;
     lm = linearizeClosedLoop(plant, controller, sc.t0, x0, opt);
     title = "closed loop '" + sc.name + "' (computed torque) about its initial state at t = " + fixed(sc.t0) + " s";
   } else {
-    const Model model = a.model.load();
-    opt.loads = lf.options();
+    const Model model = a.model.load().withLoads(lf.options());
     VecX x;
     VecTau<double> u;
-    operatingPoint(a, model, opt.loads, x, u, title);
+    operatingPoint(a, model, x, u, title);
     lm = linearize(model, x, u, opt);
     if (opt.tilt_servo)
       title += ", tilt servo KP = " + fixed(opt.tilt_servo->kp) + ", KD = " + fixed(opt.tilt_servo->kd);

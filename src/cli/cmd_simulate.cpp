@@ -69,9 +69,8 @@ struct LegPeaks {
 /// Column groups after the base 25 (and, closed loop, the controller's columns): --reactions
 /// adds the twenty R (F1c1 ... M242), --stewart the legs s1 s2 s3 f1 f2 f3 f_defined (their peak forces
 /// go to `peaks`).
-void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Model& model,
-                     const LoadOptions& loads, LegPeaks& peaks) {
-  if (a.reactions) io::addReactionColumns(w, model, loads);
+void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Model& model, LegPeaks& peaks) {
+  if (a.reactions) io::addReactionColumns(w, model);
   if (!a.stewart) return;
   stewart::Geometry g;
   try {
@@ -81,10 +80,10 @@ void addExtraColumns(io::TrajectoryCsvWriter& w, const SimulateArgs& a, const Mo
   }
   // At a singular pose of the legs (with phi3'' = 0 the hover pose and the whole line phi3 = 0,
   // docs/stewart.md) the row keeps its lengths and has no forces (f_defined = 0).
-  auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
-  w.addColumns(io::stewartColumnNames(), [model, g, loads, ws, &peaks](double t, const VecX& x,
-                                                                       const VecTau<double>& Q, double* out) {
-    const double cond = io::stewartColumnValues(model, g, loads, t, x, Q, *ws, out);
+  auto data = std::make_shared<Data>();
+  w.addColumns(io::stewartColumnNames(), [model, g, data, &peaks](double t, const VecX& x,
+                                                                  const VecTau<double>& Q, double* out) {
+    const double cond = io::stewartColumnValues(model, *data, g, t, x, Q, out);
     ++peaks.rows;
     if (out[6] == 0) {
       if (peaks.singular++ == 0) peaks.first_singular_t = t;
@@ -314,7 +313,7 @@ int runSimulate(const SimulateArgs& a) {
   const std::unique_ptr<io::AtomicFile> mout = mpath.empty() ? nullptr : openOutput("--metrics", mpath);
   io::ScenarioCsvObserver csv(out->stream(), closed);
   LegPeaks peaks;
-  addExtraColumns(csv.writer(), a, s.model, s.loads, peaks);
+  addExtraColumns(csv.writer(), a, s.model, peaks);
   csv.writeHeader();
 
   // 3. Run.
@@ -329,7 +328,7 @@ int runSimulate(const SimulateArgs& a) {
     failRun(s.name, label, e.stats(), e, out.get());
   }
   out->commit();
-  if (a.stewart) std::cerr << legSingularNote(peaks, s.model.phi3pp);
+  if (a.stewart) std::cerr << legSingularNote(peaks, s.model.phi3pp());
   if (!closed) {
     if (a.quiet) return 0;
     reportRun(s.name, label, s.t0, res.integration, a.out);

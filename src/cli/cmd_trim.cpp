@@ -19,7 +19,7 @@ int runTrim(const TrimArgs& a) {
   const Model model = a.model.load();
   HoverTrim t{};
   try {
-    t = hoverTrim(model, a.loads.options());
+    t = hoverTrim(model.withLoads(a.loads.options()));
   } catch (const SingularConfigurationError&) {
     throw;
   } catch (const std::invalid_argument&) {

@@ -76,7 +76,7 @@ inline nlohmann::json writtenOutDocument(const nlohmann::json& doc, const Scenar
   if (!full.is_object()) return full;
   auto every = [](const Model& m) {  // toJson() leaves a derived omega_switch out
     nlohmann::json j = io::toJson(m);
-    j["omega_switch"] = m.omega_switch;
+    j["omega_switch"] = m.omega_switch();
     return j;
   };
   full["params"] = every(base.model);

@@ -14,7 +14,8 @@ int main() {
   const acuav::HoverTrim t = acuav::hoverTrim(model);
   acuav::VecQ<double> q, qd;
   acuav::hoverState(t, q, qd);
-  const auto r = acuav::forwardDynamics(model, q, qd, acuav::VecTau<double>(0, 0, t.T233, t.T243));
+  acuav::Data data;
+  const auto r = acuav::forwardDynamics(model, data, q, qd, acuav::VecTau<double>(0, 0, t.T233, t.T243));
   std::printf("acuav::compiled linked: hover omega4 = %.4f rad/s, |qdd| = %.2g\n", t.omega4, r.qdd.norm());
   return std::abs(t.omega4 - 627.79) < 0.01 && r.qdd.norm() < 1e-9 ? 0 : 1;
 }

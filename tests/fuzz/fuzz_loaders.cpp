@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     std::vector<std::string> warnings;
     const acuav::Model m = acuav::io::modelFromJson(text, &warnings);
-    if (!(m.m1 > 0)) std::abort();  // validated models have positive masses
+    if (!(m.m1() > 0)) std::abort();  // validated models have positive masses
   } catch (const std::invalid_argument&) {
   }
   try {

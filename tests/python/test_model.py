@@ -118,3 +118,38 @@ def test_loads():
     assert "lift=False" in repr(acuav.Loads(lift=False))
     with pytest.raises(TypeError):
         acuav.Loads(True)  # keyword-only
+
+
+def test_replace_builds_a_checked_copy_and_derives_omega_switch_again():
+    # Reference: the closed-form upper root of (pM2h - pM2) w^2 + (pM1h - pM1) w + pM0h = 0
+    # (Eq. 3.53) with the new pM1, typed here; the original model is unchanged (identity).
+    m = acuav.Model()
+    x = 7e-5
+    a, b, c = 1.508e-5 - 1.44e-6, -0.02154 - x, 7.674
+    w = (-b + math.sqrt(b * b - 4 * a * c)) / (2 * a)
+    changed = m.replace(pM1=x)
+    assert changed.omega_switch == pytest.approx(w, rel=1e-12)
+    assert changed == acuav.Model(pM1=x)
+    assert m == acuav.Model() and m.pM1 == 6.779e-5
+    assert acuav.Model(omega_switch=900.0).replace(pM1=x).omega_switch == 900.0
+    with pytest.raises(ValueError, match="parameter 'J22'"):
+        m.replace(J22=-1.0)
+
+
+def test_loads_are_part_of_the_model():
+    # Identity: forward_dynamics with the model's own loads equals forward_dynamics with the
+    # same loads given as loads=, and a model with other loads is another model.
+    off = acuav.Loads.none()
+    m = acuav.Model()
+    bare = m.replace(loads=off)
+    assert bare.loads == off and m.loads == acuav.Loads()
+    assert bare != m and bare == acuav.Model(loads=off)
+    assert pickle.loads(pickle.dumps(bare)) == bare
+    assert "loads=acuav.Loads(lift=False" in repr(bare)
+    q = [0.1, -0.2, 0.3, 0.05, -0.04, 0.3, 0.06, 0.7, 1.0, 2.0]
+    qd = [0.1, 0.2, -0.1, 0.02, 0.03, -0.05, 0.1, -0.2, -620.0, 630.0]
+    tau = [0.01, -0.02, -0.6, 0.6]
+    own = acuav.forward_dynamics(bare, q, qd, tau).qdd
+    given = acuav.forward_dynamics(m, q, qd, tau, loads=off).qdd
+    assert list(own) == list(given)
+    assert list(own) != list(acuav.forward_dynamics(m, q, qd, tau).qdd)

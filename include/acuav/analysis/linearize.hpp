@@ -75,7 +75,7 @@ using LinearizeAD =
 #define ACUAV_LINEARIZE_INSTANTIATIONS(EXTERN)                                                     \
   ACUAV_SOLVE_INSTANTIATIONS(EXTERN, LinearizeAD)                                                 \
   EXTERN template VecR<LinearizeAD> recoverReactions<LinearizeAD>(                                 \
-      const ModelTpl<LinearizeAD>&, const ReducedWorkspaceTpl<LinearizeAD>&, const VecQ<LinearizeAD>&, \
+      const ModelTpl<LinearizeAD>&, const DataTpl<LinearizeAD>&, const VecQ<LinearizeAD>&, \
       const VecTau<LinearizeAD>&);
 // NOLINTEND(bugprone-macro-parentheses)
 #if defined(ACUAV_COMPILED)
@@ -89,9 +89,9 @@ class PlantLinearizer {
   static constexpr int kDirections = static_cast<int>(kCoordsEnteringDynamics.size()) + kNq;  ///< 14
   using AD = LinearizeAD;
 
-  PlantLinearizer(const Model& model, const LoadOptions& loads)
-      : model_(model), model_ad_(model.cast<AD>()), loads_(loads),
-        ws_ad_(std::make_unique<ReducedWorkspaceTpl<AD>>()) {}
+  /// \param[in] model the plant, with its loads (ModelTpl::loads())
+  explicit PlantLinearizer(const Model& model)
+      : model_(model), model_ad_(model.cast<AD>()), ws_ad_(std::make_unique<DataTpl<AD>>()) {}
 
   /// The Jacobians at (x, u). Allocation-free.
   /// \param[in] reactions false: only xdot, A and B (R, dR/dx, dR/du are left untouched)
@@ -102,11 +102,11 @@ class PlantLinearizer {
     // Values, G and dR/du from the double solve.
     out.xdot.head<kNq>() = qd;
     if (reactions) {
-      const DynamicsResultTpl<double> r = forwardDynamicsStructured(model_, q, qd, u, loads_, ws_);
+      const DynamicsResultTpl<double> r = forwardDynamics(model_, ws_, q, qd, u);
       out.xdot.tail<kNq>() = r.qdd;
       out.R = r.R;
     } else {
-      out.xdot.tail<kNq>() = reducedDynamics(model_, q, qd, u, loads_, ws_);
+      out.xdot.tail<kNq>() = reducedDynamics(model_, ws_, q, qd, u);
     }
     const Eigen::Matrix<double, kNq, kNQ> G = reducedActuationMap(model_, ws_);
     out.B.topRows<kNq>().setZero();
@@ -116,7 +116,6 @@ class PlantLinearizer {
   }
 
   const Model& model() const { return model_; }
-  const LoadOptions& loads() const { return loads_; }
 
  private:
   using DerVec = Eigen::Matrix<double, kDirections, 1>;
@@ -146,7 +145,7 @@ class PlantLinearizer {
       qa[kCoordsEnteringDynamics[d]].derivatives()[static_cast<Eigen::Index>(d)] = 1.0;
     VecTau<AD> Qa;
     for (int i = 0; i < kNQ; ++i) Qa[i] = AD(u[i], DerVec::Zero());
-    const VecQ<AD> qdd = reducedDynamics(model_ad_, qa, qda, Qa, loads_, *ws_ad_);
+    const VecQ<AD> qdd = reducedDynamics(model_ad_, *ws_ad_, qa, qda, Qa);
     out.A.topLeftCorner<kNq, kNq>().setZero();
     out.A.topRightCorner<kNq, kNq>().setIdentity();
     out.A.bottomLeftCorner<kNq, kNq>().setZero();
@@ -177,10 +176,9 @@ class PlantLinearizer {
   }
   Model model_;
   ModelTpl<AD> model_ad_;
-  LoadOptions loads_;
-  std::unique_ptr<ReducedWorkspaceTpl<AD>> ws_ad_;  ///< AutoDiff scratch, allocated once
-  ReducedWorkspace ws_;      ///< the double solve at (x, u): kinematics and the Cholesky factor
-  ReducedWorkspace ws_lin_;  ///< ws_'s kinematics with zero known loads (the linear part of R)
+  std::unique_ptr<DataTpl<AD>> ws_ad_;  ///< AutoDiff scratch, allocated once
+  Data ws_;      ///< the double solve at (x, u): kinematics and the Cholesky factor
+  Data ws_lin_;  ///< ws_'s kinematics with zero known loads (the linear part of R)
 };
 
 /// The tilt-servo PD on top of the trim torques: T1c3 = u0 - KP phi3 - KD phi3',
@@ -202,7 +200,6 @@ inline MatUX tiltServoGain(const TiltServoGains& g) {
 
 /// Options of linearize(). Plain data.
 struct LinearizeOptions {
-  LoadOptions loads{};
   /// State names (stateNames(): "x", "phi3p", "theta3_dot", ...) removed from A, B and dR/dx:
   /// their rows and columns are dropped (typical: x, y, phi3p, theta3, theta4, which do not
   /// enter f; removing a state that does enter f drops its coupling).
@@ -317,7 +314,7 @@ ACUAV_COMPILED_INLINE LinearModel linearize(const Model& model, const VecX& x, c
     K = tiltServoGain(*opt.tilt_servo);
     u0 += *K * x;
   }
-  PlantLinearizer lin(model, opt.loads);
+  PlantLinearizer lin(model);
   PlantJacobians J;
   lin.compute(x, u0, J);
   return makeLinearModel(J, x, u0, K ? &*K : nullptr, opt);

@@ -89,7 +89,6 @@ struct ComputedTorqueOptions {
   /// Width of the ramp that keeps the azimuth reference continuous where the wanted azimuth is
   /// 90 deg from phi3 (tiltFromDirection()), in (0, pi/4) [rad].
   double azimuth_ramp = kAzimuthRampDefault;
-  LoadOptions loads{};      ///< loads of the controller's internal model
 };
 
 /// Diagnostics of one controller evaluation (one CSV row).
@@ -212,13 +211,13 @@ class ComputedTorqueController {
                                          Eigen::Vector3d* other = nullptr) const;
 
   /// The affine split qdd = G Q + h (ExtendedControlMatrices::split) of the controller's model
-  /// at the (q, qd) of the last evaluation, if `plant` and `loads` are that model and its loads,
-  /// else nullptr. Then the plant's qdd at those (q, qd) and the returned Q is G Q + h (to
-  /// rounding), and the integrators' right-hand side uses it instead of a second pass of the same
-  /// dynamics (detail::evaluateRhs()). Compares the parameters on every call (42 doubles and the
-  /// 5 load flags, about 30 instructions).
-  const ReducedSplit* lastSplitFor(const Model& plant, const LoadOptions& loads) const {
-    return loads == opt_.loads && plant == model_ ? &ws_->e.split : nullptr;
+  /// at the (q, qd) of the last evaluation, if `plant` is that model (its parameters and its
+  /// loads), else nullptr. Then the plant's qdd at those (q, qd) and the returned Q is G Q + h
+  /// (to rounding), and the integrators' right-hand side uses it instead of a second pass of the
+  /// same dynamics (detail::evaluateRhs()). Compares the models on every call (42 doubles and
+  /// the 5 load flags, about 30 instructions).
+  const ReducedSplit* lastSplitFor(const Model& plant) const {
+    return plant == model_ ? &ws_->e.split : nullptr;
   }
 
   const FlightReference& reference() const { return ref_; }
@@ -298,7 +297,7 @@ ACUAV_COMPILED_INLINE ControlOutput ComputedTorqueController::evaluateDense(doub
                                                                            const VecQ<double>& qd) const {
   ControlOutput out;
   const ExtendedControlMatrices e =
-      extendedControlMatricesDense(*model_ext_, q, qd, opt_.loads);
+      extendedControlMatricesDense(*model_ext_, q, qd);
   Eigen::Vector3d f_other;
   const Eigen::Vector2d a_c = horizontalAcceleration(q, qd, &f_other);
   controlLaw(t, q, qd, e, rotationZYX(q[kRoll], q[kPitch], q[kYaw]), a_c, f_other, out, true);
@@ -311,7 +310,7 @@ ACUAV_COMPILED_INLINE Eigen::Vector2d ComputedTorqueController::horizontalAccele
   KinematicsTpl<double> k;
   LoadsTpl<double> l;
   computeKinematics(model_, q, qd, k);
-  computeLoads(model_, qd, k, opt_.loads, l);
+  computeLoads(model_, qd, k, l);
   return horizontalFromLoads(k.C01, k.C02, l.force, other);
 }
 
@@ -319,7 +318,7 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::evaluateStructured(double t
                                                                        const VecQ<double>& qd, ControlOutput& out,
                                                                        bool with_condition) const {
   Scratch& s = *ws_;
-  extendedControlMatrices(*model_ext_, q, qd, opt_.loads, s.ext, s.e);
+  extendedControlMatrices(*model_ext_, q, qd, s.ext, s.e);
   const KinematicsTpl<double>& k = s.ext.value.kin;
   Eigen::Vector3d f_other;
   const Eigen::Vector2d a_c = horizontalFromLoads(k.C01, k.C02, s.ext.value.loads.force, &f_other);
@@ -336,7 +335,7 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const 
   out.y = ref_.y.evaluate(t);
   out.z = ref_.z.evaluate(t);
   out.yaw = ref_.yaw.evaluate(t);
-  const double g = model_.g;
+  const double g = model_.g();
 
   // Yaw, Eq. (6.4): second-order error, PD with acceleration feedforward.
   const double v_yaw = out.yaw.acc + opt_.yaw.kd * (out.yaw.vel - qd[kYaw]) +

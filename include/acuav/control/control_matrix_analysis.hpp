@@ -29,9 +29,8 @@ constexpr double kRankTolerance = 1e-9;
 
 /// Measures B-hat at (q, qd). It is singular at every state: the T233 and T243 columns are equal.
 inline ControlMatrixAnalysis analyseControlMatrix(const Model& model, const VecQ<double>& q,
-                                                  const VecQ<double>& qd,
-                                                  const LoadOptions& opt = {}) {
-  const ControlMatricesTpl<double> cm = controlMatrices(model, q, qd, opt);
+                                                  const VecQ<double>& qd) {
+  const ControlMatricesTpl<double> cm = controlMatrices(model, q, qd);
   ControlMatrixAnalysis a;
   a.Bhat = cm.Bhat;
   a.fbar = cm.fbar;

@@ -83,11 +83,11 @@ using ExtendedReferenceAD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kExtende
 /// controller.cpp) for the programs that link it (ACUAV_COMPILED).
 // NOLINTBEGIN(bugprone-macro-parentheses): EXTERN is `extern` or nothing
 #define ACUAV_CONTROLLER_INSTANTIATIONS(EXTERN)                                                    \
-  EXTERN template VecQ<PositionAD> detail::reducedDynamicsImpl<PositionAD>(                        \
-      const ModelTpl<PositionAD>&, const VecQ<PositionAD>&, const VecQ<PositionAD>&,               \
-      const VecTau<PositionAD>&, const LoadOptions&, ReducedWorkspaceTpl<PositionAD>&, bool);      \
+  EXTERN template const VecQ<PositionAD>& detail::reducedDynamicsImpl<PositionAD>(                 \
+      const ModelTpl<PositionAD>&, DataTpl<PositionAD>&, const VecQ<PositionAD>&,                  \
+      const VecQ<PositionAD>&, const VecTau<PositionAD>&);                                         \
   EXTERN template VecQ<PositionAD> reducedMassSolve<PositionAD, 1>(                                \
-      const ModelTpl<PositionAD>&, const ReducedWorkspaceTpl<PositionAD>&, const VecQ<PositionAD>&);
+      const ModelTpl<PositionAD>&, const DataTpl<PositionAD>&, const VecQ<PositionAD>&);
 // NOLINTEND(bugprone-macro-parentheses)
 #if defined(ACUAV_COMPILED)
 ACUAV_CONTROLLER_INSTANTIATIONS(extern)
@@ -103,17 +103,17 @@ struct ExtendedControlModel {
 
 /// Scratch of extendedControlMatrices() (fixed size): hold one per controller.
 struct ExtendedWorkspace {
-  ReducedWorkspaceTpl<PositionAD> ad;  ///< the position pass: kinematics, loads, Cholesky factor
+  DataTpl<PositionAD> ad;  ///< the position pass: kinematics, loads, Cholesky factor
   VecQ<PositionAD> h;                  ///< h (qdd at Q = 0) with its derivative along (qd, 0)
   VecQ<PositionAD> wz;                 ///< M^-1 e_z with its derivative along (qd, 0)
   /// The values of `ad` that the rest reads: the rotations, Omega_k, V_k, the sines, omega_k,
   /// v_1, the loads' forces, the Cholesky factor and V_Ua (the other fields are not copied).
-  ReducedWorkspaceTpl<double> value;
+  Data value;
 };
 
 namespace detail {
 /// The values of the position pass that the velocity pass and the controller read.
-inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, ReducedWorkspaceTpl<double>& d) {
+inline void copyPositionValues(const DataTpl<PositionAD>& a, Data& d) {
   const auto val = [](const PositionAD& x) { return x.v; };
   const KinematicsTpl<PositionAD>& ka = a.kin;
   KinematicsTpl<double>& kd = d.kin;
@@ -158,13 +158,13 @@ inline void copyPositionValues(const ReducedWorkspaceTpl<PositionAD>& a, Reduced
 /// Allocation-free. Equals extendedControlMatricesDense() to rounding.
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)
 ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
-                                    const VecQ<double>& qd, const LoadOptions& opt,
-                                    ExtendedWorkspace& ws, ExtendedControlMatrices& e);
+                                    const VecQ<double>& qd, ExtendedWorkspace& ws,
+                                    ExtendedControlMatrices& e);
 
 #if ACUAV_COMPILED_BODY
 ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& model, const VecQ<double>& q,
-                                    const VecQ<double>& qd, const LoadOptions& opt,
-                                    ExtendedWorkspace& ws, ExtendedControlMatrices& e) {
+                                    const VecQ<double>& qd, ExtendedWorkspace& ws,
+                                    ExtendedControlMatrices& e) {
   // 1. The position pass.
   VecQ<PositionAD> qa, qda;
   for (int i = 0; i < kNq; ++i) {
@@ -172,7 +172,7 @@ ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& m
     qa[i].d[0] = qd[i];
     qda[i] = PositionAD(qd[i]);
   }
-  ws.h = reducedDynamics(model.ad, qa, qda, VecTau<PositionAD>::Zero(), opt, ws.ad);
+  ws.h = reducedDynamics(model.ad, ws.ad, qa, qda, VecTau<PositionAD>::Zero());
   ws.wz = reducedMassSolve(model.ad, ws.ad, VecQ<PositionAD>(VecQ<PositionAD>::Unit(kZ)));
   detail::copyPositionValues(ws.ad, ws.value);
   const KinematicsTpl<double>& k = ws.value.kin;
@@ -190,7 +190,7 @@ ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& m
     lf[b].noalias() = k.V[b] * wz;
     ln[b].noalias() = k.Omega[b] * wz;
   }
-  const VecQ<double> grad = bodyLoadsVelocityGradient(model.value, k, qd, opt, lf, ln);
+  const VecQ<double> grad = bodyLoadsVelocityGradient(model.value, k, qd, lf, ln);
   double dhz[kExtendedDirections];
   dhz[0] = grad.dot(h);
   for (int j = 0; j < kNQ; ++j) dhz[1 + j] = grad.dot(G.col(j));
@@ -205,11 +205,10 @@ ACUAV_COMPILED_INLINE void extendedControlMatrices(const ExtendedControlModel& m
 
 /// As above with an internal workspace (on the heap: for tests and one-off analysis).
 inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlModel& model,
-                                                       const VecQ<double>& q, const VecQ<double>& qd,
-                                                       const LoadOptions& opt = {}) {
+                                                       const VecQ<double>& q, const VecQ<double>& qd) {
   auto ws = std::make_unique<ExtendedWorkspace>();
   ExtendedControlMatrices e;
-  extendedControlMatrices(model, q, qd, opt, *ws, e);
+  extendedControlMatrices(model, q, qd, *ws, e);
   return e;
 }
 
@@ -231,18 +230,16 @@ inline ExtendedControlMatrices extendedControlMatrices(const ExtendedControlMode
 /// structured path splits each into its position and velocity parts).
 ACUAV_COMPILED_INLINE ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
-                                                            const VecQ<double>& qd,
-                                                            const LoadOptions& opt = {});
+                                                            const VecQ<double>& qd);
 
 #if ACUAV_COMPILED_BODY
 ACUAV_COMPILED_INLINE ExtendedControlMatrices extendedControlMatricesDense(const ExtendedControlModel& model,
                                                             const VecQ<double>& q,
-                                                            const VecQ<double>& qd,
-                                                            const LoadOptions& opt) {
+                                                            const VecQ<double>& qd) {
   using D5 = Eigen::Matrix<double, 5, 1>;
   ExtendedControlMatrices e;
   DenseDynamicsWorkspaceTpl<double> ws;
-  prepareDynamics(model.value, q, qd, opt, ws);
+  prepareDynamics(model.value, q, qd, ws);
   const Mat30x4<double> XA = ws.lu.solve(ws.sys.A);
   const Vec30<double> xf = ws.lu.solve(ws.sys.f);
   e.split.G = XA.topRows<kNq>();
@@ -264,7 +261,7 @@ ACUAV_COMPILED_INLINE ExtendedControlMatrices extendedControlMatricesDense(const
   auto sys = std::make_unique<AugmentedSystemTpl<ExtendedReferenceAD>>();  // 50 kB: keep it off the stack
   const ModelTpl<ExtendedReferenceAD> mref = model.value.cast<ExtendedReferenceAD>();
   computeKinematics(mref, qa, qda, kin);
-  computeLoads(mref, qda, kin, opt, loads);
+  computeLoads(mref, qda, kin, loads);
   assembleAugmentedMatrix(mref, kin, loads, *sys);
 
   Vec30<double> ez = Vec30<double>::Zero();

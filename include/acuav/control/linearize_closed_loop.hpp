@@ -34,7 +34,7 @@ LinearModel linearizeClosedLoop(const Model& plant, Controller& controller, doub
   VecTau<double> u0;
   const MatUX K = actuationJacobianCentral(controller, t, x, &u0);
   if (!K.allFinite()) throw SingularConfigurationError("linearizeClosedLoop: the controller's dQ/dx is not finite");
-  PlantLinearizer lin(plant, opt.loads);
+  PlantLinearizer lin(plant);
   PlantJacobians J;
   lin.compute(x, u0, J);
   return makeLinearModel(J, x, u0, &K, opt);

@@ -11,23 +11,6 @@
 
 namespace acuav {
 
-/// Which aerodynamic loads are on. Default: all of them (the thesis model).
-struct LoadOptions {
-  bool lift = true;                ///< Eqs. (3.47)-(3.50)
-  bool drag_moment = true;         ///< Eqs. (3.51)-(3.55)
-  bool downwash = true;            ///< Eqs. (3.28)-(3.46), with erratum 3
-  bool damping = true;             ///< Eq. (4.23)
-  bool translational_drag = true;  ///< Eq. (4.24), reading of docs/model.md
-  /// Every aerodynamic load off: only gravity and actuation remain (mechanics checks).
-  static constexpr LoadOptions none() { return {false, false, false, false, false}; }
-  static constexpr LoadOptions all() { return {}; }
-  constexpr bool operator==(const LoadOptions& o) const {
-    return lift == o.lift && drag_moment == o.drag_moment && downwash == o.downwash &&
-           damping == o.damping && translational_drag == o.translational_drag;
-  }
-  constexpr bool operator!=(const LoadOptions& o) const { return !(*this == o); }
-};
-
 /// The resultant external loads (without gravity) on each body, at its mass centre and in its
 /// resolution frame (B1 in F1, B2..B4 in F2). Filled by computeLoads().
 template <typename S>
@@ -50,7 +33,7 @@ template <typename S> double value(const S& x) {
 /// speed, which may carry derivatives that the parameters' SP does not; computeLoadsFrom().)
 template <typename SP, typename SV> SV liftMagnitude(const ModelTpl<SP>& m, const SV& w) {
   using std::abs;
-  return m.pF2 * w * w + m.pF1 * abs(w);
+  return m.pF2() * w * w + m.pF1() * abs(w);
 }
 
 /// Drag moment magnitude, Eqs. (3.51)-(3.52): the low-speed fit up to omega_switch, the
@@ -58,8 +41,8 @@ template <typename SP, typename SV> SV liftMagnitude(const ModelTpl<SP>& m, cons
 template <typename SP, typename SV> SV dragMagnitude(const ModelTpl<SP>& m, const SV& w) {
   using std::abs;
   const SV a = abs(w);
-  if (detail::value(a) <= detail::value(m.omega_switch)) return m.pM2 * a * a + m.pM1 * a;
-  return m.pM2h * a * a + m.pM1h * a + m.pM0h;
+  if (detail::value(a) <= detail::value(m.omega_switch())) return m.pM2() * a * a + m.pM1() * a;
+  return m.pM2h() * a * a + m.pM1h() * a + m.pM0h();
 }
 
 /// sgn(w) of Eq. (3.54), evaluated on the value so that autodiff sees a constant.
@@ -70,7 +53,7 @@ template <typename S> S signOf(const S& w) {
 
 /// Distance h_z from mid-rotor to the fin centres, Eq. (3.32).
 template <typename S> S downwashDistance(const ModelTpl<S>& m) {
-  return m.h1 / S(2) + m.h0 + m.l0 + (m.tp + m.hf) / S(2);
+  return m.h1() / S(2) + m.h0() + m.l0() + (m.tp() + m.hf()) / S(2);
 }
 
 /// computeLoads() from the two kinematic quantities it reads, C12 and the velocity v1 of C1, in
@@ -78,7 +61,8 @@ template <typename S> S downwashDistance(const ModelTpl<S>& m) {
 /// along velocities at a fixed q: control/extended_control_matrices.hpp).
 template <typename SP, typename SV>
 void computeLoadsFrom(const ModelTpl<SP>& m, const VecQ<SV>& qd, const Mat3<SP>& C12,
-                      const Vec3<SV>& v1, const LoadOptions& opt, LoadsTpl<SV>& L) {
+                      const Vec3<SV>& v1, LoadsTpl<SV>& L) {
+  const LoadOptions& opt = m.loads();
   using std::sqrt;
   using S = SV;
   const S zero(0);
@@ -105,9 +89,9 @@ void computeLoadsFrom(const ModelTpl<SP>& m, const VecQ<SV>& qd, const Mat3<SP>&
     const S thrust = liftMagnitude(m, w3) + liftMagnitude(m, w4);
     const SP hz = downwashDistance(m);
     const SP pi = SP(3.14159265358979323846);
-    L.f_dw = SP(50) * m.CD * m.lf * m.hf * thrust / (pi * hz * hz);
+    L.f_dw = SP(50) * m.CD() * m.lf() * m.hf() * thrust / (pi * hz * hz);
     const Vec3<SP> n_dw = -C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
-    const SP depth = -(m.c1 + (m.tp + m.hf) / SP(2));
+    const SP depth = -(m.c1() + (m.tp() + m.hf()) / SP(2));
     // Fins n_fk = Rz((k-1) pi/2) u1^(1) = +u1, +u2, -u1, -u2 (Eqs. 3.35, 3.38); only a fin that
     // faces the flow (p_k = n_dw . n_fk < 0) is loaded, F_k = f_dw p_k n_fk at
     // r_k = depth u3 + b0 n_fk (Eqs. 3.39, 3.42, 3.44, 3.45). The two fins of an opposite pair
@@ -126,23 +110,23 @@ void computeLoadsFrom(const ModelTpl<SP>& m, const VecQ<SV>& qd, const Mat3<SP>&
   }
   // Passive damping of roll and pitch, Eq. (4.23).
   if (opt.damping) {
-    L.moment[kB1][0] -= m.Kd * qd[kRoll];
-    L.moment[kB1][1] -= m.Kd * qd[kPitch];
+    L.moment[kB1][0] -= m.Kd() * qd[kRoll];
+    L.moment[kB1][1] -= m.Kd() * qd[kPitch];
   }
   // Translational drag -cDrag |v| v on the world velocity of C1, applied at C1 (Eq. 4.24).
   if (opt.translational_drag) {
     const Vec3<S>& v = v1;
     const S n2 = v.squaredNorm();
-    if (detail::value(n2) > 0.0) L.force[kB1] -= m.cDrag * sqrt(n2) * v;
+    if (detail::value(n2) > 0.0) L.force[kB1] -= m.cDrag() * sqrt(n2) * v;
   }
 }
 
-/// Computes the enabled aerodynamic loads for the current kinematics.
+/// Computes the aerodynamic loads that the model switches on (ModelTpl::loads()) for the
+/// current kinematics.
 /// \param[in] qd generalized velocities (rotor speeds theta3d, theta4d; Euler rates for damping)
 template <typename S>
-void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S>& k,
-                  const LoadOptions& opt, LoadsTpl<S>& L) {
-  computeLoadsFrom(m, qd, k.C12, k.v[kB1], opt, L);
+void computeLoads(const ModelTpl<S>& m, const VecQ<S>& qd, const KinematicsTpl<S>& k, LoadsTpl<S>& L) {
+  computeLoadsFrom(m, qd, k.C12, k.v[kB1], L);
 }
 
 }  // namespace acuav

@@ -3,9 +3,9 @@
 ///        split qdd = G(q) Q + h(q, qd) that gives the B-hat and f-bar of Eq. (4.11).
 ///
 /// Two solves of the same 30 equations:
-///  - forwardDynamics(): the structured solve of structured_solve.hpp (qdd from the Kane
-///    projection, then R body by body), several times faster (docs/performance.md has the
-///    measured ratio); the default everywhere;
+///  - forwardDynamics(model, data, q, qd, Q): the structured solve of structured_solve.hpp (qdd
+///    from the Kane projection, then R body by body), several times faster (docs/performance.md
+///    has the measured ratio); the default everywhere;
 ///  - forwardDynamicsDense(): the literal Eq. (3.86), a dense LU of [N -D] with a condition
 ///    estimate; the baseline and a cross-check (tests/test_structured_solve.cpp).
 #pragma once
@@ -21,13 +21,6 @@
 #include "acuav/dynamics/structured_solve.hpp"
 
 namespace acuav {
-
-/// Data of the structured path (forwardDynamics()): the reduced workspace only, no 30x30
-/// matrices (kept as a wrapper so that existing callers of forwardDynamics(..., ws) compile).
-template <typename S>
-struct DynamicsWorkspaceTpl {
-  ReducedWorkspaceTpl<S> reduced;  ///< kinematics, loads, body loads, Cholesky factor of S_aa
-};
 
 /// Data of the dense path (forwardDynamicsDense(), prepareDynamics(), affineSplit()): every
 /// stage's output of the literal Eq. (3.86), preallocated (fixed size).
@@ -81,41 +74,18 @@ Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
 }  // namespace detail
 
 /// Runs kinematics -> loads -> assembly -> factorisation for (q, qd). Throws
-/// InvalidParameterError on an invalid model (detail::requireValidModel), std::invalid_argument
-/// on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
+/// std::invalid_argument on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
 /// ill-conditioned.
 template <typename S>
 void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                     const LoadOptions& opt, DenseDynamicsWorkspaceTpl<S>& ws) {
-  detail::requireValidModel(model);
+                     DenseDynamicsWorkspaceTpl<S>& ws) {
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
   computeKinematics(model, q, qd, ws.kin);
-  computeLoads(model, qd, ws.kin, opt, ws.loads);
+  computeLoads(model, qd, ws.kin, ws.loads);
   assembleAugmentedMatrix(model, ws.kin, ws.loads, ws.sys);
   detail::factorise(ws, q);
-}
-
-/// Direct dynamics, Eq. (3.86), by the structured solve: qdd and R of the 30 Newton-Euler
-/// equations. Allocation-free.
-/// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
-/// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
-///         a mass matrix that is not positive definite, or a non-finite result.
-template <typename S>
-DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                                     const VecTau<S>& Q, const LoadOptions& opt,
-                                     DynamicsWorkspaceTpl<S>& ws) {
-  return forwardDynamicsStructured(model, q, qd, Q, opt, ws.reduced);
-}
-
-/// As above with an internal workspace.
-template <typename S>
-DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                                     const VecTau<S>& Q, const LoadOptions& opt = {}) {
-  ReducedWorkspaceTpl<S> ws;
-  return forwardDynamicsStructured(model, q, qd, Q, opt, ws);
 }
 
 /// Direct dynamics by the literal Eq. (3.86): [qdd; R] = [N -D]^-1 (A Q + f), dense LU of the
@@ -127,9 +97,9 @@ DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q,
 template <typename S>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
                                           const VecQ<S>& qd, const VecTau<S>& Q,
-                                          const LoadOptions& opt, DenseDynamicsWorkspaceTpl<S>& ws) {
+                                          DenseDynamicsWorkspaceTpl<S>& ws) {
   detail::requireFinite(Q, "Q");
-  prepareDynamics(model, q, qd, opt, ws);
+  prepareDynamics(model, q, qd, ws);
   Vec30<S> rhs = ws.sys.f;
   rhs.noalias() += ws.sys.A * Q;
   const Vec30<S> x = detail::luSolve(ws.lu, rhs);
@@ -142,10 +112,9 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
 /// As above with an internal workspace.
 template <typename S>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S>& q,
-                                          const VecQ<S>& qd, const VecTau<S>& Q,
-                                          const LoadOptions& opt = {}) {
+                                          const VecQ<S>& qd, const VecTau<S>& Q) {
   DenseDynamicsWorkspaceTpl<S> ws;
-  return forwardDynamicsDense(model, q, qd, Q, opt, ws);
+  return forwardDynamicsDense(model, q, qd, Q, ws);
 }
 
 // ---- the same entry points for any Eigen arguments ----------------------------------------
@@ -153,35 +122,14 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
 // of the right size bind here, as in Pinocchio; they are evaluated once and passed on. A plain
 // VecQ / VecTau argument takes the overloads above (an exact match, no copy).
 
-/// forwardDynamics() for any Eigen arguments.
-template <typename S, typename Dq, typename Dqd, typename DQ>
-DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                                     const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
-                                     const LoadOptions& opt, DynamicsWorkspaceTpl<S>& ws) {
-  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
-    return forwardDynamicsStructured(model, qv, qdv, Qv, opt, ws.reduced);
-  });
-}
-
-/// As above with an internal workspace.
-template <typename S, typename Dq, typename Dqd, typename DQ>
-DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                                     const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
-                                     const LoadOptions& opt = {}) {
-  ReducedWorkspaceTpl<S> ws;
-  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
-    return forwardDynamicsStructured(model, qv, qdv, Qv, opt, ws);
-  });
-}
-
 /// forwardDynamicsDense() for any Eigen arguments.
 template <typename S, typename Dq, typename Dqd, typename DQ>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
                                           const Eigen::MatrixBase<Dqd>& qd,
-                                          const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt,
+                                          const Eigen::MatrixBase<DQ>& Q,
                                           DenseDynamicsWorkspaceTpl<S>& ws) {
   return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
-    return forwardDynamicsDense(model, qv, qdv, Qv, opt, ws);
+    return forwardDynamicsDense(model, qv, qdv, Qv, ws);
   });
 }
 
@@ -189,9 +137,9 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen:
 template <typename S, typename Dq, typename Dqd, typename DQ>
 DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
                                           const Eigen::MatrixBase<Dqd>& qd,
-                                          const Eigen::MatrixBase<DQ>& Q, const LoadOptions& opt = {}) {
+                                          const Eigen::MatrixBase<DQ>& Q) {
   DenseDynamicsWorkspaceTpl<S> ws;
-  return forwardDynamicsDense(model, q, qd, Q, opt, ws);
+  return forwardDynamicsDense(model, q, qd, Q, ws);
 }
 
 /// qdd = G(q) Q + h(q, qd) and R = GR Q + hR: the affine dependence on the torques.
@@ -207,10 +155,10 @@ struct AffineSplitTpl {
 /// Takes any Eigen arguments (dim 10 each).
 template <typename S, typename Dq, typename Dqd>
 AffineSplitTpl<S> affineSplit(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                              const Eigen::MatrixBase<Dqd>& qd, const LoadOptions& opt = {}) {
+                              const Eigen::MatrixBase<Dqd>& qd) {
   static_assert(detail::sameScalar<S, Dq, Dqd>(), "affineSplit: q, qd need the model's scalar");
   DenseDynamicsWorkspaceTpl<S> ws;
-  prepareDynamics(model, detail::fixedArgument<kNq>(q, "q"), detail::fixedArgument<kNq>(qd, "qd"), opt, ws);
+  prepareDynamics(model, detail::fixedArgument<kNq>(q, "q"), detail::fixedArgument<kNq>(qd, "qd"), ws);
   const Mat30x4<S> X = detail::luSolve(ws.lu, ws.sys.A);
   const Vec30<S> x = detail::luSolve(ws.lu, ws.sys.f);
   AffineSplitTpl<S> out;
@@ -232,8 +180,8 @@ struct ControlMatricesTpl {
 /// Takes any Eigen arguments (dim 10 each).
 template <typename S, typename Dq, typename Dqd>
 ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                                      const Eigen::MatrixBase<Dqd>& qd, const LoadOptions& opt = {}) {
-  const AffineSplitTpl<S> a = affineSplit(model, q, qd, opt);
+                                      const Eigen::MatrixBase<Dqd>& qd) {
+  const AffineSplitTpl<S> a = affineSplit(model, q, qd);
   ControlMatricesTpl<S> out;
   const int rows[4] = {kX, kY, kZ, kYaw};
   for (int i = 0; i < 4; ++i) {
@@ -252,26 +200,20 @@ ControlMatricesTpl<S> controlMatrices(const ModelTpl<S>& model, const Eigen::Mat
 // S is a template argument here, which cannot be parenthesised.
 // NOLINTBEGIN(bugprone-macro-parentheses)
 #define ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                      \
-  EXTERN template VecQ<S> detail::reducedDynamicsImpl<S>(const ModelTpl<S>&, const VecQ<S>&,        \
-                                                         const VecQ<S>&, const VecTau<S>&,         \
-                                                         const LoadOptions&, ReducedWorkspaceTpl<S>&, \
-                                                         bool);                                    \
-  EXTERN template VecQ<S> reducedDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,  \
-                                             const VecTau<S>&, const LoadOptions&,                \
-                                             ReducedWorkspaceTpl<S>&);                            \
-  EXTERN template DynamicsResultTpl<S> forwardDynamicsStructured<S>(                               \
-      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
-      ReducedWorkspaceTpl<S>&);
+  EXTERN template const VecQ<S>& detail::reducedDynamicsImpl<S>(const ModelTpl<S>&, DataTpl<S>&,   \
+                                                                const VecQ<S>&, const VecQ<S>&,    \
+                                                                const VecTau<S>&);                 \
+  EXTERN template DynamicsResultTpl<S> detail::forwardDynamicsImpl<S>(                             \
+      const ModelTpl<S>&, DataTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&);
 #define ACUAV_DYNAMICS_INSTANTIATIONS(EXTERN, S)                                                   \
   ACUAV_SOLVE_INSTANTIATIONS(EXTERN, S)                                                           \
   EXTERN template void prepareDynamics<S>(const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&,     \
-                                          const LoadOptions&, DenseDynamicsWorkspaceTpl<S>&);     \
+                                          DenseDynamicsWorkspaceTpl<S>&);                         \
   EXTERN template DynamicsResultTpl<S> forwardDynamicsDense<S>(                                    \
-      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&, const LoadOptions&,   \
+      const ModelTpl<S>&, const VecQ<S>&, const VecQ<S>&, const VecTau<S>&,                       \
       DenseDynamicsWorkspaceTpl<S>&);                                                             \
   EXTERN template AffineSplitTpl<S> affineSplit<S, VecQ<S>, VecQ<S>>(                              \
-      const ModelTpl<S>&, const Eigen::MatrixBase<VecQ<S>>&, const Eigen::MatrixBase<VecQ<S>>&,   \
-      const LoadOptions&);
+      const ModelTpl<S>&, const Eigen::MatrixBase<VecQ<S>>&, const Eigen::MatrixBase<VecQ<S>>&);
 // NOLINTEND(bugprone-macro-parentheses)
 
 #if defined(ACUAV_COMPILED)

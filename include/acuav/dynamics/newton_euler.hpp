@@ -43,12 +43,12 @@ void assembleAugmentedMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k,
   A.setZero();
   f.setZero();
   const M3 I = M3::Identity();
-  const std::array<S, 4> mass = {m.m1, m.m2, m.m3, m.m4};
+  const std::array<S, 4> mass = {m.m1(), m.m2(), m.m3(), m.m4()};
   const std::array<M3, 4> J = {m.J1(), m.J2(), m.J3(), m.J4()};
   const std::array<int, 4> row = {kRowB1, kRowB2, kRowB3, kRowB4};
   // Gravity -u3^(0) m g resolved in F1 (B1) or F2 (others): the third row of C01 / C02.
-  const V3 g1 = -k.C01.row(2).transpose() * m.g;
-  const V3 g2 = -k.C02.row(2).transpose() * m.g;
+  const V3 g1 = -k.C01.row(2).transpose() * m.g();
+  const V3 g2 = -k.C02.row(2).transpose() * m.g();
 
   // Inertial side and known loads of the four massive bodies:
   //   m V' qdd            = -m a0 + m g + F_load      (force)
@@ -65,7 +65,7 @@ void assembleAugmentedMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k,
   // Reaction columns. Moments with an actuated component (T) go into A instead.
   constexpr int q0 = kNq;  // first R column
   // B1: m1 a1 = -F1c + ...; J1 alpha1 + ... = -M1c - r_C1Q x F1c (Eqs. 3.61, 3.73).
-  const V3 rC1Q(S(0), S(0), m.l0 - m.c1);
+  const V3 rC1Q(S(0), S(0), m.l0() - m.c1());
   K.template block<3, 3>(kRowB1, q0 + kF1c1) = I;
   K.template block<3, 3>(kRowB1 + 3, q0 + kF1c1) = ssm(rC1Q);
   K(kRowB1 + 3, q0 + kM1c1) = S(1);
@@ -83,8 +83,8 @@ void assembleAugmentedMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k,
   A.template block<3, 1>(kRowBc + 3, kTc22) = k.Cc2.col(1);
   // B2: m2 a2 = Fc2 - F23 - F24 + ...;
   //     J2 alpha2 + ... = Mc2 - M23 - M24 + rC2Q x Fc2 - rC2P1 x F23 - rC2P2 x F24 (3.63, 3.77).
-  const V3 rC2Q(S(0), S(0), -m.c2), rC2P1(S(0), S(0), m.h0 - m.c2),
-      rC2P2(S(0), S(0), m.h0 + m.h1 - m.c2);
+  const V3 rC2Q(S(0), S(0), -m.c2()), rC2P1(S(0), S(0), m.h0() - m.c2()),
+      rC2P2(S(0), S(0), m.h0() + m.h1() - m.c2());
   K.template block<3, 3>(kRowB2, q0 + kFc21) = -I;
   K.template block<3, 3>(kRowB2, q0 + kF231) = I;
   K.template block<3, 3>(kRowB2, q0 + kF241) = I;

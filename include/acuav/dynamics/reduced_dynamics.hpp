@@ -1,9 +1,8 @@
 /// \file reduced_dynamics.hpp
 /// \brief Reduced direct dynamics: the 10x10 mass-matrix form M(q) qdd = h(q, qd) + S Q, obtained
 ///        by projecting the Newton-Euler equations of Section 3.4 onto the influence
-///        coefficients (Kane's equations). This is the hot path: forwardDynamics() (through
-///        forwardDynamicsStructured(), structured_solve.hpp) takes qdd from it, and the
-///        integrators call it at every right-hand side; reducedDynamics() alone gives qdd
+///        coefficients (Kane's equations). This is the hot path: forwardDynamics()
+///        (structured_solve.hpp) takes qdd from it, and the integrators call it at every right-hand side; reducedDynamics() alone gives qdd
 ///        without the reactions R.
 ///
 /// With the resolution frames of Section 3.4 (B1 in F1, B2..B4 in F2) and, for every massive body
@@ -42,6 +41,7 @@
 #include <cmath>
 #include <string>
 
+#include "acuav/data.hpp"
 #include "acuav/dynamics/checks.hpp"
 #include "acuav/dynamics/newton_euler.hpp"
 
@@ -49,29 +49,11 @@ namespace acuav {
 
 template <typename S> using MatQ = Eigen::Matrix<S, kNq, kNq>;  ///< 10x10, e.g. the mass matrix
 
-/// Number of "attitude" coordinates kept by the condensed solve: roll, pitch, yaw, phi2, phi3.
-constexpr int kNa = 5;
-
-/// Scratch of one reduced-dynamics evaluation, preallocated (fixed size, no heap).
-template <typename S>
-struct ReducedWorkspaceTpl {
-  KinematicsTpl<S> kin;            ///< filled by computeKinematics()
-  LoadsTpl<S> loads;               ///< filled by computeLoads()
-  std::array<Vec3<S>, 4> f_known;  ///< f_k = m_k (g_k - a0_k) + F_k, resolution frame; computeBodyLoads()
-  std::array<Vec3<S>, 4> n_known;  ///< n_k = M_k - J_k alpha0_k - w_k x J_k w_k; computeBodyLoads()
-  Eigen::Matrix<S, kNa, kNa> schur;  ///< Cholesky factor L (lower) of the 5x5 attitude Schur
-                                     ///< complement of M; reducedDynamics()
-  Eigen::Matrix<S, 3, kNa> Vua;      ///< V_Ua: velocity coefficients of the upper assembly's mass
-                                     ///< centre (F2, attitude columns); reducedDynamics()
-  detail::ModelCheckMemo<S> model_check;  ///< the model checked last (detail::requireValidModel)
-};
-using ReducedWorkspace = ReducedWorkspaceTpl<double>;
-
 /// The masses m1..m4 and the principal inertias (J_k1, J_k2, J_k3) of B1..B4, in body order.
-template <typename S> std::array<S, 4> bodyMasses(const ModelTpl<S>& m) { return {m.m1, m.m2, m.m3, m.m4}; }
+template <typename S> std::array<S, 4> bodyMasses(const ModelTpl<S>& m) { return {m.m1(), m.m2(), m.m3(), m.m4()}; }
 template <typename S> std::array<Vec3<S>, 4> bodyInertias(const ModelTpl<S>& m) {
-  return {Vec3<S>(m.J11, m.J12, m.J13), Vec3<S>(m.J21, m.J22, m.J23), Vec3<S>(m.J31, m.J32, m.J33),
-          Vec3<S>(m.J41, m.J42, m.J43)};
+  return {Vec3<S>(m.J11(), m.J12(), m.J13()), Vec3<S>(m.J21(), m.J22(), m.J23()), Vec3<S>(m.J31(), m.J32(), m.J33()),
+          Vec3<S>(m.J41(), m.J42(), m.J43())};
 }
 
 /// computeBodyLoads() with the velocity terms and loads in a scalar SV of their own (SV = SP, or
@@ -85,8 +67,8 @@ void computeBodyLoadsFrom(const ModelTpl<SP>& m, const KinematicsTpl<SP>& k,
   const std::array<SP, 4> mass = bodyMasses(m);
   const std::array<Vec3<SP>, 4> J = bodyInertias(m);
   // Gravity -g u3^(0): the third row of C01 (B1) or C02 (B2..B4), Eq. (3.7) with erratum 2.
-  const Vec3<SP> g1 = -m.g * k.C01.row(2).transpose();
-  const Vec3<SP> g2 = -m.g * k.C02.row(2).transpose();
+  const Vec3<SP> g1 = -m.g() * k.C01.row(2).transpose();
+  const Vec3<SP> g2 = -m.g() * k.C02.row(2).transpose();
   for (int b = 0; b < 4; ++b) {
     const Vec3<SV>& w = omega[b];
     const Vec3<SV> Jw = J[b].cwiseProduct(w);
@@ -112,15 +94,15 @@ void computeMassMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k, MatQ<S>&
   const Mat3x10<S>& V1 = k.V[kB1];
   const Mat3x10<S>& W1 = k.Omega[kB1];
   const Mat3x10<S>& W2 = k.Omega[kB2];
-  const std::array<S, 3> mu = {m.m2, m.m3, m.m4};
+  const std::array<S, 3> mu = {m.m2(), m.m3(), m.m4()};
 
   // B1: columns roll, pitch, yaw only.
   const Mat3<S> V1a = V1.template middleCols<3>(kRoll);
   const Mat3<S> E1 = W1.template middleCols<3>(kRoll);
   Mat5 Maa = Mat5::Zero();
-  Maa.template topLeftCorner<3, 3>().noalias() = (m.m1 * V1a.transpose()) * V1a;
+  Maa.template topLeftCorner<3, 3>().noalias() = (m.m1() * V1a.transpose()) * V1a;
   Maa.template topLeftCorner<3, 3>().noalias() +=
-      E1.transpose() * (Vec3<S>(m.J11, m.J12, m.J13).asDiagonal() * E1);
+      E1.transpose() * (Vec3<S>(m.J11(), m.J12(), m.J13()).asDiagonal() * E1);
   // B2..B4: columns roll .. phi3 (V) and the platform's Omega_2 for all three (rotor spin apart).
   Mat3x5 sumV = Mat3x5::Zero();  // sum_k m_k V_k(:, a), resolved in F2
   for (int b = 1; b < 4; ++b) {
@@ -130,13 +112,13 @@ void computeMassMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k, MatQ<S>&
     sumV += mVa;
   }
   const Mat3x5 W2a = W2.template middleCols<kNa>(kRoll);
-  const Vec3<S> JU(m.J21 + m.J31 + m.J41, m.J22 + m.J32 + m.J42, m.J23 + m.J33 + m.J43);
+  const Vec3<S> JU(m.J21() + m.J31() + m.J41(), m.J22() + m.J32() + m.J42(), m.J23() + m.J33() + m.J43());
   Maa.noalias() += W2a.transpose() * (JU.asDiagonal() * W2a);
 
   M.setZero();
   M.template topLeftCorner<3, 3>().diagonal().setConstant(m.totalMass());
   Mat3x5 Mta;
-  Mta.template leftCols<3>().noalias() = k.C01 * (m.m1 * V1a);
+  Mta.template leftCols<3>().noalias() = k.C01 * (m.m1() * V1a);
   Mta.template rightCols<2>().setZero();
   Mta.noalias() += k.C02 * sumV;
   M.template block<3, kNa>(0, kRoll) = Mta;
@@ -144,12 +126,12 @@ void computeMassMatrix(const ModelTpl<S>& m, const KinematicsTpl<S>& k, MatQ<S>&
   M.template block<kNa, kNa>(kRoll, kRoll) = Maa;
   // Rotors: Omega_3 = Omega_2 + u3 e_theta3^T, J3 axisymmetric.
   const Eigen::Matrix<S, 1, kNa> w = W2.template block<1, kNa>(2, kRoll);
-  M.template block<1, kNa>(kTheta3, kRoll) = m.J33 * w;
-  M.template block<1, kNa>(kTheta4, kRoll) = m.J43 * w;
-  M.template block<kNa, 1>(kRoll, kTheta3) = m.J33 * w.transpose();
-  M.template block<kNa, 1>(kRoll, kTheta4) = m.J43 * w.transpose();
-  M(kTheta3, kTheta3) = m.J33;
-  M(kTheta4, kTheta4) = m.J43;
+  M.template block<1, kNa>(kTheta3, kRoll) = m.J33() * w;
+  M.template block<1, kNa>(kTheta4, kRoll) = m.J43() * w;
+  M.template block<kNa, 1>(kRoll, kTheta3) = m.J33() * w.transpose();
+  M.template block<kNa, 1>(kRoll, kTheta4) = m.J43() * w.transpose();
+  M(kTheta3, kTheta3) = m.J33();
+  M(kTheta4, kTheta4) = m.J43();
 }
 
 /// The generalized forces h = sum_k V_k^T f_k + Omega_k^T n_k (without the actuation S Q).
@@ -202,9 +184,9 @@ template <typename S> struct UpperAssemblyTpl {
 
 template <typename S> UpperAssemblyTpl<S> upperAssembly(const ModelTpl<S>& m) {
   UpperAssemblyTpl<S> u;
-  u.d = {m.c2, m.h0, m.h0 + m.h1};
-  const std::array<S, 3> mu = {m.m2, m.m3, m.m4};
-  u.mass = m.m2 + m.m3 + m.m4;
+  u.d = {m.c2(), m.h0(), m.h0() + m.h1()};
+  const std::array<S, 3> mu = {m.m2(), m.m3(), m.m4()};
+  u.mass = m.m2() + m.m3() + m.m4();
   u.d_com = (mu[0] * u.d[0] + mu[1] * u.d[1] + mu[2] * u.d[2]) / u.mass;
   u.I_transverse = S(0);
   for (int b = 0; b < 3; ++b) u.I_transverse += mu[b] * (u.d[b] - u.d_com) * (u.d[b] - u.d_com);
@@ -281,18 +263,18 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
                                     Eigen::Matrix<S, 3, kNa>& Vua) {
   using Mat3x5 = Eigen::Matrix<S, 3, kNa>;
   const Mat3x10<S>& W2 = k.Omega[kB2];
-  const S e = U.d_com - m.c2;  // C2 -> U's mass centre along u3^(2)
+  const S e = U.d_com - m.c2();  // C2 -> U's mass centre along u3^(2)
   const Mat3x5 W2a = W2.template middleCols<kNa>(kRoll);
   Vua = k.V[kB2].template middleCols<kNa>(kRoll);
   Vua.row(0) += e * W2a.row(1);  // omega_2 x (e u3) = (e w2, -e w1, 0)
   Vua.row(1) -= e * W2a.row(0);
   Mat3x5 D;  // relative velocity coefficients of C1 and U's mass centre, in F1
-  const S mu = m.m1 * U.mass / (m.m1 + U.mass);
-  const Vec3<S> JU(m.J21 + m.J31 + m.J41 + U.I_transverse, m.J22 + m.J32 + m.J42 + U.I_transverse,
-                   m.J23);
+  const S mu = m.m1() * U.mass / (m.m1() + U.mass);
+  const Vec3<S> JU(m.J21() + m.J31() + m.J41() + U.I_transverse, m.J22() + m.J32() + m.J42() + U.I_transverse,
+                   m.J23());
   const Mat3<S>& C = k.C12;
   // The 15 distinct entries (symmetry), at most 9 products each, mirrored.
-  const Vec3<S> J1(m.J11, m.J12, m.J13);
+  const Vec3<S> J1(m.J11(), m.J12(), m.J13());
   const Mat3x10<S>& W1 = k.Omega[kB1];
   for (int j = 0; j < kNa; ++j) {
     D.col(j).noalias() = -(C * Vua.col(j));
@@ -311,35 +293,30 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
     }
 }
 
-/// Runs the input checks of forwardDynamics() (the model, then q and qd), then kinematics -> loads -> body loads for
-/// (q, qd). Throws std::invalid_argument on non-finite input, SingularConfigurationError at
-/// gimbal lock of the base.
-/// `check_model` false skips the model check: only for a caller that has checked this model
-/// already and holds it unchanged (the integrators' right-hand side, detail::evaluateRhs: their
-/// constructors check their own copy of the model).
+/// Runs the input checks of forwardDynamics() (q and qd; the model is valid by construction),
+/// then kinematics -> loads -> body loads for (q, qd). Throws std::invalid_argument on
+/// non-finite input, SingularConfigurationError at gimbal lock of the base.
 template <typename S>
-void prepareReducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                            const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws, bool check_model = true) {
-  if (check_model) detail::requireValidModel(model, ws.model_check);
+void prepareReducedDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q,
+                            const VecQ<S>& qd) {
   detail::requireFinite(q, "q");
   detail::requireFinite(qd, "qd");
   detail::requireNoGimbalLock(q);
-  computeKinematics(model, q, qd, ws.kin);
-  computeLoads(model, qd, ws.kin, opt, ws.loads);
-  computeBodyLoads(model, ws.kin, ws.loads, ws.f_known, ws.n_known);
+  computeKinematics(model, q, qd, data.kin);
+  computeLoads(model, qd, data.kin, data.loads);
+  computeBodyLoads(model, data.kin, data.loads, data.f_known, data.n_known);
 }
 
 namespace detail {
 template <typename S>
-VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                            const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws,
-                            bool check_model);
+const VecQ<S>& reducedDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q,
+                                   const VecQ<S>& qd, const VecTau<S>& Q);
 }  // namespace detail
 
-/// Reduced direct dynamics: qdd from M qdd = h + S Q (Kane's form of Eq. 3.86). Allocation-free.
+/// Reduced direct dynamics: qdd from M qdd = h + S Q (Kane's form of Eq. 3.86), with the loads
+/// the model switches on. Allocation-free.
 /// Agrees with forwardDynamicsDense() (the dense LU of the 30x30 augmented system) to rounding;
-/// it does not compute R (forwardDynamics() = forwardDynamicsStructured() in structured_solve.hpp
-/// adds R to this qdd).
+/// it does not compute R (forwardDynamics(), structured_solve.hpp, adds R to this qdd).
 ///
 /// The solve uses the structure of M: the translations (M_tt = m I) and the rotors
 /// (diag(J33, J43)) are eliminated in closed form, the 5x5 attitude Schur complement
@@ -347,41 +324,44 @@ VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
 /// accelerations follow by back-substitution:
 ///   a_bar = h_t / m (world frame),  S_aa x_a = h_a - M_ta^T a_bar - w (h_th3 + h_th4),
 ///   x_t = a_bar - M_ta x_a / m,     x_th = h_th / J_th3 - w . x_a,   w = Omega_2(u3 row, a).
+/// Any Eigen arguments bind (expressions such as `q + 0.1 * qd`, blocks, VectorXd of the right
+/// size): they are evaluated once; a VecQ / VecTau is taken by reference, without a copy.
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
-/// \param[in,out] ws workspace; on return it holds the kinematics, loads and body loads of
-///                (q, qd), the Cholesky factor of S_aa and V_Ua (for reducedAffineSplit())
-/// \return qdd (dim 10)
+/// \param[in,out] data on return it holds the kinematics, loads and body loads of (q, qd), the
+///                Cholesky factor of S_aa and V_Ua (for reducedAffineSplit()), and data.qdd
+/// \return data.qdd (dim 10)
 /// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when M is not positive definite, or on a non-finite result.
-template <typename S>
-VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                        const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
-  return detail::reducedDynamicsImpl(model, q, qd, Q, opt, ws, true);
+template <typename S, typename Dq, typename Dqd, typename DQ>
+const VecQ<S>& reducedDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const Eigen::MatrixBase<Dq>& q,
+                               const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q) {
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) -> const VecQ<S>& {
+    return detail::reducedDynamicsImpl(model, data, qv, qdv, Qv);
+  });
 }
 
 namespace detail {
-/// reducedDynamics(); `check_model` as in prepareReducedDynamics() (false: the integrators'
-/// right-hand side only, whose constructors checked the model).
+/// reducedDynamics() on fixed-size arguments (one out-of-line definition, instantiated in
+/// acuav::compiled).
 template <typename S>
-VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                            const VecTau<S>& Q, const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws,
-                            bool check_model) {
+const VecQ<S>& reducedDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q,
+                                   const VecQ<S>& qd, const VecTau<S>& Q) {
   using Vec5 = Eigen::Matrix<S, kNa, 1>;
   detail::requireFinite(Q, "Q");
-  prepareReducedDynamics(model, q, qd, opt, ws, check_model);
-  const KinematicsTpl<S>& k = ws.kin;
-  const auto& f = ws.f_known;
-  const auto& n = ws.n_known;
+  prepareReducedDynamics(model, data, q, qd);
+  const KinematicsTpl<S>& k = data.kin;
+  const auto& f = data.f_known;
+  const auto& n = data.n_known;
   const UpperAssemblyTpl<S> U = upperAssembly(model);
-  const S mt = model.m1 + U.mass;
-  if (!(detail::value(model.m1) > 0.0) || !(detail::value(U.mass) > 0.0) ||
-      !(detail::value(model.J33) > 0.0) || !(detail::value(model.J43) > 0.0))
+  const S mt = model.m1() + U.mass;
+  if (!(detail::value(model.m1()) > 0.0) || !(detail::value(U.mass) > 0.0) ||
+      !(detail::value(model.J33()) > 0.0) || !(detail::value(model.J43()) > 0.0))
     detail::throwNotPositiveDefinite();
 
-  Eigen::Matrix<S, 3, kNa>& Vua = ws.Vua;
-  computeAttitudeSchurComplement(model, k, U, ws.schur, Vua);
-  if (!detail::choleskyInPlace(ws.schur)) detail::throwNotPositiveDefinite();
+  Eigen::Matrix<S, 3, kNa>& Vua = data.Vua;
+  computeAttitudeSchurComplement(model, k, U, data.schur, Vua);
+  if (!detail::choleskyInPlace(data.schur)) detail::throwNotPositiveDefinite();
 
   // Translations: h_t = C01 f1 + C02 fU; a_bar = h_t / m resolved in F1 and F2.
   const Vec3<S> fU = f[kB2] + f[kB3] + f[kB4];
@@ -402,75 +382,47 @@ VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
   Vec5 ba;
   ba.noalias() = k.Omega[kB2].template middleCols<kNa>(kRoll).transpose() * nU;
   ba.noalias() += Vua.transpose() * (fU - U.mass * a_bar2);
-  const Vec3<S> f1 = f[kB1] - model.m1 * a_bar1;
+  const Vec3<S> f1 = f[kB1] - model.m1() * a_bar1;
   ba.template head<3>().noalias() += k.V[kB1].template middleCols<3>(kRoll).transpose() * f1;
   ba.template head<3>().noalias() += k.Omega[kB1].template middleCols<3>(kRoll).transpose() * n[kB1];
   ba[kPhi3 - kRoll] += Q[kT1c3];
   ba[kPhi2 - kRoll] += Q[kTc22];
-  detail::choleskySolveInPlace(ws.schur, ba);
+  detail::choleskySolveInPlace(data.schur, ba);
 
-  VecQ<S> qdd;
+  VecQ<S>& qdd = data.qdd;
   qdd.template segment<kNa>(kRoll) = ba;
   // x_t = a_bar - (m1 C01 V1a + mU C02 VUa) x_a / m.
   Vec3<S> v1, vu;
   v1.noalias() = k.V[kB1].template middleCols<3>(kRoll) * ba.template head<3>();
   vu.noalias() = Vua * ba;
-  qdd.template head<3>().noalias() = a_bar - (model.m1 / mt) * (k.C01 * v1);
+  qdd.template head<3>().noalias() = a_bar - (model.m1() / mt) * (k.C01 * v1);
   qdd.template head<3>().noalias() -= (U.mass / mt) * (k.C02 * vu);
   const S wx = k.Omega[kB2].template block<1, kNa>(2, kRoll).transpose().dot(ba);
-  qdd[kTheta3] = h3 / model.J33 - wx;
-  qdd[kTheta4] = h4 / model.J43 - wx;
+  qdd[kTheta3] = h3 / model.J33() - wx;
+  qdd[kTheta4] = h4 / model.J43() - wx;
   detail::requireFiniteResult(qdd, "reducedDynamics");
   return qdd;
 }
 }  // namespace detail
 
-/// As above with an internal workspace.
-template <typename S>
-VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                        const VecTau<S>& Q, const LoadOptions& opt = {}) {
-  ReducedWorkspaceTpl<S> ws;
-  return reducedDynamics(model, q, qd, Q, opt, ws);
-}
-
-/// reducedDynamics() for any Eigen arguments (expressions such as `q + 0.1 * qd`, blocks,
-/// VectorXd of the right size): evaluated once, then as above.
-template <typename S, typename Dq, typename Dqd, typename DQ>
-VecQ<S> reducedDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                        const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
-                        const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
-  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
-    return reducedDynamics(model, qv, qdv, Qv, opt, ws);
-  });
-}
-
-/// As above with an internal workspace.
-template <typename S, typename Dq, typename Dqd, typename DQ>
-VecQ<S> reducedDynamics(const ModelTpl<S>& model, const Eigen::MatrixBase<Dq>& q,
-                        const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q,
-                        const LoadOptions& opt = {}) {
-  ReducedWorkspaceTpl<S> ws;
-  return reducedDynamics(model, q, qd, Q, opt, ws);
-}
-
 /// X = M^-1 R for generalized forces R (10 x C, column by column), with the Cholesky factor and
-/// V_Ua that reducedDynamics() left in `ws` (no new kinematics): the block elimination of
+/// V_Ua that reducedDynamics() left in `data` (no new kinematics): the block elimination of
 /// reducedDynamics() on a generalized right-hand side r,
 ///   S_aa x_a = r_a - M_ta^T r_t / m - w (r_th3 + r_th4),   M_ta = m1 C01 V_1a + m_U C02 V_Ua,
 ///   x_t = (r_t - M_ta x_a) / m,   x_th = r_th / J_th - w . x_a,   w = Omega_2(u3 row, a).
 /// tests/test_control_structured.cpp checks M x = r with computeMassMatrix().
-/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has run (any Q).
+/// \pre reducedDynamics(model, data, q, qd, Q) has run (any Q).
 template <typename S, int C>
-Eigen::Matrix<S, kNq, C> reducedMassSolve(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws,
+Eigen::Matrix<S, kNq, C> reducedMassSolve(const ModelTpl<S>& model, const DataTpl<S>& data,
                                           const Eigen::Matrix<S, kNq, C>& r) {
   using Vec5 = Eigen::Matrix<S, kNa, 1>;
-  const KinematicsTpl<S>& k = ws.kin;
+  const KinematicsTpl<S>& k = data.kin;
   const UpperAssemblyTpl<S> U = upperAssembly(model);
-  const S mt = model.m1 + U.mass;
+  const S mt = model.m1() + U.mass;
   Eigen::Matrix<S, 3, kNa> Mta;
-  Mta.template leftCols<3>().noalias() = k.C01 * (model.m1 * k.V[kB1].template middleCols<3>(kRoll));
+  Mta.template leftCols<3>().noalias() = k.C01 * (model.m1() * k.V[kB1].template middleCols<3>(kRoll));
   Mta.template rightCols<2>().setZero();
-  Mta.noalias() += k.C02 * (U.mass * ws.Vua);
+  Mta.noalias() += k.C02 * (U.mass * data.Vua);
   const Vec5 w = k.Omega[kB2].template block<1, kNa>(2, kRoll).transpose();
   Eigen::Matrix<S, kNq, C> x;
   for (int c = 0; c < C; ++c) {
@@ -478,26 +430,26 @@ Eigen::Matrix<S, kNq, C> reducedMassSolve(const ModelTpl<S>& model, const Reduce
     Vec5 xa = r.template block<kNa, 1>(kRoll, c);
     xa.noalias() -= Mta.transpose() * (rt / mt);
     xa -= (r(kTheta3, c) + r(kTheta4, c)) * w;
-    detail::choleskySolveInPlace(ws.schur, xa);
+    detail::choleskySolveInPlace(data.schur, xa);
     Vec3<S> xt = rt;
     xt.noalias() -= Mta * xa;
     x.template block<3, 1>(0, c) = xt / mt;
     x.template block<kNa, 1>(kRoll, c) = xa;
     const S wx = w.dot(xa);
-    x(kTheta3, c) = r(kTheta3, c) / model.J33 - wx;
-    x(kTheta4, c) = r(kTheta4, c) / model.J43 - wx;
+    x(kTheta3, c) = r(kTheta3, c) / model.J33() - wx;
+    x(kTheta4, c) = r(kTheta4, c) / model.J43() - wx;
   }
   return x;
 }
 
 /// G = d qdd / d Q = M^-1 S (10x4), the torque part of the affine split qdd = G(q) Q + h(q, qd),
-/// from the factor that reducedDynamics() left in `ws`: reducedMassSolve() of the four columns of
+/// from the factor that reducedDynamics() left in `data`: reducedMassSolve() of the four columns of
 /// S (actuationMatrix()), no new kinematics.
 /// tests/test_linearize.cpp checks it against affineSplit() (dense LU of Eq. 3.86).
-/// \pre reducedDynamics(model, q, qd, Q, opt, ws) has just run (any Q).
+/// \pre reducedDynamics(model, data, q, qd, Q) has just run (any Q).
 template <typename S>
-Eigen::Matrix<S, kNq, kNQ> reducedActuationMap(const ModelTpl<S>& model, const ReducedWorkspaceTpl<S>& ws) {
-  return reducedMassSolve(model, ws, actuationMatrix<S>());
+Eigen::Matrix<S, kNq, kNQ> reducedActuationMap(const ModelTpl<S>& model, const DataTpl<S>& data) {
+  return reducedMassSolve(model, data, actuationMatrix<S>());
 }
 
 }  // namespace acuav

@@ -21,13 +21,13 @@ struct ReducedSplitTpl {
 using ReducedSplit = ReducedSplitTpl<double>;
 
 /// Fills `out` with G and h at (q, qd). Allocation-free; one kinematics pass.
-/// \param[in,out] ws workspace; on return as after reducedDynamics() with Q = 0
+/// \param[in,out] data on return as after reducedDynamics() with Q = 0
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)
 template <typename S>
-void reducedAffineSplit(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
-                        const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws, ReducedSplitTpl<S>& out) {
-  out.h = reducedDynamics(model, q, qd, VecTau<S>::Zero(), opt, ws);
-  out.G = reducedActuationMap(model, ws);
+void reducedAffineSplit(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q, const VecQ<S>& qd,
+                        ReducedSplitTpl<S>& out) {
+  out.h = detail::reducedDynamicsImpl(model, data, q, qd, VecTau<S>(VecTau<S>::Zero()));
+  out.G = reducedActuationMap(model, data);
 }
 
 }  // namespace acuav

@@ -17,7 +17,7 @@
 ///     the full residual K x - (A Q + f) of the 30x30 system.
 /// Cost: one kinematics + loads pass, a 5x5 LLT and a few dozen 3-vector operations, against
 /// the 30x30 assembly and PartialPivLU of forwardDynamicsDense() (see docs/performance.md).
-/// forwardDynamics() (direct_dynamics.hpp) calls this solve.
+/// forwardDynamics() below is this solve.
 #pragma once
 
 #include "acuav/dynamics/reduced_dynamics.hpp"
@@ -28,7 +28,7 @@ namespace acuav {
 /// Newton-Euler equations. Uses ws.kin, ws.f_known, ws.n_known of the same (q, qd), as left by
 /// prepareReducedDynamics() or reducedDynamics().
 template <typename S>
-VecR<S> recoverReactions(const ModelTpl<S>& m, const ReducedWorkspaceTpl<S>& ws, const VecQ<S>& qdd,
+VecR<S> recoverReactions(const ModelTpl<S>& m, const DataTpl<S>& ws, const VecQ<S>& qdd,
                          const VecTau<S>& Q) {
   constexpr int nv = kPhi3 + 1;  // V_k of B2..B4 is zero in the rotor columns
   const KinematicsTpl<S>& k = ws.kin;
@@ -43,18 +43,18 @@ VecR<S> recoverReactions(const ModelTpl<S>& m, const ReducedWorkspaceTpl<S>& ws,
   VecR<S> R;
   // B3, B4: Eqs. (3.64), (3.80) and (3.65), (3.81).
   Vec3<S> F23, F24;
-  F23.noalias() = k.V[kB3].template leftCols<nv>() * (m.m3 * qv);
+  F23.noalias() = k.V[kB3].template leftCols<nv>() * (m.m3() * qv);
   F23 -= f[kB3];
-  F24.noalias() = k.V[kB4].template leftCols<nv>() * (m.m4 * qv);
+  F24.noalias() = k.V[kB4].template leftCols<nv>() * (m.m4() * qv);
   F24 -= f[kB4];
-  const S M231 = m.J31 * wd[0] - n[kB3][0], M232 = m.J32 * wd[1] - n[kB3][1];
-  const S M241 = m.J41 * wd[0] - n[kB4][0], M242 = m.J42 * wd[1] - n[kB4][1];
+  const S M231 = m.J31() * wd[0] - n[kB3][0], M232 = m.J32() * wd[1] - n[kB3][1];
+  const S M241 = m.J41() * wd[0] - n[kB4][0], M242 = m.J42() * wd[1] - n[kB4][1];
   // B2: Eqs. (3.63), (3.77).
   Vec3<S> Fc2;
-  Fc2.noalias() = k.V[kB2].template leftCols<nv>() * (m.m2 * qv);
+  Fc2.noalias() = k.V[kB2].template leftCols<nv>() * (m.m2() * qv);
   Fc2 += F23 + F24 - f[kB2];
-  Vec3<S> Mc2 = Vec3<S>(m.J21, m.J22, m.J23).cwiseProduct(wd) - n[kB2];
-  Mc2 += crossZ(m.c2, Fc2) + crossZ(m.h0 - m.c2, F23) + crossZ(m.h0 + m.h1 - m.c2, F24);
+  Vec3<S> Mc2 = Vec3<S>(m.J21(), m.J22(), m.J23()).cwiseProduct(wd) - n[kB2];
+  Mc2 += crossZ(m.c2(), Fc2) + crossZ(m.h0() - m.c2(), F23) + crossZ(m.h0() + m.h1() - m.c2(), F24);
   Mc2[0] += M231 + M241;
   Mc2[1] = Q[kTc22];  // row 2 is the identity Tc22 = Tc22 once qdd solves the reduced form
   Mc2[2] += Q[kT233] + Q[kT243];
@@ -77,35 +77,39 @@ VecR<S> recoverReactions(const ModelTpl<S>& m, const ReducedWorkspaceTpl<S>& ws,
   return R;
 }
 
-/// Direct dynamics, Eq. (3.86), by the structured solve: the same qdd and R as
+namespace detail {
+/// forwardDynamics() on fixed-size arguments (one out-of-line definition, instantiated in
+/// acuav::compiled).
+template <typename S>
+DynamicsResultTpl<S> forwardDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q,
+                                         const VecQ<S>& qd, const VecTau<S>& Q) {
+  const VecQ<S>& qdd = reducedDynamicsImpl(model, data, q, qd, Q);
+  data.R = recoverReactions(model, data, qdd, Q);
+  for (int i = 0; i < kNR; ++i)
+    if (!std::isfinite(detail::value(data.R[i])))
+      throw SingularConfigurationError(std::string("forwardDynamics: non-finite result (R[") +
+                                       std::to_string(i) + "])");
+  return DynamicsResultTpl<S>{qdd, data.R};
+}
+}  // namespace detail
+
+/// Direct dynamics, Eq. (3.86), by the structured solve: qdd and R of the 30 Newton-Euler
+/// equations, with the loads the model switches on; the same qdd and R as
 /// forwardDynamicsDense() (dense LU of the 30x30 system) to rounding, at a fraction of the cost.
-/// forwardDynamics() is this function. Allocation-free.
+/// Allocation-free. Any Eigen arguments bind (expressions, blocks, VectorXd of the right size):
+/// they are evaluated once; a VecQ / VecTau is taken by reference, without a copy.
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
-/// \param[in,out] ws workspace (also holds M, h and the kinematics afterwards)
+/// \param[in,out] data on return as after reducedDynamics(), and data.qdd, data.R hold the result
+/// \return qdd (dim 10) and R (dim 20)
 /// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when the mass matrix is not positive definite, or on a non-finite qdd or R.
-template <typename S>
-DynamicsResultTpl<S> forwardDynamicsStructured(const ModelTpl<S>& model, const VecQ<S>& q,
-                                               const VecQ<S>& qd, const VecTau<S>& Q,
-                                               const LoadOptions& opt, ReducedWorkspaceTpl<S>& ws) {
-  DynamicsResultTpl<S> out;
-  out.qdd = reducedDynamics(model, q, qd, Q, opt, ws);
-  out.R = recoverReactions(model, ws, out.qdd, Q);
-  for (int i = 0; i < kNR; ++i)
-    if (!std::isfinite(detail::value(out.R[i])))
-      throw SingularConfigurationError(std::string("forwardDynamicsStructured: non-finite result (R[") +
-                                       std::to_string(i) + "])");
-  return out;
-}
-
-/// As above with an internal workspace.
-template <typename S>
-DynamicsResultTpl<S> forwardDynamicsStructured(const ModelTpl<S>& model, const VecQ<S>& q,
-                                               const VecQ<S>& qd, const VecTau<S>& Q,
-                                               const LoadOptions& opt = {}) {
-  ReducedWorkspaceTpl<S> ws;
-  return forwardDynamicsStructured(model, q, qd, Q, opt, ws);
+template <typename S, typename Dq, typename Dqd, typename DQ>
+DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const Eigen::MatrixBase<Dq>& q,
+                                     const Eigen::MatrixBase<Dqd>& qd, const Eigen::MatrixBase<DQ>& Q) {
+  return detail::withFixedArguments<S>(q, qd, Q, [&](const auto& qv, const auto& qdv, const auto& Qv) {
+    return detail::forwardDynamicsImpl(model, data, qv, qdv, Qv);
+  });
 }
 
 }  // namespace acuav

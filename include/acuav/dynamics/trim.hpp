@@ -31,38 +31,39 @@ inline void hoverState(const HoverTrim& t, VecQ<double>& q, VecQ<double>& qd) {
 /// Solves z_dd = 0 and theta4_dd = 0 at rest for (omega, T) with omega3 = -omega, omega4 = omega,
 /// T233 = -T, T243 = T, by Newton's method on the direct dynamics (central differences). The
 /// symmetric ansatz makes every other qdd vanish at zero tilt; the residual reports max |qdd|.
-/// \throws InvalidParameterError naming the parameter for an invalid model (also a weight
-///         (m1 + m2 + m3 + m4) g that overflows); std::invalid_argument naming 'g' when g = 0 (no
+/// The loads are the model's (ModelTpl::loads()); lift must be on.
+/// \throws std::invalid_argument naming 'g' when g = 0 (no
 ///         hover without gravity), or 'pF2' when the lift fit gives no thrust (pF2 <= 0) or
 ///         m g / (2 pF2) overflows; std::runtime_error if it does not converge (e.g. the lift
 ///         cannot carry the weight).
-inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
+inline HoverTrim hoverTrim(const Model& model) {
   using std::sqrt;
-  detail::requireValidModel(model);
+  const LoadOptions& opt = model.loads();
   if (!opt.lift) throw std::invalid_argument("hoverTrim: lift is switched off; there is no hover");
   std::ostringstream os;
   os.precision(17);
-  if (!(model.g > 0)) {  // the lift balances m g: with g = 0 the rotors stand still, no hover
-    os << "hoverTrim: parameter 'g' = " << model.g << ": no hover trim exists without gravity "
+  if (!(model.g() > 0)) {  // the lift balances m g: with g = 0 the rotors stand still, no hover
+    os << "hoverTrim: parameter 'g' = " << model.g() << ": no hover trim exists without gravity "
        << "(expected g > 0: the trim balances the weight m g with the lift)";
     throw std::invalid_argument(os.str());
   }
   // The weight m g is finite (validated), so omega^2 = m g / (2 pF2) fails only through pF2.
-  const double omega2 = model.totalMass() * model.g / (2 * model.pF2);
+  const double omega2 = model.totalMass() * model.g() / (2 * model.pF2());
   if (!(omega2 >= 0) || !std::isfinite(omega2)) {
-    os << "hoverTrim: parameter 'pF2' = " << model.pF2 << " gives no lift that can carry the weight ";
-    if (model.pF2 > 0)
+    os << "hoverTrim: parameter 'pF2' = " << model.pF2() << " gives no lift that can carry the weight ";
+    if (model.pF2() > 0)
       os << "(the first guess omega^2 = m g / (2 pF2) overflows; expected a larger pF2)";
     else
-      os << "(expected pF2 > 0 with g = " << model.g << ")";
+      os << "(expected pF2 > 0 with g = " << model.g() << ")";
     throw std::invalid_argument(os.str());
   }
+  Data data;
   auto residual = [&](const Eigen::Vector2d& x, VecQ<double>* qdd_out) {
     HoverTrim t{-x[0], x[0], -x[1], x[1], 0, 0};
     VecQ<double> q, qd;
     hoverState(t, q, qd);
     const VecTau<double> Q(0, 0, t.T233, t.T243);
-    const auto res = forwardDynamics(model, q, qd, Q, opt);
+    const auto res = forwardDynamics(model, data, q, qd, Q);
     if (qdd_out) *qdd_out = res.qdd;
     return Eigen::Vector2d(res.qdd[kZ], res.qdd[kTheta4]);
   };

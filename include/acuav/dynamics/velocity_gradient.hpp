@@ -38,17 +38,17 @@ inline double absSlope(double w) { return w < 0 ? -1.0 : 1.0; }
 
 /// grad_qd phi at (q, qd) for the weights lf, ln (resolution frames of the bodies, as f_k, n_k).
 /// \param[in] k the kinematics of (q, qd) (computeKinematics(): positions, omega and v are read)
-/// \param[in] opt the loads that are on (as for computeLoads())
 ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTpl<double>& k,
-                                              const VecQ<double>& qd, const LoadOptions& opt,
+                                              const VecQ<double>& qd,
                                               const std::array<Vec3<double>, 4>& lf,
                                               const std::array<Vec3<double>, 4>& ln);
 
 #if ACUAV_COMPILED_BODY
 ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, const KinematicsTpl<double>& k,
-                                              const VecQ<double>& qd, const LoadOptions& opt,
+                                              const VecQ<double>& qd,
                                               const std::array<Vec3<double>, 4>& lf,
                                               const std::array<Vec3<double>, 4>& ln) {
+  const LoadOptions& opt = m.loads();
   VecQ<double> g = VecQ<double>::Zero();
   const std::array<double, 4> mass = bodyMasses(m);
   const std::array<Vec3<double>, 4> J = bodyInertias(m);
@@ -63,7 +63,7 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
   }
   // The loads (computeLoadsFrom()), weighted by F-bar = lf, M-bar = ln.
   const double w3 = qd[kTheta3], w4 = qd[kTheta4];
-  auto liftSlope = [&](double w) { return 2.0 * m.pF2 * w + m.pF1 * detail::absSlope(w); };
+  auto liftSlope = [&](double w) { return 2.0 * m.pF2() * w + m.pF1() * detail::absSlope(w); };
   if (opt.lift) {
     g[kTheta3] += lf[kB3][2] * liftSlope(w3);
     g[kTheta4] += lf[kB4][2] * liftSlope(w4);
@@ -72,7 +72,7 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
     // moment = -sgn(w) D(|w|) with sgn a constant: d/dw = -sgn(w) D'(|w|) d|w|/dw.
     auto dragSlope = [&](double w) {
       const double a = std::abs(w);
-      const double d = a <= m.omega_switch ? 2.0 * m.pM2 * a + m.pM1 : 2.0 * m.pM2h * a + m.pM1h;
+      const double d = a <= m.omega_switch() ? 2.0 * m.pM2() * a + m.pM1() : 2.0 * m.pM2h() * a + m.pM1h();
       return -signOf(w) * d * detail::absSlope(w);
     };
     g[kTheta3] += ln[kB3][2] * dragSlope(w3);
@@ -81,16 +81,16 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
   if (opt.downwash) {
     // F = f_dw n_dw[axis] e_axis and M = (depth e3) x F on B1 for axis 0, 1; f_dw = c (lift3 + lift4).
     const double hz = downwashDistance(m);
-    const double c = 50.0 * m.CD * m.lf * m.hf / (3.14159265358979323846 * hz * hz);
+    const double c = 50.0 * m.CD() * m.lf() * m.hf() / (3.14159265358979323846 * hz * hz);
     const Vec3<double> n_dw = -k.C12.col(2);
-    const double depth = -(m.c1 + (m.tp + m.hf) / 2.0);
+    const double depth = -(m.c1() + (m.tp() + m.hf()) / 2.0);
     const double kappa = n_dw[0] * (lf[kB1][0] + depth * ln[kB1][1]) + n_dw[1] * (lf[kB1][1] - depth * ln[kB1][0]);
     g[kTheta3] += c * kappa * liftSlope(w3);
     g[kTheta4] += c * kappa * liftSlope(w4);
   }
   if (opt.damping) {
-    g[kRoll] -= m.Kd * ln[kB1][0];
-    g[kPitch] -= m.Kd * ln[kB1][1];
+    g[kRoll] -= m.Kd() * ln[kB1][0];
+    g[kPitch] -= m.Kd() * ln[kB1][1];
   }
   if (opt.translational_drag) {
     // F -= cDrag |v| v on B1, v = V1 qd: d/dv of -cDrag |v| (lf . v).
@@ -98,7 +98,7 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
     const double n2 = v.squaredNorm();
     if (n2 > 0.0) {
       const double nv = std::sqrt(n2);
-      const Vec3<double> vb = -m.cDrag * (nv * lf[kB1] + (lf[kB1].dot(v) / nv) * v);
+      const Vec3<double> vb = -m.cDrag() * (nv * lf[kB1] + (lf[kB1].dot(v) / nv) * v);
       g.head<6>().noalias() += k.V[kB1].leftCols<6>().transpose() * vb;
     }
   }
@@ -107,8 +107,8 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
   const Mat3<double> C21 = k.C12.transpose();
   const Vec3<double>& w1 = k.omega[kB1];
   const Vec3<double>& w2 = k.omega[kB2];
-  const Vec3<double> rBC1(0, 0, m.c1), rBQ(0, 0, m.l0);
-  const std::array<double, 3> shaft = {m.c2, m.h0, m.h0 + m.h1};
+  const Vec3<double> rBC1(0, 0, m.c1()), rBQ(0, 0, m.l0());
+  const std::array<double, 3> shaft = {m.c2(), m.h0(), m.h0() + m.h1()};
   Vec3<double> w1b = omb[kB1], w2b = omb[kB2];
   Vec3<double> al1b = al0b[kB1], al2b = al0b[kB2];
   // a0_b = aQ2 + alpha0_2 x r_b + omega2 x (omega2 x r_b), b = B2..B4.

@@ -440,25 +440,24 @@ void scaledDifferenceJacobian(Rhs&& rhs, VecX& x, const F0& f0, VecX& work, Jac&
 }
 
 /// An actuation that solved the plant's own dynamics for its torques (the computed-torque
-/// controller with the plant's model) says so with `const ReducedSplit* lastSplitFor(model,
-/// loads)`: then qdd = G Q + h from its pass, without a second pass of the same dynamics.
+/// controller with the plant's model) says so with `const ReducedSplit* lastSplitFor(model)`:
+/// then qdd = G Q + h from its pass, without a second pass of the same dynamics.
 /// Contract: the split returned is that of the operator() call just made, at its (q, qd) (or
 /// nullptr); a wrapper that caches or holds torques between calls must not forward it.
 template <typename A, typename = void> struct HasLastSplit : std::false_type {};
 template <typename A>
-struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFor(
-                           std::declval<const Model&>(), std::declval<const LoadOptions&>()))>>
+struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFor(std::declval<const Model&>()))>>
     : std::true_type {};
 
 /// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (with
 /// the plant's own pass, the same qdd as forwardDynamics(), bit for bit, without the reactions,
 /// which the integrators do not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
-/// positive definite). With an actuation of HasLastSplit whose model and loads are the plant's,
+/// positive definite). With an actuation of HasLastSplit whose model (with its loads) is the plant's,
 /// qdd = G Q + h from the actuation's own pass (the same qdd to rounding).
 template <typename Actuation>
-void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
-                 const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {
+void evaluateRhs(const Model& model, Actuation& actuation, double t, const VecX& x, VecX& xd,
+                 Data& data) {
   const VecQ<double> q = x.head<kNq>();
   const VecQ<double> qd = x.tail<kNq>();
   const VecTau<double> Q = actuation(t, q, qd);
@@ -467,7 +466,7 @@ void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuat
     if constexpr (HasLastSplit<Actuation>::value) {
       // The actuation's pass checked q and qd as reducedDynamics() does (gimbal lock, positive
       // definiteness); G Q + h is that qdd to rounding (tests/test_control_structured.cpp).
-      if (const ReducedSplit* s = actuation.lastSplitFor(model, loads)) {
+      if (const ReducedSplit* s = actuation.lastSplitFor(model)) {
         requireFinite(Q, "Q");
         VecQ<double> qdd = s->h;
         qdd.noalias() += s->G * Q;
@@ -476,8 +475,7 @@ void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuat
         return;
       }
     }
-    // The constructors of the integrators checked `model` (their own copy): no check per call.
-    xd.tail<kNq>() = reducedDynamicsImpl(model, q, qd, Q, loads, ws.reduced, false);
+    xd.tail<kNq>() = reducedDynamicsImpl(model, data, q, qd, Q);
   } catch (const SingularConfigurationError& e) {  // name the time (the cold path only)
     throw SingularConfigurationError(std::string(e.what()) + " at t = " + formatTime(t) + " s");
   } catch (const std::invalid_argument& e) {

@@ -5,7 +5,7 @@
 ///
 /// \code
 ///   acuav::CvodeOptions opt;                 // BDF, rtol 1e-8, atol 1e-10
-///   acuav::CvodeIntegrator sim(model, [](double t, const auto& q, const auto& qd) { ... }, loads, opt);
+///   acuav::CvodeIntegrator sim(model, [](double t, const auto& q, const auto& qd) { ... }, opt);
 ///   acuav::Trajectory traj;
 ///   sim.integrate(0.0, x0, acuav::outputTimes(0, 10, 0.01), traj);
 /// \endcode
@@ -172,10 +172,8 @@ class CvodeIntegrator {
   /// Sets up CVODE once; integrate() may then be called any number of times.
   /// \throws InvalidParameterError naming the parameter for an invalid model;
   ///         std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
-  CvodeIntegrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
-                  const CvodeOptions& opts = {})
-      : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
-    detail::requireValidModel(model_);
+  CvodeIntegrator(const Model& model, Actuation actuation, const CvodeOptions& opts = {})
+      : model_(model), actuation_(std::move(actuation)), opts_(opts) {
     detail::requireOption(opts.rtol, "rtol", true);
     detail::requireOption(opts.atol, "atol", true);
     detail::requireOption(opts.max_step, "max_step", false);
@@ -440,7 +438,6 @@ class CvodeIntegrator {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   const Model& model() const { return model_; }
-  const LoadOptions& loads() const { return loads_; }
   const CvodeOptions& options() const { return opts_; }
   Actuation& actuation() { return actuation_; }
   const Actuation& actuation() const { return actuation_; }
@@ -546,7 +543,7 @@ class CvodeIntegrator {
 
   void evaluate(double t, const VecX& x, VecX& xd) {
     detail::requireFiniteState(t, x, "RHS argument");
-    detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
+    detail::evaluateRhs(model_, actuation_, detail::actuationTime(t, segment_end_), x, xd, data_);
   }
 
   /// CVodeRootInit with `n_events` of the events, then the gimbal-lock check; returns the count.
@@ -673,11 +670,10 @@ class CvodeIntegrator {
   // ---- data ---------------------------------------------------------------------------------
   Model model_;
   Actuation actuation_;
-  LoadOptions loads_;
   CvodeOptions opts_;
   Events events_;
   std::vector<double> breakpoints_;
-  DynamicsWorkspaceTpl<double> ws_;                      ///< RHS scratch (allocation-free RHS)
+  Data data_;                                            ///< RHS scratch (allocation-free RHS)
   std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian_;  ///< setExactJacobian()
   VecX x_ = VecX::Zero(), xd_ = VecX::Zero();           ///< RHS argument and result copies
   MatX jac_ = MatX::Zero();

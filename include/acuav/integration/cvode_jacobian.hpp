@@ -6,7 +6,7 @@
 /// \code
 ///   acuav::CvodeOptions opt;
 ///   opt.jacobian = acuav::CvodeJacobian::kExact;      // or leave the default and just call:
-///   acuav::CvodeIntegrator sim(model, actuation, loads, opt);
+///   acuav::CvodeIntegrator sim(model, actuation, opt);
 ///   acuav::useExactJacobian(sim);                      // StateJacobian, integration/jacobian.hpp
 /// \endcode
 #pragma once
@@ -31,7 +31,7 @@ namespace detail {
 template <typename Actuation>
 class AutoDiffCvodeJacobian final : public CvodeJacobianBase<Actuation> {
  public:
-  AutoDiffCvodeJacobian(const Model& model, const LoadOptions& loads) : jacobian_(model, loads) {}
+  explicit AutoDiffCvodeJacobian(const Model& model) : jacobian_(model) {}
   void compute(Actuation& actuation, double t, const VecX& x, MatX& J) override {
     jacobian_.compute(actuation, t, x, J);
   }
@@ -47,7 +47,7 @@ class AutoDiffCvodeJacobian final : public CvodeJacobianBase<Actuation> {
 template <typename Actuation>
 void useExactJacobian(CvodeIntegrator<Actuation>& integrator) {
   integrator.setExactJacobian(
-      std::make_unique<detail::AutoDiffCvodeJacobian<Actuation>>(integrator.model(), integrator.loads()));
+      std::make_unique<detail::AutoDiffCvodeJacobian<Actuation>>(integrator.model()));
 }
 
 }  // namespace acuav

@@ -4,7 +4,7 @@
 ///
 /// Method: reducedDynamics() (the structured solve of the core, the very function of the
 /// integrators' RHS, integration/common.hpp) runs once in Eigen::AutoDiffScalar with 20
-/// derivative directions, d/dq and d/dqd together. Its workspace (ReducedWorkspaceTpl) holds no
+/// derivative directions, d/dq and d/dqd together. Its data (DataTpl) holds no
 /// 30x30 matrix, so the 20 directions stay within Eigen's 128 kB fixed-size limit. This is the
 /// Jacobian of exactly the RHS the integrators evaluate. forwardDynamicsDense() is NOT usable this way: Eigen's
 /// triangular solves (inside PartialPivLU::solve) skip right-hand-side entries whose value is
@@ -77,8 +77,8 @@ class StateJacobian {
       detail::DeclaresDifferentiable<Actuation>::value &&
       std::is_invocable_r_v<VecTau<AD>, Actuation&, double, const VecQ<AD>&, const VecQ<AD>&>;
 
-  StateJacobian(const Model& model, const LoadOptions& loads)
-      : model_ad_(model.cast<AD>()), loads_(loads), ws_ad_(std::make_unique<ReducedWorkspaceTpl<AD>>()) {}
+  explicit StateJacobian(const Model& model)
+      : model_ad_(model.cast<AD>()), ws_ad_(std::make_unique<DataTpl<AD>>()) {}
 
   /// J = d xd / d x at (t, x). Allocation-free. Throws what reducedDynamics throws
   /// (non-finite input, gimbal lock, a singular system).
@@ -100,7 +100,7 @@ class StateJacobian {
     } else {
       for (int i = 0; i < kNQ; ++i) Q[i] = AD(Q0[i], dQ.row(i).transpose());
     }
-    const VecQ<AD> qdd = reducedDynamics(model_ad_, q, qd, Q, loads_, *ws_ad_);
+    const VecQ<AD> qdd = reducedDynamics(model_ad_, *ws_ad_, q, qd, Q);
     for (int i = 0; i < kNq; ++i) J.row(kNq + i) = qdd[i].derivatives().transpose();
   }
 
@@ -113,8 +113,7 @@ class StateJacobian {
 
  private:
   ModelTpl<AD> model_ad_;
-  LoadOptions loads_;
-  std::unique_ptr<ReducedWorkspaceTpl<AD>> ws_ad_;  ///< AutoDiff scratch (~75 kB), allocated once
+  std::unique_ptr<DataTpl<AD>> ws_ad_;  ///< AutoDiff scratch (~75 kB), allocated once
 };
 
 }  // namespace acuav

@@ -39,13 +39,11 @@ struct Rk4Options {
 template <typename Actuation>
 class Rk4Integrator {
  public:
-  /// \throws InvalidParameterError naming the parameter for an invalid model;
-  ///         std::invalid_argument unless opts.step is positive and finite and
+  /// \param[in] model the plant, with its loads (ModelTpl::loads())
+  /// \throws std::invalid_argument unless opts.step is positive and finite and
   ///         opts.max_total_steps positive.
-  Rk4Integrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
-                const Rk4Options& opts = {})
-      : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
-    detail::requireValidModel(model_);
+  Rk4Integrator(const Model& model, Actuation actuation, const Rk4Options& opts = {})
+      : model_(model), actuation_(std::move(actuation)), opts_(opts) {
     detail::requireOption(opts.step, "rk4 step", true);
     detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
     resetStats();
@@ -185,7 +183,6 @@ class Rk4Integrator {
   }
 
   const Model& model() const { return model_; }
-  const LoadOptions& loads() const { return loads_; }
   const Rk4Options& options() const { return opts_; }
   Actuation& actuation() { return actuation_; }
   const Actuation& actuation() const { return actuation_; }
@@ -196,7 +193,7 @@ class Rk4Integrator {
  private:
   void evaluate(double t, const VecX& x, VecX& xd) {
     detail::requireFiniteState(t, x, "RHS argument (RK4 stage)");
-    detail::evaluateRhs(model_, loads_, actuation_, detail::actuationTime(t, segment_end_), x, xd, ws_);
+    detail::evaluateRhs(model_, actuation_, detail::actuationTime(t, segment_end_), x, xd, data_);
     ++stats_.rhs_evals;
   }
 
@@ -242,11 +239,10 @@ class Rk4Integrator {
 
   Model model_;
   Actuation actuation_;
-  LoadOptions loads_;
   Rk4Options opts_;
   Events events_;
   std::vector<double> breakpoints_;
-  DynamicsWorkspaceTpl<double> ws_;  ///< RHS scratch
+  Data data_;                        ///< RHS scratch
   VecX k1_, k2_, k3_, k4_, xs_;      ///< RK4 stages and the stage state
   std::vector<double> g_scratch_;    ///< root values during event location
   static constexpr double kNoBreakpoint = std::numeric_limits<double>::infinity();

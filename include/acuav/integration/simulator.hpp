@@ -65,7 +65,6 @@ enum class SimulatorMethod {
 
 struct SimulatorOptions {
   SimulatorMethod method = SimulatorMethod::kRk4;
-  LoadOptions loads{};      ///< the loads of the plant
   double t0 = 0;            ///< initial time [s]
   /// Largest RK4 substep [s]: step(dt) takes n = ceil(dt / rk4_step) equal substeps of dt / n
   /// (one substep when dt == rk4_step).
@@ -79,13 +78,12 @@ struct SimulatorOptions {
 /// A plant simulation that is stepped by the caller. Movable, not copyable.
 class Simulator {
  public:
-  /// \param[in] model the plant; checked here (InvalidParameterError names the parameter)
+  /// \param[in] model the plant, with its loads (ModelTpl::loads())
   /// \param[in] q0, qd0 initial coordinates and rates (dim 10 each, finite)
-  /// \throws InvalidParameterError, std::invalid_argument on bad options or states
+  /// \throws std::invalid_argument on bad options or states
   Simulator(const Model& model, const VecQ<double>& q0, const VecQ<double>& qd0,
             const SimulatorOptions& opts = {})
       : opts_(opts) {
-    detail::requireValidModel(model);
     detail::requireOption(opts.t0, "t0", false);
     detail::requireOption(opts.rk4_step, "rk4_step", true);
     detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
@@ -98,12 +96,11 @@ class Simulator {
     t_ = opts.t0;
     x_ = stackState(q0, qd0);
     if (opts.method == SimulatorMethod::kRk4)
-      rk4_ = std::make_unique<Rk4Integrator<ConstantTorque>>(model, ConstantTorque{}, opts.loads,
-                                                             Rk4Options{opts.rk4_step});
+      rk4_ = std::make_unique<Rk4Integrator<ConstantTorque>>(model, ConstantTorque{}, Rk4Options{opts.rk4_step});
     else {
       CvodeOptions cvode = opts.cvode;
       cvode.max_total_steps = opts.max_total_steps;
-      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{}, opts.loads, cvode);
+      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{}, cvode);
     }
   }
 
@@ -185,10 +182,16 @@ class Simulator {
   const VecX& x() const { return x_; }                            ///< [q; qd], see StateIndex
   const VecTau<double>& torques() const { return Q_; }            ///< the held Q (dim 4)
   /// qdd at the current state with the held Q (dim 10).
-  VecQ<double> qdd() const { return forwardDynamics(model(), q(), qd(), Q_, opts_.loads).qdd; }
+  VecQ<double> qdd() const {
+    Data data;
+    return reducedDynamics(model(), data, q(), qd(), Q_);
+  }
   /// The structural reactions R at the current state with the held Q (dim 20, order of
   /// state.hpp).
-  VecR<double> reactions() const { return forwardDynamics(model(), q(), qd(), Q_, opts_.loads).R; }
+  VecR<double> reactions() const {
+    Data data;
+    return forwardDynamics(model(), data, q(), qd(), Q_).R;
+  }
 
   /// The integrator's counters since the start (RK4: accumulated steps and RHS evaluations;
   /// CVODE: of the current solver run, with its restarts).

@@ -7,7 +7,7 @@
 /// ACUAV_MODEL_PARAMETERS (model.hpp): `m1 ... omega_switch`, `gamma`, `phi3pp`. Every key is
 /// optional; a key that is given overrides the Table 6.1 default. When `omega_switch` is not
 /// given it is derived from the (possibly overridden) drag fits, `Model::dragFitCrossing()`, and
-/// the model remembers that (Model::omega_switch_given is false), so toJson() leaves it out.
+/// the model remembers that (Model::omegaSwitchGiven() is false), so toJson() leaves it out.
 /// `//` and `/* */` comments are allowed (nlohmann's `ignore_comments`).
 ///
 /// Every error throws acuav::InvalidParameterError with a one-line message that names the key or
@@ -145,18 +145,17 @@ inline Model modelFromJson(const nlohmann::json& j, std::vector<std::string>* wa
                                   (std::isinf(d) ? " (the number overflows a double)" : ""));
   }
 
-  Model m;  // Table 6.1
+  ModelParameters p;  // Table 6.1
 #define ACUAV_READ_FIELD(name, def, kind) \
-  if (const auto it = j.find(#name); it != j.end()) m.name = it->get<double>();
+  if (const auto it = j.find(#name); it != j.end()) p.name = it->get<double>();
   ACUAV_MODEL_PARAMETERS(ACUAV_READ_FIELD)
 #undef ACUAV_READ_FIELD
-  if (j.contains("omega_switch")) m.omega_switch_given = true;
-  else m.omega_switch = m.dragFitCrossing();  // derived from the overrides
+  p.omega_switch_given = j.contains("omega_switch");  // else derived from the overrides
 
-  std::vector<std::string> w = m.validate(opt);
+  Model m(p, opt);
   if (warnings)
-    for (std::string& msg : w)
-      if (which == ModelWarnings::kAll || detail::warningConcernsKeys(msg, j)) warnings->push_back(std::move(msg));
+    for (const std::string& msg : m.warnings())
+      if (which == ModelWarnings::kAll || detail::warningConcernsKeys(msg, j)) warnings->push_back(msg);
   return m;
 }
 
@@ -193,15 +192,15 @@ inline Model loadModel(const std::string& path, std::vector<std::string>* warnin
 }
 
 /// Every parameter of `m` (all ACUAV_MODEL_PARAMETERS keys; omega_switch only when it was given,
-/// Model::omega_switch_given), so that `modelFromJson(toJson(m))` reproduces `m` exactly
+/// Model::omegaSwitchGiven()), so that `modelFromJson(toJson(m))` reproduces `m` exactly
 /// (nlohmann writes round-trip doubles) and a derived omega_switch stays derived: toJson(m) with
 /// another pM1 reads back with the crossing of the new fits.
 inline nlohmann::json toJson(const Model& m) {
   nlohmann::json j = nlohmann::json::object();
-#define ACUAV_WRITE_FIELD(name, def, kind) j[#name] = m.name;
+#define ACUAV_WRITE_FIELD(name, def, kind) j[#name] = m.name();
   ACUAV_MODEL_PARAMETERS(ACUAV_WRITE_FIELD)
 #undef ACUAV_WRITE_FIELD
-  if (!m.omega_switch_given) j.erase("omega_switch");  // derived: the reader derives it again
+  if (!m.omegaSwitchGiven()) j.erase("omega_switch");  // derived: the reader derives it again
   return j;
 }
 

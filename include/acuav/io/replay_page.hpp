@@ -221,10 +221,10 @@ inline std::string replayDataJson(const CsvTable& table, const Model& model, con
   out += ",\"rows\":" + std::to_string(table.rows.size());
   out += ",\"geometry\":{";
   const std::pair<const char*, double> geometry[] = {
-      {"b0", model.b0},   {"d0", model.d0},       {"l0", model.l0},         {"h0", model.h0},
-      {"h1", model.h1},   {"c1", model.c1},       {"c2", model.c2},         {"tp", model.tp},
-      {"hf", model.hf},   {"lf", model.lf},       {"h_hub", model.h_hub},   {"r_shaft", model.r_shaft},
-      {"gamma", model.gamma}, {"phi3pp", model.phi3pp}, {"blade_radius", kReplayBladeRadius}};
+      {"b0", model.b0()},   {"d0", model.d0()},       {"l0", model.l0()},         {"h0", model.h0()},
+      {"h1", model.h1()},   {"c1", model.c1()},       {"c2", model.c2()},         {"tp", model.tp()},
+      {"hf", model.hf()},   {"lf", model.lf()},       {"h_hub", model.h_hub()},   {"r_shaft", model.r_shaft()},
+      {"gamma", model.gamma()}, {"phi3pp", model.phi3pp()}, {"blade_radius", kReplayBladeRadius}};
   bool first = true;
   for (const auto& [key, value] : geometry) {
     if (!first) out += ',';

@@ -262,7 +262,7 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   if (overrides.controller_model) c.model = *overrides.controller_model;
   else if (j.contains("params")) c.model = readParams(r, j["params"], F + ".params", base_dir, warnings);
   else if (nominal) c.model = *nominal;
-  if (j.contains("loads")) o.loads = readLoads(r, j["loads"], F + ".loads");
+  if (j.contains("loads")) c.loads = readLoads(r, j["loads"], F + ".loads");
   if (j.contains("model_mass_scale")) c.mass_scale = r.positive(j["model_mass_scale"], F + ".model_mass_scale");
   if (j.contains("targets")) {
     const std::string f = F + ".targets";
@@ -314,14 +314,14 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   }
 
   // loads: { lift, drag_moment, downwash, damping, translational_drag } | "all" | "none"
-  if (overrides.loads) s.loads = *overrides.loads;
-  else if (j.contains("loads")) s.loads = detail::readLoads(r, j["loads"], "loads");
+  if (overrides.loads) s.model = s.model.withLoads(*overrides.loads);
+  else if (j.contains("loads")) s.model = s.model.withLoads(detail::readLoads(r, j["loads"], "loads"));
 
   // The hover trim, computed once, on first use.
   auto trim = [&](const std::string& field) -> const HoverTrim& {
     if (!s.trim) {
       try {
-        s.trim = hoverTrim(s.model, s.loads);
+        s.trim = hoverTrim(s.model);
       } catch (const std::exception& e) {
         r.fail(field, std::string("\"hover\" needs the hover trim, which failed: ") + e.what());
       }

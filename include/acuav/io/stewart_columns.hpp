@@ -32,9 +32,8 @@ inline std::vector<std::string> stewartColumnNames() {
 /// (cond(H) > kDefaultMaxCondition) out[3..5] = 0 and out[6] = 0.
 /// \return cond(H) of the pose.
 /// \throws what computeLegs() and forwardDynamics() throw (a zero leg, gimbal lock).
-inline double stewartColumnValues(const Model& model, const stewart::Geometry& g, const LoadOptions& loads,
-                                  double t, const VecX& x, const VecTau<double>& Q,
-                                  DynamicsWorkspaceTpl<double>& ws, double* out) {
+inline double stewartColumnValues(const Model& model, Data& data, const stewart::Geometry& g,
+                                  double t, const VecX& x, const VecTau<double>& Q, double* out) {
   (void)t;
   const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
   const stewart::Legs legs = stewart::computeLegs(g, q[kPhi2], q[kPhi3]);
@@ -44,7 +43,7 @@ inline double stewartColumnValues(const Model& model, const stewart::Geometry& g
     for (int k = 3; k < 7; ++k) out[k] = 0;
     return cond;
   }
-  const DynamicsResult r = forwardDynamics(model, q, qd, Q, loads, ws);
+  const DynamicsResult r = forwardDynamics(model, data, q, qd, Q);
   const Vec3<double> f = stewart::legForces(g, legs, stewart::m1cFromReactions(r.R, Q));
   for (int k = 0; k < 3; ++k) out[3 + k] = f[k];
   out[6] = 1;
@@ -53,12 +52,12 @@ inline double stewartColumnValues(const Model& model, const stewart::Geometry& g
 
 /// Adds the group s1 s2 s3 f1 f2 f3 f_defined to `w`; the geometry comes from the model (b0 d0 l0 gamma
 /// phi3pp). \throws InvalidParameterError for an invalid geometry.
-inline void addStewartColumns(TrajectoryCsvWriter& w, const Model& model, const LoadOptions& loads) {
+inline void addStewartColumns(TrajectoryCsvWriter& w, const Model& model) {
   const stewart::Geometry g = stewart::Geometry::fromModel(model);
-  auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
-  w.addColumns(stewartColumnNames(), [model, g, loads, ws](double t, const VecX& x,
-                                                          const VecTau<double>& Q, double* out) {
-    (void)stewartColumnValues(model, g, loads, t, x, Q, *ws, out);
+  auto data = std::make_shared<Data>();
+  w.addColumns(stewartColumnNames(), [model, g, data](double t, const VecX& x,
+                                                     const VecTau<double>& Q, double* out) {
+    (void)stewartColumnValues(model, *data, g, t, x, Q, out);
   });
 }
 

@@ -153,12 +153,12 @@ class TrajectoryCsvWriter : public TrajectoryColumns {
 };
 
 /// Adds the 20 reactions R (F1c1 ... M242, Eq. 3.85) of forwardDynamics at each row.
-inline void addReactionColumns(TrajectoryColumns& w, const Model& model, const LoadOptions& loads) {
+inline void addReactionColumns(TrajectoryColumns& w, const Model& model) {
   std::vector<std::string> names(kReactionNames.begin(), kReactionNames.end());
-  auto ws = std::make_shared<DynamicsWorkspaceTpl<double>>();
-  w.addColumns(std::move(names), [model, loads, ws](double, const VecX& x, const VecTau<double>& Q, double* out) {
+  auto data = std::make_shared<Data>();
+  w.addColumns(std::move(names), [model, data](double, const VecX& x, const VecTau<double>& Q, double* out) {
     const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
-    const DynamicsResult r = forwardDynamics(model, q, qd, Q, loads, *ws);
+    const DynamicsResult r = forwardDynamics(model, *data, q, qd, Q);
     for (int i = 0; i < kNR; ++i) out[i] = r.R[i];
   });
 }

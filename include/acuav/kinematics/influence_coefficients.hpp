@@ -94,9 +94,9 @@ void computeVelocityTerms(const ModelTpl<SP>& model, const KinematicsTpl<SP>& k,
 
   // --- Linear acceleration bias terms, Eq. (2.106) -----------------------------------------
   // a_P = a_O + alpha x r + omega x (omega x r); the qdd part of alpha is in V'.
-  const Vec3<SP> rBC1(zp, zp, model.c1);
-  const Vec3<SP> rBQ(zp, zp, model.l0);
-  const std::array<SP, 3> shaft = {model.c2, model.h0, model.h0 + model.h1};  // Q -> C2, P1, P2
+  const Vec3<SP> rBC1(zp, zp, model.c1());
+  const Vec3<SP> rBQ(zp, zp, model.l0());
+  const std::array<SP, 3> shaft = {model.c2(), model.h0(), model.h0() + model.h1()};  // Q -> C2, P1, P2
   const Vec3<SV>& w1 = omega[kB1];
   a0[kB1] = alpha0[kB1].cross(rBC1) + w1.cross(w1.cross(rBC1));
   const Vec3<SV> aQ1 = alpha0[kB1].cross(rBQ) + w1.cross(w1.cross(rBQ));
@@ -159,7 +159,7 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
 
   // --- Linear velocity influence coefficients ----------------------------------------------
   // v_P = C^(res,0) vB + omega x r, composed along B -> C1 and B -> Q -> C2 / P1 / P2.
-  const std::array<S, 3> shaft = {model.c2, model.h0, model.h0 + model.h1};  // Q -> C2, P1, P2
+  const std::array<S, 3> shaft = {model.c2(), model.h0(), model.h0() + model.h1()};  // Q -> C2, P1, P2
 
   // omega x (d u3) = -(d u3)~ omega = d (omega_2, -omega_1, 0): rows of W scaled and swapped.
   auto crossUp = [&](const S& d, const auto& W) {
@@ -173,11 +173,11 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
   Mat3x10<S>& V1 = k.V[kB1];
   V1.setZero();
   V1.template leftCols<3>() = C10;
-  V1.template middleCols<3>(kRoll) = crossUp(model.c1, W1a);  // omega1 x rBC1
+  V1.template middleCols<3>(kRoll) = crossUp(model.c1(), W1a);  // omega1 x rBC1
   // Velocity of Q resolved in F2 (shared by B2, B3, B4).
   Mat3x10<S> VQ2 = Mat3x10<S>::Zero();
   VQ2.template leftCols<3>() = C20;
-  VQ2.template middleCols<3>(kRoll).noalias() = C21 * crossUp(model.l0, W1a);
+  VQ2.template middleCols<3>(kRoll).noalias() = C21 * crossUp(model.l0(), W1a);
   for (int b = 1; b < 4; ++b) {
     k.V[b] = VQ2;
     // omega2 x (d u3) = d (-u3~) omega2: only rows 0, 1 are nonzero.
@@ -199,8 +199,8 @@ void computeKinematics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>
 
   // --- Positions in F0, Eqs. (2.61)-(2.71) ---------------------------------------------------
   const Vec3<S> rB = q.template head<3>();
-  k.rC[kB1] = rB + k.C01.col(2) * model.c1;
-  k.rQ = rB + k.C01.col(2) * model.l0;
+  k.rC[kB1] = rB + k.C01.col(2) * model.c1();
+  k.rQ = rB + k.C01.col(2) * model.l0();
   for (int b = 1; b < 4; ++b) k.rC[b] = k.rQ + k.C02.col(2) * shaft[b - 1];
 }
 

@@ -106,11 +106,11 @@ struct GeometryTpl {
   template <typename ModelT = ModelTpl<S>>
   static GeometryTpl fromModel(const ModelT& m) {
     GeometryTpl g;
-    g.b0 = m.b0;
-    g.d0 = m.d0;
-    g.l0 = m.l0;
-    g.gamma = m.gamma;
-    g.phi3pp = m.phi3pp;
+    g.b0 = m.b0();
+    g.d0 = m.d0();
+    g.l0 = m.l0();
+    g.gamma = m.gamma();
+    g.phi3pp = m.phi3pp();
     g.validate();
     return g;
   }

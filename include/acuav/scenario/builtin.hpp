@@ -13,13 +13,13 @@ namespace acuav {
 
 constexpr double kDegree = 3.14159265358979323846 / 180.0;
 
-/// A closed-loop scenario of `plant` (default loads): hover trim at rest, the default controller.
+/// A closed-loop scenario of `plant` (with its loads): hover trim at rest, the default controller.
 inline Scenario closedLoopScenario(std::string name, std::string description, double t_end, const Model& plant = {}) {
   Scenario s;
   s.name = std::move(name);
   s.description = std::move(description);
   s.model = plant;
-  s.trim = hoverTrim(plant, s.loads);
+  s.trim = hoverTrim(plant);
   hoverState(*s.trim, s.q0, s.qd0);
   s.t_end = t_end;
   s.dt_out = 0.01;

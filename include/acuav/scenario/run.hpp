@@ -173,11 +173,11 @@ inline std::vector<RunTime> runTimes(const std::vector<double>& rows, const std:
 template <typename Actuation, typename Run>
 auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
   if (s.integrator.kind == IntegratorKind::kRk4) {
-    Rk4Integrator<Actuation> sim(s.model, actuation, s.loads, rk4Options(s.integrator));
+    Rk4Integrator<Actuation> sim(s.model, actuation, rk4Options(s.integrator));
     return run(sim);
   }
 #if defined(ACUAV_HAVE_CVODE)
-  CvodeIntegrator<Actuation> sim(s.model, actuation, s.loads, cvodeOptions(s.integrator, s.controller.has_value()));
+  CvodeIntegrator<Actuation> sim(s.model, actuation, cvodeOptions(s.integrator, s.controller.has_value()));
   // The exact Jacobian is installed on request only (integration/cvode_jacobian.hpp); a closed
   // loop never asks for it (validateScenario refuses "exact" there).
   if constexpr (std::is_same_v<Actuation, std::decay_t<decltype(s.torques)>>) {

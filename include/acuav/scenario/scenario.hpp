@@ -156,6 +156,9 @@ struct ControllerSpec {
   /// The controller's model has every mass (m1..m4) times this factor (1: exact model; 1.1: the
   /// +10 % robustness check). Applied on top of `model`.
   double mass_scale = 1;
+  /// The loads of the controller's model (the file key "controller.loads"; default all),
+  /// whatever the plant's loads are. Applied on top of `model`.
+  LoadOptions loads{};
   std::vector<ControlTarget> targets;  ///< metric <= max (control/metrics.hpp)
 };
 
@@ -178,9 +181,8 @@ struct Scenario {
   std::string name;         ///< "name", or the file stem
   std::string description;  ///< free text
   std::string source;       ///< the file it came from
-  Model model;              ///< the plant ("params")
-  std::vector<std::string> warnings;  ///< Model::validate() warnings of the parameters
-  LoadOptions loads;        ///< the plant's loads
+  Model model;              ///< the plant ("params", with "loads": Model::loads())
+  std::vector<std::string> warnings;  ///< the warnings of the plant's parameters (Model::warnings())
   std::optional<HoverTrim> trim;  ///< set when the file refers to "hover"
   double t0 = 0, t_end = 0, dt_out = 0;  ///< output rows at t0, t0 + dt_out, ..., t_end [s]
   /// Metrics come from samples at t0, t0 + metrics_dt, ..., t_end, whatever dt_out is (RK4:
@@ -198,17 +200,22 @@ struct Scenario {
 };
 
 /// The controller's model of a closed-loop scenario: ControllerSpec::model (or the plant's)
-/// with every mass times ControllerSpec::mass_scale.
+/// with ControllerSpec::loads and every mass times ControllerSpec::mass_scale.
 /// \throws std::invalid_argument if `s` has no controller.
 inline Model controllerModel(const Scenario& s) {
   if (!s.controller) throw std::invalid_argument("scenario '" + s.name + "': no controller (open loop)");
-  Model m = s.controller->model ? *s.controller->model : s.model;
+  const Model& m = s.controller->model ? *s.controller->model : s.model;
   const double k = s.controller->mass_scale;
-  m.m1 *= k;
-  m.m2 *= k;
-  m.m3 *= k;
-  m.m4 *= k;
-  return m;
+  const LoadOptions& loads = s.controller->loads;
+  if (k == 1 && loads == m.loads()) return m;
+  return m.with([k, &loads](ModelParameters& p) {
+    p.loads = loads;
+    if (k == 1) return;
+    p.m1 *= k;
+    p.m2 *= k;
+    p.m3 *= k;
+    p.m4 *= k;
+  });
 }
 
 /// One parameter in which two models differ.
@@ -220,7 +227,7 @@ struct ParameterDifference {
 /// The parameter `name` of `m`. \throws std::invalid_argument for an unknown name.
 inline double parameterValue(const Model& m, const std::string& name) {
 #define ACUAV_VALUE_FIELD(field, def, kind) \
-  if (name == #field) return m.field;
+  if (name == #field) return m.field();
   ACUAV_MODEL_PARAMETERS(ACUAV_VALUE_FIELD)
 #undef ACUAV_VALUE_FIELD
   throw std::invalid_argument("unknown parameter '" + name + "'");
@@ -231,7 +238,7 @@ inline double parameterValue(const Model& m, const std::string& name) {
 inline std::vector<ParameterDifference> modelDifferences(const Model& plant, const Model& controller) {
   std::vector<ParameterDifference> d;
 #define ACUAV_DIFFER_FIELD(name, def, kind) \
-  if (plant.name != controller.name) d.push_back({#name, plant.name, controller.name});
+  if (plant.name() != controller.name()) d.push_back({#name, plant.name(), controller.name()});
   ACUAV_MODEL_PARAMETERS(ACUAV_DIFFER_FIELD)
 #undef ACUAV_DIFFER_FIELD
   return d;
@@ -245,8 +252,8 @@ inline std::vector<ParameterDifference> modelDifferences(const Scenario& s) {
 
 /// The initial state of the built-in closed-loop scenarios: at rest in the plant's hover trim
 /// at the origin, yaw 0.
-inline VecX hoverInitialState(const Model& plant, const LoadOptions& loads = {}) {
-  const HoverTrim trim = hoverTrim(plant, loads);
+inline VecX hoverInitialState(const Model& plant) {
+  const HoverTrim trim = hoverTrim(plant);
   VecQ<double> q, qd;
   hoverState(trim, q, qd);
   return stackState(q, qd);
