@@ -209,7 +209,7 @@ TEST_CASE("Computed torque: Q solves the rows of (ext), L + M Q = v (identity, t
 }
 
 // The trait that lets detail::evaluateRhs take the controller's split.
-static_assert(acuav::detail::HasLastSplit<acuav::ComputedTorqueController>::value,
+static_assert(acuav::detail::HasActuationStep<acuav::ComputedTorqueController>::value,
               "the computed-torque controller offers its split to the integrators' right-hand side");
 
 TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd = G Q + h from "
@@ -235,11 +235,15 @@ TEST_CASE("Closed-loop right-hand side: with the plant's own model it takes qdd 
     acuav::VecX xd;
     acuav::detail::evaluateRhs(m, ctrl, t, x, xd, ws);
     const acuav::VecX xd_shared = xd;
-    const acuav::VecTau<double> Q = ctrl(t, s.q, s.qd);
-    const acuav::ReducedSplit* split = ctrl.lastSplitFor(m);
-    REQUIRE(split != nullptr);
-    CHECK(ctrl.lastSplitFor(heavier) == nullptr);
-    CHECK(ctrl.lastSplitFor(no_loads) == nullptr);
+    const acuav::ActuationStep st = ctrl.step(t, s.q, s.qd);
+    const acuav::VecTau<double> Q = st.Q;
+    REQUIRE(st.split != nullptr);
+    REQUIRE(st.model != nullptr);
+    CHECK(*st.model == m);
+    CHECK(*st.model != heavier);
+    CHECK(*st.model != no_loads);
+    CHECK((Q.array() == ctrl(t, s.q, s.qd).array()).all());  // step() and operator() agree
+    const acuav::ReducedSplit* split = st.split;
     // The path taken: G Q + h of this state's split, bit for bit.
     acuav::VecQ<double> gqh = split->h;
     gqh.noalias() += split->G * Q;

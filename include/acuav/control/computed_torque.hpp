@@ -210,14 +210,17 @@ class ComputedTorqueController {
   Eigen::Vector2d horizontalAcceleration(const VecQ<double>& q, const VecQ<double>& qd,
                                          Eigen::Vector3d* other = nullptr) const;
 
-  /// The affine split qdd = G Q + h (ExtendedControlMatrices::split) of the controller's model
-  /// at the (q, qd) of the last evaluation, if `plant` is that model (its parameters and its
-  /// loads), else nullptr. Then the plant's qdd at those (q, qd) and the returned Q is G Q + h
-  /// (to rounding), and the integrators' right-hand side uses it instead of a second pass of the
-  /// same dynamics (detail::evaluateRhs()). Compares the models on every call (42 doubles and
-  /// the 5 load flags, about 30 instructions).
-  const ReducedSplit* lastSplitFor(const Model& plant) const {
-    return plant == model_ ? &ws_->e.split : nullptr;
+  /// The actuation for the integrators with what its pass found: the torques of operator() and
+  /// the affine split qdd = G Q + h (ExtendedControlMatrices::split) of the controller's model at
+  /// (q, qd). When that model is the plant (its parameters and its loads; the integrators compare
+  /// them, about 30 instructions), the plant's qdd there is G Q + h (to rounding), and the
+  /// right-hand side uses it instead of a second pass of the same dynamics
+  /// (detail::evaluateRhs()). The split points into this controller's scratch: valid until its
+  /// next evaluation. Allocation-free.
+  ActuationStep step(double t, const VecQ<double>& q, const VecQ<double>& qd) {
+    ControlOutput out;
+    evaluateStructured(t, q, qd, out, false);
+    return ActuationStep{out.Q, &model_, &ws_->e.split};
   }
 
   const FlightReference& reference() const { return ref_; }

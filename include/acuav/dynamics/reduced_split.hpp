@@ -20,6 +20,17 @@ struct ReducedSplitTpl {
 };
 using ReducedSplit = ReducedSplitTpl<double>;
 
+/// What an actuation that solved a model's dynamics for its torques returns from `step(t, q, qd)`
+/// (the computed-torque controller): the torques, and that model's split qdd = G Q + h at the
+/// same (q, qd). The integrators' right-hand side (detail::evaluateRhs()) then takes the plant's
+/// qdd as G Q + h when `*model` is the plant, without a second pass of the same dynamics.
+/// `split` points into the actuation's scratch and is valid until its next evaluation.
+struct ActuationStep {
+  VecTau<double> Q = VecTau<double>::Zero();
+  const ModelTpl<double>* model = nullptr;  ///< the model whose split `split` is (or null)
+  const ReducedSplit* split = nullptr;      ///< G and h of `*model` at the evaluated (q, qd)
+};
+
 /// Fills `out` with G and h at (q, qd). Allocation-free; one kinematics pass.
 /// \param[in,out] data on return as after reducedDynamics() with Q = 0
 /// \throws what reducedDynamics() throws (non-finite input, gimbal lock, M not positive definite)

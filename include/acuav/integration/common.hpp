@@ -439,34 +439,41 @@ void scaledDifferenceJacobian(Rhs&& rhs, VecX& x, const F0& f0, VecX& work, Jac&
   }
 }
 
-/// An actuation that solved the plant's own dynamics for its torques (the computed-torque
-/// controller with the plant's model) says so with `const ReducedSplit* lastSplitFor(model)`:
-/// then qdd = G Q + h from its pass, without a second pass of the same dynamics.
-/// Contract: the split returned is that of the operator() call just made, at its (q, qd) (or
-/// nullptr); a wrapper that caches or holds torques between calls must not forward it.
-template <typename A, typename = void> struct HasLastSplit : std::false_type {};
+/// An actuation that solves a model's dynamics for its torques (the computed-torque controller)
+/// has `ActuationStep step(t, q, qd)`, which returns the torques with that model's split at the
+/// same (q, qd) (dynamics/reduced_split.hpp). Others are called as `Q = actuation(t, q, qd)`.
+template <typename A, typename = void> struct HasActuationStep : std::false_type {};
 template <typename A>
-struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFor(std::declval<const Model&>()))>>
+struct HasActuationStep<A, std::void_t<decltype(std::declval<A&>().step(
+                               0.0, std::declval<const VecQ<double>&>(), std::declval<const VecQ<double>&>()))>>
     : std::true_type {};
 
 /// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (with
 /// the plant's own pass, the same qdd as forwardDynamics(), bit for bit, without the reactions,
 /// which the integrators do not use: fewer instructions per call, docs/performance.md). Throws what
 /// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
-/// positive definite). With an actuation of HasLastSplit whose model (with its loads) is the plant's,
-/// qdd = G Q + h from the actuation's own pass (the same qdd to rounding).
+/// positive definite). With an actuation of HasActuationStep whose step's model (with its loads)
+/// is the plant, qdd = G Q + h from the actuation's own pass (the same qdd to rounding).
 template <typename Actuation>
 void evaluateRhs(const Model& model, Actuation& actuation, double t, const VecX& x, VecX& xd,
                  Data& data) {
   const VecQ<double> q = x.head<kNq>();
   const VecQ<double> qd = x.tail<kNq>();
-  const VecTau<double> Q = actuation(t, q, qd);
+  VecTau<double> Q;
+  const ReducedSplit* split = nullptr;
+  if constexpr (HasActuationStep<Actuation>::value) {
+    const ActuationStep step = actuation.step(t, q, qd);
+    Q = step.Q;
+    if (step.split && step.model && *step.model == model) split = step.split;
+  } else {
+    Q = actuation(t, q, qd);
+  }
   xd.head<kNq>() = qd;
   try {
-    if constexpr (HasLastSplit<Actuation>::value) {
+    if constexpr (HasActuationStep<Actuation>::value) {
       // The actuation's pass checked q and qd as reducedDynamics() does (gimbal lock, positive
       // definiteness); G Q + h is that qdd to rounding (tests/test_control_structured.cpp).
-      if (const ReducedSplit* s = actuation.lastSplitFor(model)) {
+      if (const ReducedSplit* s = split) {
         requireFinite(Q, "Q");
         VecQ<double> qdd = s->h;
         qdd.noalias() += s->G * Q;
