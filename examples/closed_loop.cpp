@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     const std::string json = (std::filesystem::path(out_dir) / "metrics.json").string();
     // Both files go through io::AtomicFile: a failed run or write leaves the previous ones. The
     // rows stream into the CSV as the run goes (runScenario's observer).
-    acuav::io::AtomicFile file(csv);  // throws std::invalid_argument if unwritable
+    acuav::io::AtomicFile file(csv);  // throws acuav::InvalidInputError if unwritable
     acuav::io::ScenarioCsvObserver rows(file.stream(), /*closed_loop=*/true);
     rows.writeHeader();
     const acuav::ScenarioResult r = acuav::runScenario(s, rows);
@@ -104,7 +104,10 @@ int main(int argc, char** argv) {
     std::cout << acuav::io::formatSummary(s.name, r.metrics, r.targets, r.integration.stats);
     std::cout << "  wrote " << csv << " and " << json << "\n";
     return check && !r.allPassed() ? 3 : 0;
-  } catch (const std::invalid_argument& e) {
+  } catch (const acuav::InvalidInputError& e) {  // a bad scenario file or --out
+    std::cerr << "closed_loop: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {  // a bad option
     std::cerr << "closed_loop: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

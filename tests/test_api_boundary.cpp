@@ -112,7 +112,7 @@ TEST_CASE("Every entry point refuses a negative J22, l0 or m1 with InvalidParame
   CHECK_THROWS_WITH(stewart::Geometry::fromModel(l0), Contains("'l0'"));
   Model no_lift;
   no_lift.pF2 = -1e-5;  // a finite fit coefficient, but no thrust
-  CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
+  CHECK_THROWS_AS(hoverTrim(no_lift), acuav::InvalidInputError);
   CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
 }
 
@@ -190,7 +190,7 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(controlMatrices(m, 1.0 * q, qd).Bhat == controlMatrices(m, q, qd).Bhat);
 
   const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(9);
-  CHECK_THROWS_AS(forwardDynamics(m, short_q, qd, Z), std::invalid_argument);
+  CHECK_THROWS_AS(forwardDynamics(m, short_q, qd, Z), acuav::InvalidInputError);
   CHECK_THROWS_WITH(forwardDynamics(m, short_q, qd, Z), "q: expected a vector of dimension 10, got 9 x 1");
 }
 

@@ -38,7 +38,7 @@ constexpr double kHalfPi = 1.5707963267948966;
 
 const test::ExpectedType kParam = expectType<InvalidParameterError>("InvalidParameterError");
 const test::ExpectedType kScenario = expectType<io::ScenarioError>("io::ScenarioError");
-const test::ExpectedType kArgument = expectType<std::invalid_argument>("std::invalid_argument");
+const test::ExpectedType kArgument = expectType<InvalidInputError>("InvalidInputError");
 const test::ExpectedType kSingular = expectType<SingularConfigurationError>("SingularConfigurationError");
 const test::ExpectedType kKinematics = expectType<stewart::ForwardKinematicsError>("stewart::ForwardKinematicsError");
 const test::ExpectedType kRuntime = expectType<std::runtime_error>("std::runtime_error");

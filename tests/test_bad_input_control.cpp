@@ -26,7 +26,7 @@ using test::BatteryCase;
 using test::scratchDir;
 
 const test::ExpectedType kScenario = test::expectType<io::ScenarioError>("io::ScenarioError");
-const test::ExpectedType kArgument = test::expectType<std::invalid_argument>("std::invalid_argument");
+const test::ExpectedType kArgument = test::expectType<InvalidInputError>("InvalidInputError");
 const test::ExpectedType kRuntime = test::expectType<std::runtime_error>("std::runtime_error");
 
 const std::string kTime = R"("time": {"t_end": 0.1, "dt_out": 0.05})";

@@ -28,7 +28,7 @@ using test::BatteryCase;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-const test::ExpectedType kArgument = test::expectType<std::invalid_argument>("std::invalid_argument");
+const test::ExpectedType kArgument = test::expectType<InvalidInputError>("InvalidInputError");
 const test::ExpectedType kSingular = test::expectType<SingularConfigurationError>("SingularConfigurationError");
 const test::ExpectedType kNonFinite = test::expectType<NonFiniteStateError>("NonFiniteStateError");
 const test::ExpectedType kCvode = test::expectType<CvodeError>("CvodeError");

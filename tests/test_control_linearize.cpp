@@ -58,5 +58,5 @@ TEST_CASE("closed-loop linearization: A + B dQ/dx equals StateJacobian of the lo
   CHECK(cluster >= 1);
   CHECK(radius < 0.0676 / 2);  // the slowest decaying mode (x drag, -0.0676 1/s) stays outside
   opt.tilt_servo = TiltServoGains{1, 1};
-  CHECK_THROWS_AS(linearizeClosedLoop(plant, ctrl, s.t0, x0, opt), std::invalid_argument);
+  CHECK_THROWS_AS(linearizeClosedLoop(plant, ctrl, s.t0, x0, opt), acuav::InvalidInputError);
 }

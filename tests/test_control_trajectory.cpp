@@ -93,8 +93,8 @@ TEST_CASE("Piecewise schedule: holds between rest-to-rest segments, position vel
   REQUIRE(bp.size() == 6);
   CHECK(bp.front() == 1.0);
   CHECK(bp.back() == 8.0);
-  CHECK_THROWS_AS(p.moveTo(7, 9, 1.0), std::invalid_argument);  // overlaps the last segment
-  CHECK_THROWS_AS(acuav::QuinticSegment::restToRest(2, 2, 0, 1), std::invalid_argument);
+  CHECK_THROWS_AS(p.moveTo(7, 9, 1.0), acuav::InvalidInputError);  // overlaps the last segment
+  CHECK_THROWS_AS(acuav::QuinticSegment::restToRest(2, 2, 0, 1), acuav::InvalidInputError);
 }
 
 TEST_CASE("Yaw schedule: unwrapped angle, shortest way round, wrapToPi into (-pi, pi)", "[control][trajectory]") {

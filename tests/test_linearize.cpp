@@ -211,7 +211,7 @@ TEST_CASE("linearize: --remove drops rows and columns by CSV name, unknown names
   opt.remove = {"psi"};
   CHECK_THROWS_WITH(linearize(h.model, h.x, h.u, opt), Catch::Contains("unknown state name 'psi'"));
   opt.remove = {"x", "x"};
-  CHECK_THROWS_AS(linearize(h.model, h.x, h.u, opt), std::invalid_argument);
+  CHECK_THROWS_AS(linearize(h.model, h.x, h.u, opt), acuav::InvalidInputError);
 }
 
 TEST_CASE("linearize: a non-finite or singular point is rejected with its name", "[linearize]") {

@@ -173,7 +173,7 @@ TEST_CASE("modal: an unactuated decoupled state is the PBH direction and lowers 
   CHECK_FALSE(ma.modes[0].controllable);
   CHECK(ma.modes[1].zero);
   CHECK(ma.modes[2].controllable);
-  CHECK_THROWS_AS(modalAnalysis(A, B, {"p"}), std::invalid_argument);
+  CHECK_THROWS_AS(modalAnalysis(A, B, {"p"}), acuav::InvalidInputError);
 }
 
 TEST_CASE("modal: hover with zero tilt torques has one real unstable mode near +2.8 1/s (phi2 with x)",

@@ -175,7 +175,7 @@ TEST_CASE("reduced dynamics has the input checks of forwardDynamics", "[reduced]
     REQUIRE_THROWS_WITH(reducedDynamics(model, q, qd, Q, {}, ws), Catch::Contains("q[6]"));
     q[kPhi2] = 0;
     qd[kTheta4] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), std::invalid_argument);
+    REQUIRE_THROWS_AS(reducedDynamics(model, q, qd, Q, {}, ws), acuav::InvalidInputError);
     qd[kTheta4] = 0;
     Q[kT243] = std::numeric_limits<double>::quiet_NaN();
     REQUIRE_THROWS_WITH(reducedDynamics(model, q, qd, Q, {}, ws), Catch::Contains("Q[3]"));

@@ -231,7 +231,7 @@ TEST_CASE("parseDistribution: canonical text, bad specs rejected with a message 
 
   auto bad = [](const std::string& spec, const std::string& part) {
     INFO(spec);
-    CHECK_THROWS_AS(parseDistribution(spec), std::invalid_argument);
+    CHECK_THROWS_AS(parseDistribution(spec), acuav::InvalidInputError);
     CHECK_THROWS_WITH(parseDistribution(spec), Contains("distribution '" + spec + "': ") && Contains(part));
   };
   bad("gauss(0,1)", "unknown distribution 'gauss'");

@@ -185,10 +185,10 @@ TEST_CASE("A non-finite state stops the run with NonFiniteStateError naming t an
   CvodeIntegrator<Huge> blow(m, Huge{}, LoadOptions::none());
   bool all_finite = true;
   auto check_rows = [&](double, const VecX& xi) { all_finite = all_finite && xi.allFinite(); };
-  // The RHS refuses the overflowing accelerations (reducedDynamics: "non-finite result"), or
-  // the integrator a non-finite state (NonFiniteStateError): either way a non-finite error.
-  CHECK_THROWS_WITH(blow.integrate(0.0, VecX::Zero(), outputTimes(0, 1, 0.01), check_rows),
-                    Contains("non-finite"));
+  // The RHS refuses the overflowing accelerations at a finite state (a non-finite rate), or
+  // the integrator a non-finite state: either way a NonFiniteStateError.
+  CHECK_THROWS_AS(blow.integrate(0.0, VecX::Zero(), outputTimes(0, 1, 0.01), check_rows),
+                  NonFiniteStateError);
   CHECK(all_finite);
 }
 
@@ -370,7 +370,7 @@ TEST_CASE("A torque step at a breakpoint: CVODE restarts there and agrees with R
       CHECK(std::abs(a.x[i][k] - b.x[i][k]) <= 1e-7 * std::max(1.0, std::abs(a.x[i][k])));
 }
 
-TEST_CASE("Bad options and requests are rejected with std::invalid_argument naming the value", "[sim][cvode][errors]") {
+TEST_CASE("Bad options and requests are rejected with InvalidInputError naming the value", "[sim][cvode][errors]") {
   const Model m;
   CvodeOptions bad;
   bad.rtol = 0;
@@ -381,5 +381,5 @@ TEST_CASE("Bad options and requests are rejected with std::invalid_argument nami
   CvodeIntegrator<ConstantTorque> sim(m, ConstantTorque{});
   auto none = [](double, const VecX&) {};
   CHECK_THROWS_WITH(sim.integrate(0.0, VecX::Zero(), {0.5, 0.2}, none), Contains("t_out[1]"));
-  CHECK_THROWS_AS(sim.integrate(1.0, VecX::Zero(), {0.5}, none), std::invalid_argument);
+  CHECK_THROWS_AS(sim.integrate(1.0, VecX::Zero(), {0.5}, none), acuav::InvalidInputError);
 }

@@ -407,10 +407,10 @@ TEST_CASE("Kernel installation checks the length and the matrix shape, the LU fr
           "[cvode][kernels]") {
   ContextGuard c;
   N_Vector v7 = N_VNew_Serial(7, c.ctx);
-  CHECK_THROWS_AS(kern::installVectorKernels<kNx>(v7), std::invalid_argument);
+  CHECK_THROWS_AS(kern::installVectorKernels<kNx>(v7), acuav::InvalidInputError);
   N_VDestroy(v7);
   SUNMatrix m = SUNDenseMatrix(kNx, kNx - 1, c.ctx);
-  CHECK_THROWS_AS(kern::installMatrixKernels<kNx>(m), std::invalid_argument);
+  CHECK_THROWS_AS(kern::installMatrixKernels<kNx>(m), acuav::InvalidInputError);
   SUNMatDestroy(m);
   SUNLinearSolver ls = kern::newDenseLu<kNx>(c.ctx);
   REQUIRE(ls);

@@ -265,9 +265,9 @@ TEST_CASE("outputTimes: t0 + k dt, last time exactly t_end, bad arguments are re
   CHECK(u.size() == 1001);
   CHECK(u.back() == 10.0);
   CHECK(outputTimes(2.0, 2.0, 0.1).size() == 1);
-  CHECK_THROWS_AS(outputTimes(0.0, -1.0, 0.1), std::invalid_argument);
-  CHECK_THROWS_AS(outputTimes(0.0, 1.0, 0.0), std::invalid_argument);
-  CHECK_THROWS_AS(outputTimes(0.0, std::nan(""), 0.1), std::invalid_argument);
+  CHECK_THROWS_AS(outputTimes(0.0, -1.0, 0.1), acuav::InvalidInputError);
+  CHECK_THROWS_AS(outputTimes(0.0, 1.0, 0.0), acuav::InvalidInputError);
+  CHECK_THROWS_AS(outputTimes(0.0, std::nan(""), 0.1), acuav::InvalidInputError);
 }
 
 // ---- gimbal lock as an event ----------------------------------------------------------------

@@ -156,7 +156,7 @@ TEST_CASE("Simulator refuses bad input with one-line messages naming the value",
   bad[kT233] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(sim.setTorques(bad), Contains("Q[2] (T233)"));
   CHECK(sim.torques() == VecTau<double>::Zero());  // unchanged
-  CHECK_THROWS_AS(sim.step(0.0), std::invalid_argument);
+  CHECK_THROWS_AS(sim.step(0.0), acuav::InvalidInputError);
   CHECK_THROWS_WITH(sim.step(-1e-3), Contains("dt"));
   CHECK_THROWS_WITH(sim.step(std::numeric_limits<double>::infinity()), Contains("dt"));
   CHECK(sim.t() == 0.0);
@@ -184,7 +184,7 @@ TEST_CASE("Simulator refuses bad input with one-line messages naming the value",
     blow.step(0.01);
     const VecX before = blow.x();
     blow.setTorques(VecTau<double>(0, 1e300, 0, 0));
-    CHECK_THROWS_AS(blow.step(0.01), std::runtime_error);  // non-finite qdd or state
+    CHECK_THROWS_AS(blow.step(0.01), IntegrationError);  // non-finite qdd or state: a divergence
     CHECK(blow.t() == 0.01);
     CHECK(blow.x() == before);
     blow.setTorques(VecTau<double>::Zero());

@@ -394,14 +394,14 @@ TEST_CASE("Forward kinematics rejects infeasible and malformed lengths (document
   s(0) += 2e-3;
   CHECK(reason(s) == Reason::kInfeasible);
   CHECK_THROWS_WITH(st::forwardKinematics(g, s), Catch::Contains("not reachable by a tilt"));
-  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)), std::invalid_argument);
-  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, std::nan(""), 0.15)), std::invalid_argument);
+  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)), acuav::InvalidInputError);
+  CHECK_THROWS_AS(st::forwardKinematics(g, Vector3d(0.15, std::nan(""), 0.15)), acuav::InvalidInputError);
   CHECK_THROWS_WITH(st::forwardKinematics(g, Vector3d(0.15, -0.1, 0.15)),
                     Catch::Contains("s2") && Catch::Contains("positive"));
   CHECK_THROWS_WITH(st::forwardKinematics(g, Vector3d(range(1) + 0.01, 0.15, 0.15)),
                     Catch::Contains("s1") && Catch::Contains("infeasible"));
-  CHECK_THROWS_AS(st::computeLegs(g, std::nan(""), 0.0), std::invalid_argument);
-  CHECK_THROWS_AS(st::legForces(g, 0.1, 0.1, Vector3d(0, INFINITY, 0)), std::invalid_argument);
+  CHECK_THROWS_AS(st::computeLegs(g, std::nan(""), 0.0), acuav::InvalidInputError);
+  CHECK_THROWS_AS(st::legForces(g, 0.1, 0.1, Vector3d(0, INFINITY, 0)), acuav::InvalidInputError);
 }
 
 TEST_CASE("Forward kinematics for every phi3'': 2000 random poses |phi2| <= 0.6, phi3 in "

@@ -118,7 +118,7 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
   }
   SECTION("non-finite input") {
     q[kX] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), std::invalid_argument);
+    REQUIRE_THROWS_AS(forwardDynamicsStructured(model, q, qd, Q, {}, ws), acuav::InvalidInputError);
   }
 }
 

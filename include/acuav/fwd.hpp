@@ -1,10 +1,10 @@
 /// \file fwd.hpp
-/// \brief Forward declarations, fixed-size aliases and the error type of acuav.
+/// \brief Forward declarations, fixed-size aliases and the errors (errors.hpp) of acuav.
 #pragma once
 
 #include <Eigen/Core>
-#include <stdexcept>
-#include <string>
+
+#include "acuav/errors.hpp"
 
 // The controller's evaluation (control/extended_control_matrices.hpp, control/computed_torque.hpp,
 // dynamics/velocity_gradient.hpp) is compiled once in acuav::compiled for the programs that link
@@ -36,19 +36,5 @@ template <typename S> using Mat3x10 = Eigen::Matrix<S, 3, kNq>;   ///< one body'
 
 template <typename S> struct ModelTpl;
 using Model = ModelTpl<double>;
-
-/// Thrown when the augmented Newton-Euler system cannot be solved reliably (gimbal lock of the
-/// base at pitch = +-90 deg, an ill-conditioned matrix, or a non-finite result). The message names
-/// the configuration.
-class SingularConfigurationError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-/// Thrown by the model factory and the loaders on invalid parameters; the message names the key.
-class InvalidParameterError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 }  // namespace acuav

@@ -19,16 +19,22 @@ import sys as _sys
 
 from ._core import (
     PARAMETER_NAMES,
+    CvodeError,
     DynamicsResult,
+    Error,
     ForwardKinematicsError,
     HoverTrim,
     IntegrationError,
+    InvalidInputError,
     InvalidParameterError,
+    IoError,
     LinearModel,
     Loads,
     Mode,
     Model,
+    NonFiniteStateError,
     SingularConfigurationError,
+    StepBudgetError,
     UncontrollableDirection,
     __version__,
     _simulate,
@@ -49,9 +55,10 @@ except ImportError:  # pragma: no cover
 
 _sys.modules[__name__ + ".stewart"] = stewart  # `import acuav.stewart` works too
 _HAVE_SIMULATOR = "Simulator" in globals()
-for _cls in (*([Simulator] if _HAVE_SIMULATOR else []), DynamicsResult, ForwardKinematicsError,
-             HoverTrim, IntegrationError, InvalidParameterError, LinearModel, Loads, Mode, Model,
-             SingularConfigurationError, UncontrollableDirection):
+for _cls in (*([Simulator] if _HAVE_SIMULATOR else []), CvodeError, DynamicsResult, Error,
+             ForwardKinematicsError, HoverTrim, IntegrationError, InvalidInputError,
+             InvalidParameterError, IoError, LinearModel, Loads, Mode, Model, NonFiniteStateError,
+             SingularConfigurationError, StepBudgetError, UncontrollableDirection):
     _cls.__module__ = __name__  # acuav.Model, not acuav._core.Model, in messages and help()
 del _cls
 
@@ -134,7 +141,8 @@ def simulate(scenario, *, reactions=False, base_dir=None, **overrides):
     reactions: append the 20 reactions F1c1 ... M242 (Eq. 3.85) to the columns.
 
     The run happens in C++ with the GIL released. Raises ValueError for an unknown scenario, a
-    bad field (the message names it) or a bad override; acuav.IntegrationError or
+    bad field (the message names it) or a bad override; acuav.IntegrationError (a divergence:
+    acuav.NonFiniteStateError; acuav.CvodeError, acuav.StepBudgetError) or
     acuav.SingularConfigurationError when the run fails part-way (nothing is returned then).
     """
     return SimulationResult(_simulate(scenario, dict(overrides), bool(reactions), base_dir))
@@ -157,10 +165,11 @@ def simulate_batch(scenarios, *, jobs=0, reactions=False, base_dir=None, **overr
 
 
 __all__ = [
-    "COORDINATE_NAMES", "DynamicsResult", "ForwardKinematicsError", "HoverTrim",
-    "IntegrationError", "InvalidParameterError", "LinearModel", "Loads", "Mode", "Model",
-    "PARAMETER_NAMES", "REACTION_NAMES", "STATE_NAMES", "SimulationResult",
-    "SingularConfigurationError", "TORQUE_NAMES", "UncontrollableDirection", "forward_dynamics",
+    "COORDINATE_NAMES", "CvodeError", "DynamicsResult", "Error", "ForwardKinematicsError",
+    "HoverTrim", "IntegrationError", "InvalidInputError", "InvalidParameterError", "IoError",
+    "LinearModel", "Loads", "Mode", "Model", "NonFiniteStateError", "PARAMETER_NAMES",
+    "REACTION_NAMES", "STATE_NAMES", "SimulationResult", "SingularConfigurationError",
+    "StepBudgetError", "TORQUE_NAMES", "UncontrollableDirection", "forward_dynamics",
     "hover_state", "hover_trim", "linearize", "reduced_dynamics", "rollout", "simulate",
     "simulate_batch", "stewart",
 ]

@@ -86,7 +86,7 @@ LinearModel linearizePy(const py::handle& model_obj, const py::handle& q_obj, co
   opt.remove = removedStates(remove);
   try {
     keptStates(opt.remove);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw py::value_error(std::string("remove: ") + e.what());
   }
   if (!tilt_servo.is_none()) {

@@ -112,8 +112,9 @@ step: out[b, k] is the state at t = (k + 1) dt of trajectory b (columns: the 10 
 then their 10 rates). Each step is acuav::Rk4Integrator::step (classical RK4 on the reduced
 dynamics, four evaluations). The trajectories run in `jobs` C++ threads (0: one per core)
 with the GIL released; the result does not depend on jobs.
-Raises ValueError on wrong shapes or dtypes, NaN input or a bad dt; acuav.IntegrationError
-naming the trajectory and the time when a state becomes non-finite;
+Raises ValueError on wrong shapes or dtypes, NaN input or a bad dt; acuav.NonFiniteStateError
+(an acuav.IntegrationError) naming the trajectory and the time when the motion diverges (a
+state, or the acceleration at a finite state, becomes non-finite);
 acuav.SingularConfigurationError at gimbal lock.)");
 }
 

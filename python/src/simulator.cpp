@@ -73,8 +73,9 @@ integrator: "cvode-bdf" (default; one CVODE run across steps, reinitialised when
 "cvode-adams", or "rk4" (fixed substeps of at most rk4_step seconds per step).
 rtol, atol, max_step: CVODE's tolerances and largest step [s] (0: no limit).
 Raises ValueError on bad input (naming it), InvalidParameterError on a bad model,
-IntegrationError or SingularConfigurationError when a step fails (the state stays at the last
-good one).)")
+IntegrationError (NonFiniteStateError when the motion diverges, CvodeError with its flag) or
+SingularConfigurationError (gimbal lock) when a step fails (the state stays at the last good
+one).)")
       .def(py::init([](const py::handle& model, const py::handle& q0, const py::handle& qd0,
                        const std::string& integrator, const py::handle& loads, double t0,
                        double rk4_step, double rtol, double atol, double max_step) {

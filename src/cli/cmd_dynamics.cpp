@@ -79,9 +79,10 @@ int runBatch(const DynamicsArgs& a) {
       res = forwardDynamics(model, q, qd, Q, opts, ws);
       row << res.qdd, res.R;
       requireFiniteOutput(row, "output");
-    } catch (const SingularConfigurationError& e) {
-      throw SingularConfigurationError(where + ": " + e.what());
-    } catch (const std::invalid_argument& e) {
+    } catch (SingularConfigurationError& e) {
+      e.setMessage(where + ": " + e.what());
+      throw;
+    } catch (const InvalidInputError& e) {
       throw UsageError(where + ": " + e.what());
     }
     out.clear();

@@ -139,9 +139,9 @@ void operatingPoint(const LinearizeArgs& a, const Model& model, const LoadOption
   if (need_trim) {
     try {
       trim = hoverTrim(model, loads);
-    } catch (const std::invalid_argument&) {
+    } catch (const InvalidInputError&) {
       throw;
-    } catch (const std::runtime_error& e) {
+    } catch (const std::runtime_error& e) {  // no convergence, a singular configuration
       throw UsageError(std::string("linearize: no hover trim: ") + e.what() +
                        " (give --state and --torques, or check the parameters)");
     }
@@ -179,7 +179,7 @@ int runLinearize(const LinearizeArgs& a) {
   if (a.remove_opt && a.remove_opt->count() > 0) opt.remove = splitNames(a.remove);
   try {
     keptStates(opt.remove);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(std::string("--remove: ") + e.what());
   }
   if (!a.tilt_servo.empty()) {

@@ -78,9 +78,7 @@ int runReplay(const ReplayArgs& a) {
   try {
     table = io::readCsv(a.csv);
     io::validateReplayTable(table, a.csv);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("replay: ") + e.what());
-  } catch (const std::runtime_error& e) {
+  } catch (const Error& e) {  // InvalidInputError (the content), IoError (the file)
     throw UsageError(std::string("replay: ") + e.what());
   }
   const Model model = a.model.load();

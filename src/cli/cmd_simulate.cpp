@@ -295,7 +295,7 @@ Scenario loadSimulateScenario(const SimulateArgs& a) {
     validateScenario(s);
     if (outputTimes(s.t0, s.t_end, s.dt_out).size() > 50'000'000)
       throw UsageError("--dt-out: more than 5e7 rows; choose a larger interval");
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(e.what());
   }
   return s;

@@ -110,7 +110,7 @@ int runSweep(const SweepArgs& a) {
   for (const auto& w : base.warnings) std::cerr << "acuav: warning: " << plan.source.path << ": " << w << "\n";
   try {
     validateScenario(base);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(std::string("--scenario: ") + e.what());
   }
   plan.full = writtenOutDocument(plan.source.doc, base);

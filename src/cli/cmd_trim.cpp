@@ -20,12 +20,9 @@ int runTrim(const TrimArgs& a) {
   HoverTrim t{};
   try {
     t = hoverTrim(model, a.loads.options());
-  } catch (const SingularConfigurationError&) {
-    throw;
-  } catch (const std::invalid_argument&) {
-    throw;
-  } catch (const std::runtime_error& e) {
+  } catch (const Error& e) {
     // Non-convergence: with a valid model this comes from the parameters (e.g. no lift).
+    if (e.reason() != ErrorReason::kNoConvergence) throw;
     throw UsageError(std::string("trim: ") + e.what() + " (check the parameters)");
   }
   const Eigen::Vector4d v(t.omega3, t.omega4, t.T233, t.T243);

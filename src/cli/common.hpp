@@ -59,7 +59,7 @@ using io::formatNumber;
 inline double parseFiniteNumber(const std::string& what, const std::string& token) {
   try {
     return io::parseFiniteNumber(what, token);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(e.what());
   }
 }
@@ -109,7 +109,7 @@ template <typename Derived>
 void requireFiniteOutput(const Eigen::MatrixBase<Derived>& v, const std::string& what) {
   for (Eigen::Index i = 0; i < v.size(); ++i)
     if (!std::isfinite(v(i)))
-      throw SingularConfigurationError(what + "[" + std::to_string(i) +
+      throw SingularConfigurationError(ErrorReason::kNonFiniteResult, what + "[" + std::to_string(i) +
                                        "] is not finite: the configuration is singular or the "
                                        "parameters are degenerate");
 }
@@ -278,7 +278,7 @@ inline std::unique_ptr<io::AtomicFile> openOutput(const std::string& flag, const
   }
   try {
     return std::make_unique<io::AtomicFile>(path);
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(flag + ": " + e.what());
   }
 }

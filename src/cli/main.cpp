@@ -96,6 +96,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "acuav: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const acuav::InvalidInputError& e) {
+    std::cerr << "acuav: " << e.what() << "\n";
+    return kExitBadInput;
   } catch (const std::invalid_argument& e) {
     std::cerr << "acuav: " << e.what() << "\n";
     return kExitBadInput;

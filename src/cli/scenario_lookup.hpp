@@ -23,7 +23,7 @@ namespace acuav::cli {
 inline std::string resolveScenario(const std::string& arg) {
   try {
     return io::resolveScenario(arg, {std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "examples" / "scenarios"});
-  } catch (const std::invalid_argument& e) {
+  } catch (const InvalidInputError& e) {
     throw UsageError(std::string("--scenario: ") + e.what());
   }
 }

@@ -103,7 +103,7 @@ SweepSampling parseSweepSampling(const std::vector<std::string>& samples, const 
     p.path = path;
     try {
       p.dist = sampling::parseDistribution(t->value);
-    } catch (const std::invalid_argument& e) {
+    } catch (const InvalidInputError& e) {
       throw UsageError(flag + ": " + e.what());
     }
     if (std::find(varied.begin(), varied.end(), p.path) != varied.end())

@@ -84,7 +84,7 @@ def test_divergence_is_integration_error(model):
     # naming the trajectory and the time, instead of returning NaN.
     q, qd = np.zeros((2, 10)), np.zeros((2, 10))
     tau = np.zeros((2, 2000, 4)); tau[1, :, 0] = 1e6
-    with pytest.raises((acuav.IntegrationError, acuav.SingularConfigurationError),
-                       match="rollout trajectory 1: ") as e:
+    with pytest.raises(acuav.IntegrationError, match="rollout trajectory 1: ") as e:
         acuav.rollout(model, q, qd, tau, 0.05, jobs=2)
+    assert isinstance(e.value, acuav.NonFiniteStateError) and e.value.reason == "non_finite_state"
     assert "nan" not in str(e.value).split(":")[0]

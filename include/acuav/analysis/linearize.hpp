@@ -95,7 +95,7 @@ class PlantLinearizer {
 
   /// The Jacobians at (x, u). Allocation-free.
   /// \param[in] reactions false: only xdot, A and B (R, dR/dx, dR/du are left untouched)
-  /// \throws std::invalid_argument on non-finite x or u; SingularConfigurationError at gimbal
+  /// \throws InvalidInputError on non-finite x or u; SingularConfigurationError at gimbal
   ///         lock, a mass matrix that is not positive definite, or a non-finite result.
   void compute(const VecX& x, const VecTau<double>& u, PlantJacobians& out, bool reactions = true) {
     const VecQ<double> q = x.head<kNq>(), qd = x.tail<kNq>();
@@ -168,7 +168,8 @@ class PlantLinearizer {
     for (int i = 0; i < kNR; ++i) {
       const DerVec& dr = R[i].derivatives();
       if (!std::isfinite(dr.sum()) || !std::isfinite(R[i].value()))
-        throw SingularConfigurationError("PlantLinearizer: non-finite reaction derivative (R[" + std::to_string(i) + "])");
+        throw SingularConfigurationError(ErrorReason::kNonFiniteResult,
+                                         "PlantLinearizer: non-finite reaction derivative (R[" + std::to_string(i) + "])");
       for (std::size_t d = 0; d < kCoordsEnteringDynamics.size(); ++d)
         out.dRdx(i, kCoordsEnteringDynamics[d]) = dr[static_cast<Eigen::Index>(d)];
       out.dRdx.block<1, kNq>(i, kNq) = dr.tail<kNq>().transpose();
@@ -229,7 +230,7 @@ struct LinearModel {
 };
 
 /// Indices of the states kept after removing `remove` (names of stateNames()).
-/// \throws std::invalid_argument naming an unknown or repeated name.
+/// \throws InvalidInputError naming an unknown or repeated name.
 inline std::vector<int> keptStates(const std::vector<std::string>& remove) {
   const auto& names = stateNames();
   std::array<bool, kNx> drop{};
@@ -238,10 +239,10 @@ inline std::vector<int> keptStates(const std::vector<std::string>& remove) {
     if (it == names.end()) {
       std::string all;
       for (const auto& n : names) all += (all.empty() ? "" : " ") + n;
-      throw std::invalid_argument("unknown state name '" + r + "' (expected one of: " + all + ")");  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
+      throw InvalidInputError("unknown state name '" + r + "' (expected one of: " + all + ")");  // NOLINT(performance-inefficient-string-concatenation): error-message / setup path, not the hot loop
     }
     const auto i = static_cast<std::size_t>(it - names.begin());
-    if (drop[i]) throw std::invalid_argument("state name '" + r + "' removed twice");
+    if (drop[i]) throw InvalidInputError("state name '" + r + "' removed twice");
     drop[i] = true;
   }
   std::vector<int> kept;
@@ -258,7 +259,7 @@ ACUAV_COMPILED_INLINE LinearModel makeLinearModel(const PlantJacobians& J, const
 
 /// Linearizes the plant at (x, u) (with the tilt servo of opt.tilt_servo: u0 = u + K x, the
 /// loop A + B K). See the file comment.
-/// \throws std::invalid_argument for a non-finite x or u, an unknown state name in opt.remove;
+/// \throws InvalidInputError for a non-finite x or u, an unknown state name in opt.remove;
 ///         SingularConfigurationError at a singular state (gimbal lock, ...).
 ACUAV_COMPILED_INLINE LinearModel linearize(const Model& model, const VecX& x, const VecTau<double>& u,
                                             const LinearizeOptions& opt = {});
@@ -304,11 +305,11 @@ ACUAV_COMPILED_INLINE LinearModel linearize(const Model& model, const VecX& x, c
                                             const LinearizeOptions& opt) {
   for (int i = 0; i < kNx; ++i)
     if (!std::isfinite(x[i]))
-      throw std::invalid_argument("linearize: state " + stateNames()[static_cast<std::size_t>(i)] +
+      throw InvalidInputError("linearize: state " + stateNames()[static_cast<std::size_t>(i)] +
                                   " is not finite");
   for (int i = 0; i < kNQ; ++i)
     if (!std::isfinite(u[i]))
-      throw std::invalid_argument(std::string("linearize: torque ") + kTorqueNames[static_cast<std::size_t>(i)] +
+      throw InvalidInputError(std::string("linearize: torque ") + kTorqueNames[static_cast<std::size_t>(i)] +
                                   " is not finite");
   keptStates(opt.remove);  // names first: bad input before any work
   std::optional<MatUX> K;

@@ -136,7 +136,7 @@ ACUAV_COMPILED_INLINE int controllableRank(const Eigen::MatrixXd& A, const Eigen
 
 /// Eigen-decomposition of A with the conventions of the file comment, and the PBH test of every
 /// mode against B. `names` labels the states (size n).
-/// \throws std::invalid_argument on mismatched sizes or a non-finite A or B.
+/// \throws InvalidInputError on mismatched sizes or a non-finite A or B.
 ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                                                   const std::vector<std::string>& names,
                                                   const ModalOptions& opt = {});
@@ -216,7 +216,7 @@ void clusterEigenvalues(const Eigen::VectorXcd& l, const std::vector<Eigen::Inde
 ACUAV_COMPILED_INLINE int controllableRank(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double tol) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n)
-    throw std::invalid_argument("controllableRank: A must be n x n and B n x m, got A " +
+    throw InvalidInputError("controllableRank: A must be n x n and B n x m, got A " +
                                 std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + ", B " +
                                 std::to_string(B.rows()) + "x" + std::to_string(B.cols()));
   const double scale = std::max({1.0, A.cwiseAbs().maxCoeff(), B.size() ? B.cwiseAbs().maxCoeff() : 0.0});
@@ -275,11 +275,11 @@ ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, cons
                                                   const ModalOptions& opt) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n || static_cast<Eigen::Index>(names.size()) != n)
-    throw std::invalid_argument("modalAnalysis: A must be n x n, B n x m and names n long, got A " +
+    throw InvalidInputError("modalAnalysis: A must be n x n, B n x m and names n long, got A " +
                                 std::to_string(A.rows()) + "x" + std::to_string(A.cols()) + ", B " +
                                 std::to_string(B.rows()) + "x" + std::to_string(B.cols()) + ", " +
                                 std::to_string(names.size()) + " names");
-  if (!A.allFinite() || !B.allFinite()) throw std::invalid_argument("modalAnalysis: A or B is not finite");
+  if (!A.allFinite() || !B.allFinite()) throw InvalidInputError("modalAnalysis: A or B is not finite");
   ModalAnalysis out;
   if (n == 0) return out;
   const double a_scale = std::max(1.0, A.cwiseAbs().maxCoeff());
@@ -288,7 +288,8 @@ ACUAV_COMPILED_INLINE ModalAnalysis modalAnalysis(const Eigen::MatrixXd& A, cons
   const Eigen::VectorXd D = detail::balancingScale(A_bal);
   const double s = std::max(1.0, A_bal.cwiseAbs().maxCoeff());  // the scale of the relative tolerances
   const Eigen::EigenSolver<Eigen::MatrixXd> es(A_bal, false);
-  if (es.info() != Eigen::Success) throw std::runtime_error("modalAnalysis: the eigenvalue iteration failed");
+  if (es.info() != Eigen::Success)
+    throw Error(ErrorReason::kNoConvergence, "modalAnalysis: the eigenvalue iteration failed");
   const Eigen::VectorXcd& lambda = es.eigenvalues();
   const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>(), Ac_bal = A_bal.cast<std::complex<double>>();
   // sigma_min(D^-1 A D - mu I) / s: 0 to the rank tolerance when mu is an eigenvalue.

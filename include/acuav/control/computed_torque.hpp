@@ -230,13 +230,13 @@ class ComputedTorqueController {
   /// torques) at zero tilt; a ramp of zero width brings back the jump, and a wide one brings
   /// the unstable zero of the map near the stable one (60 deg apart at a 45 deg ramp, together
   /// at 90 deg, where a small error of one sign turns the platform the long way round).
-  /// \throws std::invalid_argument naming the option and the value
+  /// \throws InvalidInputError naming the option and the value
   static const ComputedTorqueOptions& checked(const ComputedTorqueOptions& o) {
     auto fail = [](const char* what, double v) {
       std::ostringstream os;
       os.precision(17);
       os << "ComputedTorqueOptions::" << what << v;
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     };
     if (!(o.azimuth_tilt_threshold > 0) || !std::isfinite(o.azimuth_tilt_threshold))
       fail("azimuth_tilt_threshold: expected a positive angle [rad], got ", o.azimuth_tilt_threshold);
@@ -410,7 +410,7 @@ ACUAV_COMPILED_INLINE void ComputedTorqueController::controlLaw(double t, const 
     os << "computed torque: non-finite torques at t = " << t << " s (condition number "
        << out.condition << " of the controlled-output matrix): it is singular there, or the "
        << "state has diverged (e.g. an explicit step too large for the stiff torque servo)";
-    throw SingularConfigurationError(os.str());
+    throw SingularConfigurationError(ErrorReason::kNonFiniteResult, os.str());
   }
 }
 

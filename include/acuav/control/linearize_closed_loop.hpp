@@ -19,21 +19,23 @@ namespace acuav {
 /// The closed loop about (t, x): u0 = Q(t, x), K = dQ/dx (central differences), A + B K,
 /// dR/dx + dR/du K, then opt.remove and the modal analysis as in linearize(). opt.tilt_servo
 /// must be empty (the controller already closes the loop).
-/// \throws std::invalid_argument for a non-finite x, an unknown state name, or a tilt servo;
+/// \throws InvalidInputError for a non-finite x, an unknown state name, or a tilt servo;
 ///         what the controller and the dynamics throw (SingularConfigurationError, ...).
 template <typename Controller>
 LinearModel linearizeClosedLoop(const Model& plant, Controller& controller, double t, const VecX& x,
                                 const LinearizeOptions& opt = {}) {
   if (opt.tilt_servo)
-    throw std::invalid_argument("linearizeClosedLoop: a tilt servo on top of the controller is not supported");
+    throw InvalidInputError("linearizeClosedLoop: a tilt servo on top of the controller is not supported");
   for (int i = 0; i < kNx; ++i)
     if (!std::isfinite(x[i]))
-      throw std::invalid_argument("linearizeClosedLoop: state " + stateNames()[static_cast<std::size_t>(i)] +
+      throw InvalidInputError("linearizeClosedLoop: state " + stateNames()[static_cast<std::size_t>(i)] +
                                   " is not finite");
   keptStates(opt.remove);
   VecTau<double> u0;
   const MatUX K = actuationJacobianCentral(controller, t, x, &u0);
-  if (!K.allFinite()) throw SingularConfigurationError("linearizeClosedLoop: the controller's dQ/dx is not finite");
+  if (!K.allFinite())
+    throw SingularConfigurationError(ErrorReason::kNonFiniteResult,
+                                     "linearizeClosedLoop: the controller's dQ/dx is not finite");
   PlantLinearizer lin(plant, opt.loads);
   PlantJacobians J;
   lin.compute(x, u0, J);

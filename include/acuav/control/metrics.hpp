@@ -44,11 +44,11 @@ struct ControlTarget {
 struct ClosedLoopMetrics {
   std::vector<std::pair<std::string, double>> values;
 
-  /// \throws std::out_of_range naming the metric if it is absent.
+  /// \throws InvalidInputError naming the metric if it is absent.
   double at(const std::string& name) const {
     for (const auto& kv : values)
       if (kv.first == name) return kv.second;
-    throw std::out_of_range("closed-loop metrics: no metric '" + name + "'");
+    throw InvalidInputError("closed-loop metrics: no metric '" + name + "'");
   }
   bool has(const std::string& name) const {
     for (const auto& kv : values)
@@ -118,13 +118,13 @@ class MetricsAccumulator {
       case kPhi3: return ang_[3];
       default: break;
     }
-    throw std::invalid_argument("MetricsAccumulator::maxAbsAngle: expected kRoll, kPitch, kPhi2 or kPhi3");
+    throw InvalidInputError("MetricsAccumulator::maxAbsAngle: expected kRoll, kPitch, kPhi2 or kPhi3");
   }
 
   /// The metrics of the file comment, with the counters of `stats`.
-  /// \throws std::invalid_argument if no sample was added.
+  /// \throws InvalidInputError if no sample was added.
   ClosedLoopMetrics finish(const IntegratorStats& stats) const {
-    if (n_ == 0) throw std::invalid_argument("closed-loop metrics: no samples");
+    if (n_ == 0) throw InvalidInputError("closed-loop metrics: no samples");
     constexpr double deg = 180.0 / 3.14159265358979323846;
     ClosedLoopMetrics m;
     const char* names[4] = {"x", "y", "z", "yaw"};
@@ -177,9 +177,9 @@ class MetricsAccumulator {
   VecQ<double> q_final_ = VecQ<double>::Zero();
 };
 
-/// The metrics of a log's rows. \throws std::invalid_argument if the log has no rows.
+/// The metrics of a log's rows. \throws InvalidInputError if the log has no rows.
 inline ClosedLoopMetrics computeMetrics(const ClosedLoopLog& log) {
-  if (log.rows.empty()) throw std::invalid_argument("closed-loop metrics: the log has no rows");
+  if (log.rows.empty()) throw InvalidInputError("closed-loop metrics: the log has no rows");
   MetricsAccumulator acc;
   for (const ClosedLoopRow& r : log.rows) acc.add(r.t, r.q, r.qd, r.u);
   return acc.finish(log.result.stats);

@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "acuav/errors.hpp"
+
 namespace acuav {
 
 /// One sample of a scalar reference: value and its first four time derivatives.
@@ -35,7 +37,7 @@ inline void requireFiniteArg(double v, const char* name) {
     std::ostringstream os;
     os.precision(17);
     os << name << ": expected a finite number, got " << v;
-    throw std::invalid_argument(os.str());
+    throw InvalidInputError(os.str());
   }
 }
 }  // namespace detail
@@ -52,7 +54,7 @@ class QuinticSegment {
 
   QuinticSegment() = default;
 
-  /// General boundary conditions. \throws std::invalid_argument unless t1 > t0 and all finite.
+  /// General boundary conditions. \throws InvalidInputError unless t1 > t0 and all finite.
   QuinticSegment(double t0, double t1, Boundary b0, Boundary b1) : t0_(t0), t1_(t1) {
     detail::requireFiniteArg(t0, "quintic t0");
     detail::requireFiniteArg(t1, "quintic t1");
@@ -62,7 +64,7 @@ class QuinticSegment {
       std::ostringstream os;
       os.precision(17);
       os << "quintic segment: expected t1 > t0, got t0 = " << t0 << ", t1 = " << t1;
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     const double T = t1 - t0, T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
     c_[0] = b0.pos;
@@ -122,14 +124,14 @@ class PiecewiseTrajectory {
   }
 
   /// Appends a rest-to-rest segment from the current end value to `target` over [t0, t1].
-  /// \throws std::invalid_argument if t0 is before the end of the previous segment.
+  /// \throws InvalidInputError if t0 is before the end of the previous segment.
   PiecewiseTrajectory& moveTo(double t0, double t1, double target) {
     if (!segments_.empty() && t0 < segments_.back().t1()) {
       std::ostringstream os;
       os.precision(17);
       os << "trajectory segment: expected t0 >= " << segments_.back().t1()
          << " (the end of the previous segment), got " << t0;
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     segments_.push_back(QuinticSegment::restToRest(t0, t1, finalValue(), target));
     return *this;

@@ -31,7 +31,7 @@ constexpr double kGimbalLockTolerance = 1e-6;
 constexpr double kMinReciprocalCondition = 1e-14;
 
 namespace detail {
-/// Throws std::invalid_argument if any entry is NaN or Inf, naming the vector, the index and,
+/// Throws InvalidInputError if any entry is NaN or Inf, naming the vector, the index and,
 /// for the vectors of state.hpp (dim 10: q, qd; dim 4: Q), the component:
 /// "q[6] (phi2): expected a finite number, got nan".
 template <typename Vec> void requireFinite(const Vec& v, const char* name) {
@@ -42,7 +42,7 @@ template <typename Vec> void requireFinite(const Vec& v, const char* name) {
       if (v.size() == kNq) os << " (" << kCoordNames[static_cast<std::size_t>(i)] << ")";
       else if (v.size() == kNQ) os << " (" << kTorqueNames[static_cast<std::size_t>(i)] << ")";
       os << ": expected a finite number, got " << value(v[i]);
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
 }
 
@@ -134,7 +134,7 @@ template <typename S> void requireValidModel(const ModelTpl<S>& m, ModelCheckMem
 /// An Eigen argument as the fixed-size vector of dimension N: a reference to it when it is one
 /// (no copy), else the evaluated expression. Pinocchio's way of taking Eigen::MatrixBase
 /// arguments: `q + 0.1 * qd`, `x.head<10>()` and VectorXd bind.
-/// \throws std::invalid_argument naming the argument if a dynamic size is not N x 1.
+/// \throws InvalidInputError naming the argument if a dynamic size is not N x 1.
 template <int N, typename Derived>
 decltype(auto) fixedArgument(const Eigen::MatrixBase<Derived>& v, const char* name) {
   using Scalar = typename Derived::Scalar;
@@ -149,7 +149,7 @@ decltype(auto) fixedArgument(const Eigen::MatrixBase<Derived>& v, const char* na
       std::ostringstream os;
       os << name << ": expected a vector of dimension " << N << ", got " << v.rows() << " x "
          << v.cols();
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     return Eigen::Matrix<Scalar, N, 1>(v);
   }
@@ -180,7 +180,7 @@ template <typename S> void requireNoGimbalLock(const VecQ<S>& q) {
     os << "singular configuration: gimbal lock of the base, pitch phi2' = " << value(q[kPitch])
        << " rad (|cos| = " << std::abs(cp) << " < 1e-6); the RFB-321 angles of Eq. (2.9) "
        << "cannot represent this attitude";
-    throw SingularConfigurationError(os.str());
+    throw SingularConfigurationError(ErrorReason::kGimbalLock, os.str());
   }
 }
 

@@ -81,7 +81,7 @@ Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
 }  // namespace detail
 
 /// Runs kinematics -> loads -> assembly -> factorisation for (q, qd). Throws
-/// InvalidParameterError on an invalid model (detail::requireValidModel), std::invalid_argument
+/// InvalidParameterError on an invalid model (detail::requireValidModel), InvalidInputError
 /// on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
 /// ill-conditioned.
 template <typename S>
@@ -101,7 +101,7 @@ void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& 
 /// equations. Allocation-free.
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+/// \throws InvalidInputError on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         a mass matrix that is not positive definite, or a non-finite result.
 template <typename S>
 DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
@@ -135,7 +135,8 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
   const Vec30<S> x = detail::luSolve(ws.lu, rhs);
   DynamicsResultTpl<S> out{x.template head<kNq>(), x.template tail<kNR>()};
   if (!out.qdd.allFinite() || !out.R.allFinite())
-    throw SingularConfigurationError("forwardDynamicsDense: non-finite result (qdd or R)");
+    throw SingularConfigurationError(ErrorReason::kNonFiniteResult,
+                                     "forwardDynamicsDense: non-finite result (qdd or R)");
   return out;
 }
 

@@ -252,8 +252,8 @@ void choleskySolveInPlace(const Eigen::Matrix<S, N, N>& L, Eigen::Matrix<S, N, 1
 template <typename S> void requireFiniteResult(const VecQ<S>& qdd, const char* who) {
   for (int i = 0; i < kNq; ++i)
     if (!std::isfinite(value(qdd[i])))
-      throw SingularConfigurationError(std::string(who) + ": non-finite result (qdd[" +
-                                       std::to_string(i) + "])");
+      throw NonFiniteAccelerationError(std::string(who) + ": non-finite result (qdd[" +
+                                       std::to_string(i) + "])", i, value(qdd[i]));
 }
 
 [[noreturn]] inline void throwNotPositiveDefinite() {
@@ -312,7 +312,7 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
 }
 
 /// Runs the input checks of forwardDynamics() (the model, then q and qd), then kinematics -> loads -> body loads for
-/// (q, qd). Throws std::invalid_argument on non-finite input, SingularConfigurationError at
+/// (q, qd). Throws InvalidInputError on non-finite input, SingularConfigurationError at
 /// gimbal lock of the base.
 /// `check_model` false skips the model check: only for a caller that has checked this model
 /// already and holds it unchanged (the integrators' right-hand side, detail::evaluateRhs: their
@@ -352,7 +352,7 @@ VecQ<S> reducedDynamicsImpl(const ModelTpl<S>& model, const VecQ<S>& q, const Ve
 /// \param[in,out] ws workspace; on return it holds the kinematics, loads and body loads of
 ///                (q, qd), the Cholesky factor of S_aa and V_Ua (for reducedAffineSplit())
 /// \return qdd (dim 10)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+/// \throws InvalidInputError on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when M is not positive definite, or on a non-finite result.
 template <typename S>
 VecQ<S> reducedDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,

@@ -83,7 +83,7 @@ VecR<S> recoverReactions(const ModelTpl<S>& m, const ReducedWorkspaceTpl<S>& ws,
 /// \param[in] q, qd generalized coordinates and velocities (dim 10 each)
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
 /// \param[in,out] ws workspace (also holds M, h and the kinematics afterwards)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+/// \throws InvalidInputError on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when the mass matrix is not positive definite, or on a non-finite qdd or R.
 template <typename S>
 DynamicsResultTpl<S> forwardDynamicsStructured(const ModelTpl<S>& model, const VecQ<S>& q,
@@ -94,7 +94,8 @@ DynamicsResultTpl<S> forwardDynamicsStructured(const ModelTpl<S>& model, const V
   out.R = recoverReactions(model, ws, out.qdd, Q);
   for (int i = 0; i < kNR; ++i)
     if (!std::isfinite(detail::value(out.R[i])))
-      throw SingularConfigurationError(std::string("forwardDynamicsStructured: non-finite result (R[") +
+      throw SingularConfigurationError(ErrorReason::kNonFiniteResult,
+                                       std::string("forwardDynamicsStructured: non-finite result (R[") +
                                        std::to_string(i) + "])");
   return out;
 }

@@ -32,20 +32,20 @@ inline void hoverState(const HoverTrim& t, VecQ<double>& q, VecQ<double>& qd) {
 /// T233 = -T, T243 = T, by Newton's method on the direct dynamics (central differences). The
 /// symmetric ansatz makes every other qdd vanish at zero tilt; the residual reports max |qdd|.
 /// \throws InvalidParameterError naming the parameter for an invalid model (also a weight
-///         (m1 + m2 + m3 + m4) g that overflows); std::invalid_argument naming 'g' when g = 0 (no
+///         (m1 + m2 + m3 + m4) g that overflows); InvalidInputError naming 'g' when g = 0 (no
 ///         hover without gravity), or 'pF2' when the lift fit gives no thrust (pF2 <= 0) or
-///         m g / (2 pF2) overflows; std::runtime_error if it does not converge (e.g. the lift
+///         m g / (2 pF2) overflows; Error (kNoConvergence) if it does not converge (e.g. the lift
 ///         cannot carry the weight).
 inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
   using std::sqrt;
   detail::requireValidModel(model);
-  if (!opt.lift) throw std::invalid_argument("hoverTrim: lift is switched off; there is no hover");
+  if (!opt.lift) throw InvalidInputError("hoverTrim: lift is switched off; there is no hover");
   std::ostringstream os;
   os.precision(17);
   if (!(model.g > 0)) {  // the lift balances m g: with g = 0 the rotors stand still, no hover
     os << "hoverTrim: parameter 'g' = " << model.g << ": no hover trim exists without gravity "
        << "(expected g > 0: the trim balances the weight m g with the lift)";
-    throw std::invalid_argument(os.str());
+    throw InvalidInputError(os.str());
   }
   // The weight m g is finite (validated), so omega^2 = m g / (2 pF2) fails only through pF2.
   const double omega2 = model.totalMass() * model.g / (2 * model.pF2);
@@ -55,7 +55,7 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
       os << "(the first guess omega^2 = m g / (2 pF2) overflows; expected a larger pF2)";
     else
       os << "(expected pF2 > 0 with g = " << model.g << ")";
-    throw std::invalid_argument(os.str());
+    throw InvalidInputError(os.str());
   }
   auto residual = [&](const Eigen::Vector2d& x, VecQ<double>* qdd_out) {
     HoverTrim t{-x[0], x[0], -x[1], x[1], 0, 0};
@@ -90,7 +90,7 @@ inline HoverTrim hoverTrim(const Model& model, const LoadOptions& opt = {}) {
       return out;
     }
   }
-  throw std::runtime_error(
+  throw Error(ErrorReason::kNoConvergence,
       "hoverTrim: Newton's method did not converge in 50 iterations (does the lift pF2 w^2 + pF1 w "
       "reach m g / 2?)");
 }

@@ -56,36 +56,41 @@ inline VecX stackState(const VecQ<double>& q, const VecQ<double>& qd) {
 
 // ---- errors ----------------------------------------------------------------------------------
 
-/// A state component became NaN or infinite. The message names t and the component; the
-/// integrators throw it before such a state reaches an observer (no NaN rows are written).
-class NonFiniteStateError : public std::runtime_error {
+/// A state component became NaN or infinite, or the rate that the dynamics give at a finite
+/// state (ofRate()). The message names t and the component; the integrators throw it before
+/// such a state reaches an observer (no NaN rows are written).
+class NonFiniteStateError : public IntegrationError {
  public:
   NonFiniteStateError(double t, int component, double value, const std::string& where)
-      : std::runtime_error(message(t, component, value, where)), t_(t), component_(component) {}
-  double time() const { return t_; }       ///< time of the state [s]
-  int component() const { return component_; }  ///< index into x = [q; qd] (0..19)
+      : NonFiniteStateError(t, component, value, where, false) {}
+  /// The rate xd[component] of xd = [qd; qdd] at a finite state is not finite (kNq + i: qdd[i]).
+  static NonFiniteStateError ofRate(double t, int component, double value, const std::string& where) {
+    return NonFiniteStateError(t, component, value, where, true);
+  }
+  int component() const { return component_; }  ///< index into x = [q; qd], or xd for rate() (0..19)
+  bool rate() const { return rate_; }            ///< the rate xd, not the state x, is not finite
+  /// The component's name: stateNames() ("phi2_dot"); for a rate, that of xd ("phi2_ddot").
+  std::string componentName() const { return name(component_, rate_); }
 
  private:
-  static std::string message(double t, int c, double v, const std::string& where) {
+  NonFiniteStateError(double t, int component, double value, const std::string& where, bool rate)
+      : IntegrationError(ErrorReason::kNonFiniteState, message(t, component, value, where, rate), t),
+        component_(component),
+        rate_(rate) {}
+  static std::string name(int c, bool rate) {
+    if (rate && c >= kNq) return std::string(kCoordNames[static_cast<std::size_t>(c - kNq)]) + "_ddot";
+    return stateNames()[static_cast<std::size_t>(rate ? c + kNq : c)];
+  }
+  static std::string message(double t, int c, double v, const std::string& where, bool rate) {
     std::ostringstream os;
     os.precision(17);
-    os << "non-finite state at t = " << t << " s: " << stateNames()[c] << " (x[" << c
-       << "]) = " << v << " (" << where
+    os << "non-finite state" << (rate ? " rate" : "") << " at t = " << t << " s: " << name(c, rate)
+       << (rate ? " (xd[" : " (x[") << c << "]) = " << v << " (" << where
        << "); the run is stopped. The motion has diverged or the step is too large";
     return os.str();
   }
-  double t_;
   int component_;
-};
-
-/// Any failure of an integrator that is not an exception of the user's callables.
-class IntegrationError : public std::runtime_error {
- public:
-  IntegrationError(const std::string& msg, double t) : std::runtime_error(msg), t_(t) {}
-  double time() const { return t_; }  ///< the integrator's time when it failed [s]
-
- private:
-  double t_;
+  bool rate_;
 };
 
 /// The default step budget of one run (CvodeOptions, Rk4Options, IntegratorSettings::
@@ -100,7 +105,8 @@ constexpr long kDefaultMaxTotalSteps = 200000;
 /// A run used up its step budget (max_total_steps): it stops there with this error.
 class StepBudgetError : public IntegrationError {
  public:
-  StepBudgetError(long budget, double t) : IntegrationError(message(budget, t), t), budget_(budget) {}
+  StepBudgetError(long budget, double t)
+      : IntegrationError(ErrorReason::kStepBudgetExhausted, message(budget, t), t), budget_(budget) {}
   long budget() const { return budget_; }  ///< the budget [steps]
 
  private:
@@ -126,20 +132,20 @@ inline void requireFiniteState(double t, const VecX& x, const char* where) {
   for (int i = 0; i < kNx; ++i)
     if (!std::isfinite(x[i])) throw NonFiniteStateError(t, i, x[i], where);
 }
-/// Throws std::invalid_argument unless v is finite (and > 0 when `positive`).
+/// Throws InvalidInputError unless v is finite (and > 0 when `positive`).
 inline void requireOption(double v, const char* name, bool positive) {
   if (!std::isfinite(v) || (positive && !(v > 0))) {
     std::ostringstream os;
     os.precision(17);
     os << name << ": expected a " << (positive ? "positive " : "") << "finite number, got " << v;
-    throw std::invalid_argument(os.str());
+    throw InvalidInputError(os.str());
   }
 }
 
-/// Throws std::invalid_argument unless `budget` (a max_total_steps) is positive.
+/// Throws InvalidInputError unless `budget` (a max_total_steps) is positive.
 inline void requireStepBudget(long budget, const char* name) {
   if (budget <= 0)
-    throw std::invalid_argument(std::string(name) + ": expected a positive count of steps, got " + std::to_string(budget));
+    throw InvalidInputError(std::string(name) + ": expected a positive count of steps, got " + std::to_string(budget));
 }
 
 /// Refuses, before any work, a run of `duration` [s] whose steps are at least `step` [s] long
@@ -154,7 +160,7 @@ inline void requireStepCount(double duration, double step, long budget, const st
   os << step_name << ": a step of " << step << " s over the run of " << duration << " s makes " << steps
      << " steps, more than the step budget of " << budget
      << " steps (integrator.max_total_steps); choose a larger step or raise the budget";
-  throw std::invalid_argument(os.str());
+  throw InvalidInputError(os.str());
 }
 
 /// Checks the arguments of integrate(): t0 finite, x0 finite, t_out finite, sorted, >= t0.
@@ -168,7 +174,7 @@ inline void validateRequest(double t0, const VecX& x0, const std::vector<double>
       os.precision(17);
       os << "t_out[" << i << "]: expected a finite time >= " << prev
          << " (sorted, not before t0), got " << t_out[i];
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     prev = t_out[i];
   }
@@ -180,7 +186,7 @@ inline void validateRequest(double t0, const VecX& x0, const std::vector<double>
 /// t0, t0 + dt, ..., with the last time exactly t_end (the last interval may be shorter).
 /// Times are computed as t0 + k dt (no accumulated round-off); a time within 1e-9 dt of t_end
 /// is replaced by t_end.
-/// \throws std::invalid_argument unless t0, t_end are finite, t_end >= t0 and dt > 0.
+/// \throws InvalidInputError unless t0, t_end are finite, t_end >= t0 and dt > 0.
 inline std::vector<double> outputTimes(double t0, double t_end, double dt) {
   detail::requireOption(t0, "t0", false);
   detail::requireOption(t_end, "t_end", false);
@@ -189,10 +195,10 @@ inline std::vector<double> outputTimes(double t0, double t_end, double dt) {
     std::ostringstream os;
     os.precision(17);
     os << "t_end: expected a time >= t0 = " << t0 << ", got " << t_end;
-    throw std::invalid_argument(os.str());
+    throw InvalidInputError(os.str());
   }
   const double n = std::floor((t_end - t0) / dt + 1e-9);
-  if (n > 1e8) throw std::invalid_argument("dt_out: more than 1e8 output rows; choose a larger interval");
+  if (n > 1e8) throw InvalidInputError("dt_out: more than 1e8 output rows; choose a larger interval");
   std::vector<double> t;
   t.reserve(static_cast<std::size_t>(n) + 2);
   for (long k = 0; k <= static_cast<long>(n); ++k) t.push_back(t0 + static_cast<double>(k) * dt);
@@ -299,7 +305,7 @@ inline SingularConfigurationError gimbalLockError(double t, double pitch) {
   os << "singular configuration: gimbal lock of the base at t = " << t << " s: the pitch phi2' = " << pitch
      << " rad reached |cos(phi2')| <= " << shortNumber(kGimbalLockTolerance)
      << " (+-90 deg); the RFB-321 angles of Eq. (2.9) cannot represent this attitude, the run is stopped";
-  return SingularConfigurationError(os.str());
+  return SingularConfigurationError(ErrorReason::kGimbalLock, os.str());
 }
 }  // namespace detail
 
@@ -396,10 +402,10 @@ struct ResetOnExit {
 };
 
 /// The breakpoints of an integrator: sorted, without duplicates.
-/// \throws std::invalid_argument if a time is not finite.
+/// \throws InvalidInputError if a time is not finite.
 inline std::vector<double> sortedBreakpoints(std::vector<double> t) {
   for (double b : t)
-    if (!std::isfinite(b)) throw std::invalid_argument("breakpoints: expected finite times");
+    if (!std::isfinite(b)) throw InvalidInputError("breakpoints: expected finite times");
   std::sort(t.begin(), t.end());
   t.erase(std::unique(t.begin(), t.end()), t.end());
   return t;
@@ -453,9 +459,11 @@ struct HasLastSplit<A, std::void_t<decltype(std::declval<const A&>().lastSplitFo
 /// The RHS of the first-order system: xd = [qd; qdd]. qdd comes from the reduced path (with
 /// the plant's own pass, the same qdd as forwardDynamics(), bit for bit, without the reactions,
 /// which the integrators do not use: fewer instructions per call, docs/performance.md). Throws what
-/// reducedDynamics() throws (non-finite input or result, gimbal lock, a mass matrix that is not
-/// positive definite). With an actuation of HasLastSplit whose model and loads are the plant's,
-/// qdd = G Q + h from the actuation's own pass (the same qdd to rounding).
+/// reducedDynamics() throws (non-finite input, gimbal lock, a mass matrix that is not positive
+/// definite), with " at t = ... s" added, except that a non-finite qdd at this finite state is a
+/// divergence of the run: NonFiniteStateError::ofRate() naming qdd's component. With an actuation
+/// of HasLastSplit whose model and loads are the plant's, qdd = G Q + h from the actuation's own
+/// pass (the same qdd to rounding).
 template <typename Actuation>
 void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuation, double t,
                  const VecX& x, VecX& xd, DynamicsWorkspaceTpl<double>& ws) {
@@ -478,10 +486,14 @@ void evaluateRhs(const Model& model, const LoadOptions& loads, Actuation& actuat
     }
     // The constructors of the integrators checked `model` (their own copy): no check per call.
     xd.tail<kNq>() = reducedDynamicsImpl(model, q, qd, Q, loads, ws.reduced, false);
-  } catch (const SingularConfigurationError& e) {  // name the time (the cold path only)
-    throw SingularConfigurationError(std::string(e.what()) + " at t = " + formatTime(t) + " s");
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(e.what()) + " at t = " + formatTime(t) + " s");
+  } catch (const NonFiniteAccelerationError& e) {  // finite x and Q: the motion has diverged
+    throw NonFiniteStateError::ofRate(t, kNq + e.index(), e.value(), "the dynamics at a finite state");
+  } catch (SingularConfigurationError& e) {  // name the time (the cold path only)
+    e.setMessage(std::string(e.what()) + " at t = " + formatTime(t) + " s");
+    throw;
+  } catch (InvalidInputError& e) {
+    e.setMessage(std::string(e.what()) + " at t = " + formatTime(t) + " s");
+    throw;
   }
 }
 }  // namespace detail

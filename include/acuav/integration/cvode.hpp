@@ -109,19 +109,6 @@ struct CvodeOptions {
   bool optimized_kernels = true;
 };
 
-/// A CVODE return flag < 0.
-class CvodeError : public IntegrationError {
- public:
-  CvodeError(const std::string& msg, double t, int flag, std::string flag_name)
-      : IntegrationError(msg, t), flag_(flag), flag_name_(std::move(flag_name)) {}
-  int flag() const { return flag_; }                         ///< e.g. -1
-  const std::string& flagName() const { return flag_name_; } ///< e.g. "CV_TOO_MUCH_WORK"
-
- private:
-  int flag_;
-  std::string flag_name_;
-};
-
 namespace detail {
 /// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"). CVodeGetReturnFlagName() returns
 /// malloc'ed memory (SUNDIALS documentation); it is freed here, or LeakSanitizer reports it.
@@ -171,7 +158,7 @@ class CvodeIntegrator {
  public:
   /// Sets up CVODE once; integrate() may then be called any number of times.
   /// \throws InvalidParameterError naming the parameter for an invalid model;
-  ///         std::invalid_argument on bad options; CvodeError if SUNDIALS refuses a setting.
+  ///         InvalidInputError on bad options; CvodeError if SUNDIALS refuses a setting.
   CvodeIntegrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                   const CvodeOptions& opts = {})
       : model_(model), actuation_(std::move(actuation)), loads_(loads), opts_(opts) {
@@ -181,13 +168,13 @@ class CvodeIntegrator {
     detail::requireOption(opts.max_step, "max_step", false);
     detail::requireOption(opts.initial_step, "initial_step", false);
     if (opts.max_steps <= 0)
-      throw std::invalid_argument("max_steps: expected a positive count, got " +
+      throw InvalidInputError("max_steps: expected a positive count, got " +
                                   std::to_string(opts.max_steps));
     detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
     if (opts.max_step < 0 || opts.initial_step < 0)
-      throw std::invalid_argument("max_step, initial_step: expected >= 0 (0 = default)");
+      throw InvalidInputError("max_step, initial_step: expected >= 0 (0 = default)");
     if (opts.max_order < 0)
-      throw std::invalid_argument("max_order: expected >= 0, got " + std::to_string(opts.max_order));
+      throw InvalidInputError("max_order: expected >= 0, got " + std::to_string(opts.max_order));
 
     SUNContext ctx = nullptr;
     if (SUNContext_Create(nullptr, &ctx) != 0 || !ctx)
@@ -238,11 +225,11 @@ class CvodeIntegrator {
   /// Installs an exact Jacobian for the Newton iteration (and sets options().jacobian to
   /// kExact). Use acuav::useExactJacobian(integrator) (integration/cvode_jacobian.hpp), which
   /// passes the AutoDiff one.
-  /// \throws std::invalid_argument with the fixed-point solver (it uses no Jacobian) or null.
+  /// \throws InvalidInputError with the fixed-point solver (it uses no Jacobian) or null.
   void setExactJacobian(std::unique_ptr<detail::CvodeJacobianBase<Actuation>> jacobian) {
-    if (!jacobian) throw std::invalid_argument("setExactJacobian: null Jacobian");
+    if (!jacobian) throw InvalidInputError("setExactJacobian: null Jacobian");
     if (!ls_)
-      throw std::invalid_argument("jacobian: the fixed-point nonlinear solver uses no Jacobian");
+      throw InvalidInputError("jacobian: the fixed-point nonlinear solver uses no Jacobian");
     check(CVodeSetJacFn(mem_.get(), &CvodeIntegrator::jacobianTrampoline), "CVodeSetJacFn");
     jacobian_ = std::move(jacobian);
     opts_.jacobian = CvodeJacobian::kExact;
@@ -260,7 +247,7 @@ class CvodeIntegrator {
   /// Integrates from (t0, x0) and calls `observer(t, x)` at every time of `t_out` (sorted,
   /// >= t0; t_out[i] == t0 gives x0). Stops early at the first event; the state at the event
   /// is then the last observer call. The RHS is never evaluated beyond t_out.back().
-  /// \throws std::invalid_argument for bad arguments, NonFiniteStateError, CvodeError, and
+  /// \throws InvalidInputError for bad arguments, NonFiniteStateError, CvodeError, and
   ///         every exception of the actuation, the dynamics, the events and the observer.
   template <typename Observer>
   IntegrationResult integrate(double t0, const VecX& x0, const std::vector<double>& t_out,
@@ -360,7 +347,7 @@ class CvodeIntegrator {
 
   /// Starts a stepping run at (t0, x0): CVODE is (re)initialised there and the counters are
   /// reset. Then advance() moves the same solver run forward; integrate() starts its own run.
-  /// \throws std::invalid_argument if t0 or x0 is not finite.
+  /// \throws InvalidInputError if t0 or x0 is not finite.
   void start(double t0, const VecX& x0) {
     detail::requireOption(t0, "t0", false);
     detail::requireFiniteState(t0, x0, "initial state");
@@ -399,7 +386,7 @@ class CvodeIntegrator {
   ///    actuation changes at t_target (the restart is then from the interpolated state).
   /// stats() accumulates over the run since start(). The step budget (max_total_steps) is per
   /// call.
-  /// \throws std::logic_error before start(); std::invalid_argument unless t_target is finite
+  /// \throws Error (kInvalidCall) before start(); InvalidInputError unless t_target is finite
   ///         and later than currentTime(); what integrate() throws. After a throw, call start()
   ///         again.
   const Eigen::Map<const VecX> advance(double t_target, bool stop_at_target) {
@@ -409,7 +396,7 @@ class CvodeIntegrator {
       std::ostringstream os;
       os.precision(17);
       os << "advance: expected a finite time after t = " << t_cur_ << " s, got " << t_target;
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     pending_ = nullptr;
     last_message_.clear();
@@ -532,7 +519,7 @@ class CvodeIntegrator {
   // ---- helpers ------------------------------------------------------------------------------
   void requireJacobian() const {
     if (opts_.jacobian == CvodeJacobian::kExact && !jacobian_ && ls_)
-      throw std::logic_error(
+      throw Error(ErrorReason::kInvalidCall,
           "jacobian: CvodeJacobian::kExact needs the AutoDiff Jacobian: include "
           "acuav/integration/cvode_jacobian.hpp and call acuav::useExactJacobian(integrator) "
           "before integrating");
@@ -540,7 +527,7 @@ class CvodeIntegrator {
 
   void requireStepping(const char* who) const {
     if (!stepping_)
-      throw std::logic_error(std::string(who) +
+      throw Error(ErrorReason::kInvalidCall, std::string(who) +
                              ": no stepping run (call start() first, and again after a failure)");
   }
 

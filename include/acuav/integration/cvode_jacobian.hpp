@@ -43,7 +43,7 @@ class AutoDiffCvodeJacobian final : public CvodeJacobianBase<Actuation> {
 
 /// Gives `integrator` the exact Jacobian d xd / d x (StateJacobian: forward-mode AutoDiff
 /// through the dynamics) for its Newton iteration; options().jacobian becomes kExact.
-/// \throws std::invalid_argument with the fixed-point nonlinear solver.
+/// \throws InvalidInputError with the fixed-point nonlinear solver.
 template <typename Actuation>
 void useExactJacobian(CvodeIntegrator<Actuation>& integrator) {
   integrator.setExactJacobian(

@@ -40,7 +40,7 @@ template <typename Actuation>
 class Rk4Integrator {
  public:
   /// \throws InvalidParameterError naming the parameter for an invalid model;
-  ///         std::invalid_argument unless opts.step is positive and finite and
+  ///         InvalidInputError unless opts.step is positive and finite and
   ///         opts.max_total_steps positive.
   Rk4Integrator(const Model& model, Actuation actuation, const LoadOptions& loads = {},
                 const Rk4Options& opts = {})
@@ -61,8 +61,8 @@ class Rk4Integrator {
 
   /// One RK4 step of size h from (t, x), in place: exactly four RHS evaluations, no heap
   /// allocation (unless it throws).
-  /// \throws NonFiniteStateError if a stage or the result is not finite, and what the
-  ///         actuation and forwardDynamics throw (SingularConfigurationError at gimbal lock).
+  /// \throws NonFiniteStateError if a stage, its rate or the result is not finite, and what
+  ///         the actuation and forwardDynamics throw (SingularConfigurationError at gimbal lock).
   void step(double t, VecX& x, double h) {
     const double h2 = 0.5 * h;
     evaluate(t, x, k1_);
@@ -81,7 +81,7 @@ class Rk4Integrator {
 
   /// Integrates from (t0, x0), calling `observer(t, x)` at every time of `t_out` (sorted,
   /// >= t0). Stops early at the first event (the event state is the last observer call).
-  /// \throws std::invalid_argument for bad arguments and for (t_out.back() - t0) / step >
+  /// \throws InvalidInputError for bad arguments and for (t_out.back() - t0) / step >
   ///         max_total_steps (before any step); StepBudgetError when the steps reach
   ///         max_total_steps; SingularConfigurationError at a crossing of pitch = +-90 deg;
   ///         what step() throws.

@@ -30,10 +30,10 @@
 ///    right-hand side is O(h |jump of qdd|), not O(h^2), so CVODE fails its error test until
 ///    h ~ 1e-10 s and stops with CV_ERR_FAILURE (measured for a 100 Hz PD at rtol 1e-10).
 ///
-/// Errors: bad input throws std::invalid_argument naming the value (Q[2] (T233), dt, q[6]
+/// Errors: bad input throws InvalidInputError naming the value (Q[2] (T233), dt, q[6]
 /// (phi2)); an invalid model throws InvalidParameterError naming the parameter; an integrator
-/// failure (NonFiniteStateError, CvodeError, StepBudgetError, SingularConfigurationError)
-/// propagates out of step() and leaves t(), q(), qd() at the last good state (the next step
+/// failure (an IntegrationError: NonFiniteStateError for a divergence, CvodeError,
+/// StepBudgetError; or SingularConfigurationError) propagates out of step() and leaves t(), q(), qd() at the last good state (the next step
 /// restarts CVODE).
 ///
 /// Budgets and gimbal lock: each step(dt) is a run of duration dt with a step budget of
@@ -81,7 +81,7 @@ class Simulator {
  public:
   /// \param[in] model the plant; checked here (InvalidParameterError names the parameter)
   /// \param[in] q0, qd0 initial coordinates and rates (dim 10 each, finite)
-  /// \throws InvalidParameterError, std::invalid_argument on bad options or states
+  /// \throws InvalidParameterError, InvalidInputError on bad options or states
   Simulator(const Model& model, const VecQ<double>& q0, const VecQ<double>& qd0,
             const SimulatorOptions& opts = {})
       : opts_(opts) {
@@ -92,7 +92,7 @@ class Simulator {
     detail::requireFinite(q0, "q0");
     detail::requireFinite(qd0, "qd0");
     if (opts.method == SimulatorMethod::kCvode && opts.cvode.jacobian == CvodeJacobian::kExact)
-      throw std::invalid_argument(
+      throw InvalidInputError(
           "cvode.jacobian: the Simulator uses difference-quotient Jacobians (kExact needs "
           "CvodeIntegrator with acuav::useExactJacobian)");
     t_ = opts.t0;
@@ -108,7 +108,7 @@ class Simulator {
   }
 
   /// The torques Q = [T1c3, Tc22, T233, T243] held over the next steps (default 0).
-  /// \throws std::invalid_argument naming the entry if one is not finite (Q is then unchanged)
+  /// \throws InvalidInputError naming the entry if one is not finite (Q is then unchanged)
   template <typename Derived>
   void setTorques(const Eigen::MatrixBase<Derived>& Q) {
     const VecTau<double> v = detail::fixedArgument<kNQ>(Q, "Q");
@@ -117,7 +117,7 @@ class Simulator {
   }
 
   /// Advances the state by dt > 0 with the held torques; t() becomes t() + dt.
-  /// \throws std::invalid_argument unless dt is positive and finite, and (RK4) when dt needs
+  /// \throws InvalidInputError unless dt is positive and finite, and (RK4) when dt needs
   ///         more than max_total_steps substeps; what the integrator throws (the state then
   ///         stays at its value before the call), SingularConfigurationError at a crossing of
   ///         pitch = +-90 deg
@@ -128,7 +128,7 @@ class Simulator {
       std::ostringstream os;
       os.precision(17);
       os << "dt: " << dt << " s is below the resolution of t = " << t_ << " s";
-      throw std::invalid_argument(os.str());
+      throw InvalidInputError(os.str());
     }
     if (rk4_) {
       detail::requireStepCount(dt, opts_.rk4_step, opts_.max_total_steps, "rk4_step");

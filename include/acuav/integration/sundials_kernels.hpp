@@ -49,6 +49,8 @@
 #include <string>
 #include <type_traits>
 
+#include "acuav/errors.hpp"
+
 namespace acuav::detail::sundials_kernels {
 
 static_assert(std::is_same_v<sunrealtype, double>, "sundials_kernels: SUNDIALS must use double");
@@ -253,16 +255,16 @@ struct VectorOps {
 };
 
 /// Replaces the operations of `v` (see the file comment); every later N_VClone(v) inherits them.
-/// \throws std::invalid_argument unless v is a serial N_Vector of length N.
+/// \throws InvalidInputError unless v is a serial N_Vector of length N.
 template <int N>
 void installVectorKernels(N_Vector v) {
-  if (!v || !v->ops) throw std::invalid_argument("sundials_kernels: expected an N_Vector, got NULL");
+  if (!v || !v->ops) throw InvalidInputError("sundials_kernels: expected an N_Vector, got NULL");
   if (N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL)
-    throw std::invalid_argument("sundials_kernels: expected a serial N_Vector (ID " +
+    throw InvalidInputError("sundials_kernels: expected a serial N_Vector (ID " +
                                 std::to_string(SUNDIALS_NVEC_SERIAL) + "), got ID " +
                                 std::to_string(N_VGetVectorID(v)));
   if (NV_LENGTH_S(v) != N)
-    throw std::invalid_argument("sundials_kernels: expected an N_Vector of length " +
+    throw InvalidInputError("sundials_kernels: expected an N_Vector of length " +
                                 std::to_string(N) + ", got " + std::to_string(NV_LENGTH_S(v)));
   using K = VectorOps<N>;
   N_Vector_Ops o = v->ops;
@@ -339,13 +341,13 @@ struct MatrixOps {
 };
 
 /// Replaces copy, scaleaddi, zero and clone of `A` (clones inherit them).
-/// \throws std::invalid_argument unless A is a dense N x N SUNMatrix.
+/// \throws InvalidInputError unless A is a dense N x N SUNMatrix.
 template <int N>
 void installMatrixKernels(SUNMatrix A) {
-  if (!A || !A->ops) throw std::invalid_argument("sundials_kernels: expected a SUNMatrix, got NULL");
+  if (!A || !A->ops) throw InvalidInputError("sundials_kernels: expected a SUNMatrix, got NULL");
   if (!MatrixOps<N>::isSquareN(A)) {
     const bool dense = SUNMatGetID(A) == SUNMATRIX_DENSE;
-    throw std::invalid_argument(
+    throw InvalidInputError(
         "sundials_kernels: expected a dense " + std::to_string(N) + "x" + std::to_string(N) +
         " SUNMatrix, got " +
         (dense ? "a dense " + std::to_string(SM_ROWS_D(A)) + "x" + std::to_string(SM_COLUMNS_D(A))

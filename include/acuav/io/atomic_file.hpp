@@ -28,10 +28,10 @@
 ///    two that name one file before opening them: the CLI does, src/cli/common.hpp.)
 ///
 /// Errors (each message names the path and, where the system gave one, strerror(errno)):
-///  - std::invalid_argument from the constructor: an empty path, a directory, or a path whose
+///  - InvalidInputError from the constructor: an empty path, a directory, or a path whose
 ///    temporary file cannot be created (a missing directory, no permission, a read-only file
 ///    system, /proc). The CLI treats these as bad input (exit 2).
-///  - std::runtime_error from commit(): a write that failed (disk full, I/O error) or a rename
+///  - IoError from commit(): a write that failed (disk full, I/O error) or a rename
 ///    that failed. The previous file is intact and the temporary file is removed.
 #pragma once
 
@@ -53,19 +53,21 @@
 #include <unistd.h>
 #endif
 
+#include "acuav/errors.hpp"
+
 namespace acuav::io {
 
 /// An output file written to a temporary file and renamed on commit() (see the file comment).
 class AtomicFile {
  public:
   /// Opens "<path>.tmp.<pid>.<n>" for writing (binary, truncated).
-  /// \throws std::invalid_argument naming the path: empty, a directory, or not writable.
+  /// \throws InvalidInputError naming the path: empty, a directory, or not writable.
   explicit AtomicFile(const std::string& path) : path_(path) {
     namespace fs = std::filesystem;
-    if (path.empty()) throw std::invalid_argument("output file: expected a file name, got an empty string");
+    if (path.empty()) throw InvalidInputError("output file: expected a file name, got an empty string");
     std::error_code ec;
     if (fs::is_directory(path, ec))
-      throw std::invalid_argument("output file '" + path + "': is a directory; expected a file name");
+      throw InvalidInputError("output file '" + path + "': is a directory; expected a file name");
     if (fs::is_symlink(path, ec)) {
       const fs::path target = fs::weakly_canonical(path, ec);
       if (!ec) target_ = target.string();
@@ -75,13 +77,13 @@ class AtomicFile {
     direct_ = !ec && fs::exists(st) && !fs::is_regular_file(st);  // /dev/null, a FIFO, ...
     tmp_ = direct_ ? target_ : reserveTemporary(target_);
     if (tmp_.empty())
-      throw std::invalid_argument("output file '" + path + "': cannot create a temporary file beside it "
+      throw InvalidInputError("output file '" + path + "': cannot create a temporary file beside it "
                                   "(1000 names '" + target_ + ".tmp.*' exist)");
     errno = 0;
     if (!buf_.open(tmp_, std::ios::out | std::ios::binary | std::ios::trunc)) {
       const int err = errno;
       if (!direct_) fs::remove(tmp_, ec);  // reserved by reserveTemporary(), if it could be
-      throw std::invalid_argument("output file '" + path + "': cannot write " +
+      throw InvalidInputError("output file '" + path + "': cannot write " +
                                   (direct_ ? std::string("it") : "the temporary file '" + tmp_ + "'") +
                                   ": " + (err ? std::strerror(err) : "cannot open"));
     }
@@ -130,7 +132,7 @@ class AtomicFile {
 
   /// Flushes, checks that every write succeeded, closes and renames the temporary file over the
   /// destination (keeping the permission bits of a file it replaces). Calling it twice is a no-op.
-  /// \throws std::runtime_error naming the path if a write, the close or the rename failed; the
+  /// \throws IoError naming the path if a write, the close or the rename failed; the
   ///         previous file is then intact and the destructor removes the temporary file.
   void commit() {
     namespace fs = std::filesystem;
@@ -140,13 +142,13 @@ class AtomicFile {
     const bool closed = buf_.close() != nullptr;
     if (!written || !closed) {
       const int err = buf_.error();
-      throw std::runtime_error("output file '" + path_ + "': writing '" + tmp_ + "' failed: " +
+      throw IoError("output file '" + path_ + "': writing '" + tmp_ + "' failed: " +
                                (err ? std::strerror(err) : "stream error (disk full?)") +
                                (direct_ ? "" : "; the previous file, if any, is left as it was"));
     }
     if (!direct_) {
       if (const int err = syncPath(tmp_, false))  // the data on disk before the rename
-        throw std::runtime_error("output file '" + path_ + "': fsync of '" + tmp_ +
+        throw IoError("output file '" + path_ + "': fsync of '" + tmp_ +
                                  "' failed: " + std::strerror(err) +
                                  "; the previous file, if any, is left as it was");
       std::error_code ec;
@@ -154,7 +156,7 @@ class AtomicFile {
       if (!ec && fs::is_regular_file(old)) fs::permissions(tmp_, old.permissions(), ec);
       fs::rename(tmp_, target_, ec);
       if (ec)
-        throw std::runtime_error("output file '" + path_ + "': cannot rename '" + tmp_ + "' to '" +
+        throw IoError("output file '" + path_ + "': cannot rename '" + tmp_ + "' to '" +
                                  target_ + "': " + ec.message() +
                                  "; the previous file, if any, is left as it was");
       committed_ = true;
@@ -163,7 +165,7 @@ class AtomicFile {
       fs::path dir = fs::path(target_).parent_path();
       if (dir.empty()) dir = ".";
       if (syncPath(dir.string(), true) == EIO)
-        throw std::runtime_error("output file '" + path_ + "': written, but fsync of the directory '" +
+        throw IoError("output file '" + path_ + "': written, but fsync of the directory '" +
                                  dir.string() + "' failed: " + std::strerror(EIO));
     }
     committed_ = true;

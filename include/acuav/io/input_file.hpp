@@ -19,6 +19,8 @@
 #include <string>
 #include <system_error>
 
+#include "acuav/errors.hpp"
+
 namespace acuav::io {
 
 /// The largest JSON input (a parameter or a scenario file), in bytes: 64 MiB. The largest
@@ -60,9 +62,9 @@ inline std::string inputFileProblem(const std::string& path, std::uintmax_t limi
 /// An input file that cannot be read: kCannotOpen (the message is the system's reason, e.g.
 /// "No such file or directory"), or another problem (the message says it: not a regular file,
 /// too large, a read error).
-class InputFileError : public std::runtime_error {
+class InputFileError : public IoError {
  public:
-  InputFileError(bool cannot_open, const std::string& msg) : std::runtime_error(msg), cannot_open_(cannot_open) {}
+  InputFileError(bool cannot_open, const std::string& msg) : IoError(msg), cannot_open_(cannot_open) {}
   bool cannotOpen() const { return cannot_open_; }
 
  private:

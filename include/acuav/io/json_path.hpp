@@ -35,12 +35,12 @@ struct JsonPath {
 
 /// Resolves `text` against `doc` (see the file comment). An existing value must be a number
 /// unless `any_type`.
-/// \throws std::invalid_argument "path '<text>': ..." for a malformed path, an index out of
+/// \throws InvalidInputError "path '<text>': ..." for a malformed path, an index out of
 ///         range, a step into a value that is no object or array, or a value that is no number.
 inline JsonPath resolveJsonPath(const std::string& text, const nlohmann::json& doc, bool any_type = false) {
   JsonPath out;
   out.text = text;
-  auto fail = [&](const std::string& msg) { throw std::invalid_argument("path '" + text + "': " + msg); };
+  auto fail = [&](const std::string& msg) { throw InvalidInputError("path '" + text + "': " + msg); };
   if (text.empty()) fail("expected a dotted PATH, got an empty one");
   const nlohmann::json* node = &doc;
   auto where = [&] { return out.canonical.empty() ? std::string("the top level") : "'" + out.canonical + "'"; };

@@ -90,11 +90,11 @@ inline std::string describe(const nlohmann::json& v) {
 /// An error of parseJsonStrict(): its kind, the field where it happened (dotted keys and [i]
 /// indices from the top level, e.g. "time.t_end" or "torques.T1c3.points[2][0]"; empty when
 /// unknown) and a message without the file name. The loaders rephrase it in their own error type.
-class JsonTextError : public std::invalid_argument {
+class JsonTextError : public InvalidInputError {
  public:
   enum class Kind { kEmpty, kBinary, kMalformed, kOverflow, kDuplicateKey, kTooDeep };
   JsonTextError(Kind kind, std::string field, const std::string& msg)
-      : std::invalid_argument(msg), kind_(kind), field_(std::move(field)) {}
+      : InvalidInputError(msg), kind_(kind), field_(std::move(field)) {}
   Kind kind() const { return kind_; }
   const std::string& field() const { return field_; }
 

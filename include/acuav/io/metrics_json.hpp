@@ -77,8 +77,8 @@ inline std::string metricsJson(const std::string& scenario, const ClosedLoopMetr
 
 /// Writes metricsJson() to `path` through AtomicFile (a temporary file renamed at the end), so a
 /// failed write leaves a previous metrics.json intact.
-/// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
-///         directory, no permission); std::runtime_error when a write fails.
+/// \throws InvalidInputError if `path` cannot be written (empty, a directory, a missing
+///         directory, no permission); IoError when a write fails.
 inline void writeMetricsJson(const std::string& path, const std::string& scenario, const ClosedLoopMetrics& m,
                              const std::vector<TargetResult>& targets, const IntegratorStats& stats,
                              const std::vector<ParameterDifference>& differences = {}) {

@@ -14,6 +14,8 @@
 #include <string>
 #include <system_error>
 
+#include "acuav/errors.hpp"
+
 namespace acuav::io {
 
 /// Appends `v` with `digits` significant digits in the shortest of fixed and exponent notation,
@@ -42,21 +44,21 @@ inline std::string formatShort(double v, int digits = 6) {
 /// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')"; empty:
 /// no name). Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing
 /// junk, NaN, Inf and overflow (1e999).
-/// \throws std::invalid_argument "<what>: expected a number, got 'x'".
+/// \throws InvalidInputError "<what>: expected a number, got 'x'".
 inline double parseFiniteNumber(const std::string& what, const std::string& token) {
   const std::string prefix = what.empty() ? std::string() : what + ": ";
   const char* s = token.c_str();
   while (std::isspace(static_cast<unsigned char>(*s))) ++s;
-  if (*s == '\0') throw std::invalid_argument(prefix + "expected a number, got an empty field");
+  if (*s == '\0') throw InvalidInputError(prefix + "expected a number, got an empty field");
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(s, &end);
   const char* rest = end;
   while (std::isspace(static_cast<unsigned char>(*rest))) ++rest;
-  if (end == s || *rest != '\0') throw std::invalid_argument(prefix + "expected a number, got '" + token + "'");
+  if (end == s || *rest != '\0') throw InvalidInputError(prefix + "expected a number, got '" + token + "'");
   if (!std::isfinite(v)) {
     const bool overflow = errno == ERANGE;
-    throw std::invalid_argument(prefix + "expected a finite number, got '" + token + "'" +
+    throw InvalidInputError(prefix + "expected a finite number, got '" + token + "'" +
                                 (overflow ? " (overflows a double)" : ""));
   }
   return v;

@@ -47,7 +47,7 @@ inline const std::vector<std::string>& replayOptionalColumns() {
 }
 
 /// Checks a CSV read by readCsv() for the replay.
-/// \throws std::invalid_argument naming the file and the first problem: no data rows, a
+/// \throws InvalidInputError naming the file and the first problem: no data rows, a
 ///         repeated column, missing required columns (all named), a non-finite value (column,
 ///         row, t), t decreasing.
 inline void validateReplayTable(const CsvTable& table, const std::string& path) {
@@ -55,28 +55,28 @@ inline void validateReplayTable(const CsvTable& table, const std::string& path) 
   for (std::size_t i = 0; i < table.header.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (table.header[i] == table.header[j])
-        throw std::invalid_argument(where + "column '" + table.header[i] + "' appears twice");
+        throw InvalidInputError(where + "column '" + table.header[i] + "' appears twice");
   std::string missing;
   for (const std::string& c : replayRequiredColumns())
     if (std::find(table.header.begin(), table.header.end(), c) == table.header.end())
       missing += (missing.empty() ? "" : ", ") + c;
   if (!missing.empty())
-    throw std::invalid_argument(where + "missing column(s) " + missing +
+    throw InvalidInputError(where + "missing column(s) " + missing +
                                 " (expected a trajectory of `acuav simulate`: t, x ... theta4, ...)");
-  if (table.rows.empty()) throw std::invalid_argument(where + "no data rows after the header");
+  if (table.rows.empty()) throw InvalidInputError(where + "no data rows after the header");
   const std::size_t it = table.column("t");
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
     const std::vector<double>& row = table.rows[r];
     for (std::size_t c = 0; c < row.size(); ++c)
       if (!std::isfinite(row[c]))
-        throw std::invalid_argument(where + "data row " + std::to_string(r + 1) + ", column '" +
+        throw InvalidInputError(where + "data row " + std::to_string(r + 1) + ", column '" +
                                     table.header[c] + "': expected a finite number, got " +
                                     (std::isnan(row[c]) ? "NaN" : "an infinity"));
     if (r > 0 && row[it] < table.rows[r - 1][it]) {
       char a[32], b[32];
       *std::to_chars(a, a + sizeof a - 1, table.rows[r - 1][it]).ptr = '\0';
       *std::to_chars(b, b + sizeof b - 1, row[it]).ptr = '\0';
-      throw std::invalid_argument(where + "data row " + std::to_string(r + 1) +
+      throw InvalidInputError(where + "data row " + std::to_string(r + 1) +
                                   ": t decreases (" + a + " s, then " + b + " s)");
     }
   }
@@ -202,13 +202,13 @@ inline std::string htmlEscape(const std::string& s) {
 /// and the columns of replayRequiredColumns() and those of replayOptionalColumns() present.
 /// \pre validateReplayTable(table, ...) passed.
 /// \throws InvalidParameterError for an invalid Stewart geometry (gamma, b0, d0, l0);
-///         std::invalid_argument if `title` or `source` is not UTF-8 (replaceInvalidUtf8()).
+///         InvalidInputError if `title` or `source` is not UTF-8 (replaceInvalidUtf8()).
 inline std::string replayDataJson(const CsvTable& table, const Model& model, const std::string& title,
                                   const std::string& source) {
   (void)stewart::Geometry::fromModel(model);  // validates gamma in (0, pi) and the radii
   for (const std::string* text : {&title, &source})
     if (const std::size_t bad = invalidUtf8Offset(*text); bad != std::string::npos)
-      throw std::invalid_argument(std::string("replay page: the ") + (text == &title ? "title" : "source") +
+      throw InvalidInputError(std::string("replay page: the ") + (text == &title ? "title" : "source") +
                                   " is not UTF-8 (byte " + std::to_string(bad + 1) + ")");
   std::string out;
   out.reserve(64 + table.rows.size() * 24 * 20);
@@ -260,13 +260,13 @@ inline constexpr const char* kReplayDataMarker = "<!--ACUAV_DATA-->";
 
 /// The page: the template with every title marker replaced by the HTML-escaped title and the one
 /// data marker by `data_json` (from replayDataJson(), safe inside a <script> element).
-/// \throws std::runtime_error naming `template_name` if the data marker is missing or repeated.
+/// \throws IoError naming `template_name` if the data marker is missing or repeated.
 inline std::string fillReplayTemplate(const std::string& tmpl, const std::string& template_name,
                                       const std::string& title, const std::string& data_json) {
   const std::string data_marker = kReplayDataMarker, title_marker = kReplayTitleMarker;
   const std::size_t d = tmpl.find(data_marker);
   if (d == std::string::npos || tmpl.find(data_marker, d + 1) != std::string::npos)
-    throw std::runtime_error("replay page template '" + template_name + "': expected exactly one " +
+    throw IoError("replay page template '" + template_name + "': expected exactly one " +
                              data_marker + " (rebuild it from web/replay)");
   const std::string html_title = htmlEscape(title);
   std::string out;

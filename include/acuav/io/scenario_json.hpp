@@ -4,7 +4,7 @@
 ///        "torques" schedule) and closed-loop files (a "controller"), into acuav::Scenario
 ///        (scenario/scenario.hpp). Link `acuav::io` (nlohmann-json).
 ///
-/// Every error throws ScenarioError (a std::invalid_argument) with one line that names the file
+/// Every error throws ScenarioError (an InvalidInputError) with one line that names the file
 /// and the field, e.g.
 ///   scenario 'open_loop.json': field 'torques.Tc22.points[2][0]': expected a number, got string "1s"
 /// Every key of a file is either read or rejected (unknown keys get a "did you mean").
@@ -35,9 +35,9 @@
 namespace acuav::io {
 
 /// A bad scenario file; the message names the file and the field.
-class ScenarioError : public std::invalid_argument {
+class ScenarioError : public InvalidInputError {
  public:
-  using std::invalid_argument::invalid_argument;
+  using InvalidInputError::InvalidInputError;
 };
 
 /// Reads one scenario file: JsonReader with the prefix "scenario '<file>'".

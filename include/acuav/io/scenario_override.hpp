@@ -84,12 +84,12 @@ inline void pinControllerModel(nlohmann::json& doc, const std::string& base_dir)
 /// Resolves an override PATH against `doc` by the rule of the file comment: pins the controller's
 /// model for a plant path, makes "params" / "controller.params" objects where the path goes into
 /// them, and resolves "model.NAME" to "params.NAME" plus (closed loop) "controller.params.NAME".
-/// \throws std::invalid_argument naming the path (or InvalidParameterError for an unreadable
+/// \throws InvalidInputError naming the path (or InvalidParameterError for an unreadable
 ///         parameter file).
 inline OverridePath resolveOverridePath(nlohmann::json& doc, const std::string& base_dir, const std::string& path,
                                         bool any_type) {
   OverridePath out;
-  if (path == "model") throw std::invalid_argument("path 'model': expected model.NAME (a parameter of the plant and the controller)");
+  if (path == "model") throw InvalidInputError("path 'model': expected model.NAME (a parameter of the plant and the controller)");
   if (isModelPath(path)) {
     const std::string name = path.substr(6);
     pinControllerModel(doc, base_dir);

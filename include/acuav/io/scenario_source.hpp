@@ -4,7 +4,7 @@
 ///        parsed strictly once into a JSON document, changed in place by `--set PATH=VALUE`
 ///        (paths of json_path.hpp), then loaded by scenarioFromJson(). Link `acuav::io`.
 ///
-/// Errors are std::invalid_argument (ScenarioError for the file itself) with one line; the
+/// Errors are InvalidInputError (ScenarioError for the file itself) with one line; the
 /// front ends put the flag in front ("--scenario: ", "--set 'PATH=VALUE': ").
 #pragma once
 
@@ -57,7 +57,7 @@ inline std::vector<std::filesystem::path> scenarioSearchDirs(const std::vector<s
 /// Resolves a scenario argument to a file: ARG is a FILE when it contains '/' or ends in .json,
 /// otherwise a NAME (`-` and `_` interchangeable: open-loop = open_loop.json), looked up in
 /// scenarioSearchDirs(fallback), first match wins.
-/// \throws std::invalid_argument for a missing FILE, a FILE that is not a regular file (a
+/// \throws InvalidInputError for a missing FILE, a FILE that is not a regular file (a
 ///         directory, a device, a FIFO) or is over kMaxJsonFileBytes, or an unknown NAME
 ///         (listing the directories searched and the scenarios found there).
 inline std::string resolveScenario(const std::string& arg, const std::vector<std::filesystem::path>& fallback = {}) {
@@ -66,9 +66,9 @@ inline std::string resolveScenario(const std::string& arg, const std::vector<std
                        (arg.size() > 5 && arg.compare(arg.size() - 5, 5, ".json") == 0);
   std::error_code ec;
   if (is_file) {
-    if (!fs::exists(arg, ec)) throw std::invalid_argument("no such scenario file '" + arg + "'");
+    if (!fs::exists(arg, ec)) throw InvalidInputError("no such scenario file '" + arg + "'");
     if (const std::string problem = detail::inputFileProblem(arg, kMaxJsonFileBytes); !problem.empty())
-      throw std::invalid_argument("scenario file '" + arg + "': " + problem);
+      throw InvalidInputError("scenario file '" + arg + "': " + problem);
     return arg;
   }
   std::string stem = arg;
@@ -98,7 +98,7 @@ inline std::string resolveScenario(const std::string& arg, const std::vector<std
     msg += "; available:";
     for (const auto& name : found) msg += " " + name;
   }
-  throw std::invalid_argument(msg + "; or give a FILE.json");
+  throw InvalidInputError(msg + "; or give a FILE.json");
 }
 
 /// The parsed scenario document and where it came from.
@@ -123,7 +123,7 @@ inline ScenarioSource scenarioSourceFromFile(const std::string& path) {
 }
 
 /// Resolves (resolveScenario()) and parses a scenario NAME or FILE.
-/// \throws std::invalid_argument / ScenarioError.
+/// \throws InvalidInputError / ScenarioError.
 inline ScenarioSource readScenarioSource(const std::string& arg, const std::vector<std::filesystem::path>& fallback = {}) {
   return scenarioSourceFromFile(resolveScenario(arg, fallback));
 }
@@ -131,7 +131,7 @@ inline ScenarioSource readScenarioSource(const std::string& arg, const std::vect
 /// Resolves PATH against the document by the plant/controller rule of scenario_override.hpp
 /// (resolveOverridePath(): "params.NAME" the plant only, "controller.params.NAME" the
 /// controller's model, "model.NAME" both).
-/// \throws std::invalid_argument (or InvalidParameterError for an unreadable parameter file).
+/// \throws InvalidInputError (or InvalidParameterError for an unreadable parameter file).
 inline OverridePath resolveScenarioPath(ScenarioSource& src, const std::string& path, bool any_type) {
   return resolveOverridePath(src.doc, src.base_dir, path, any_type);
 }
@@ -139,7 +139,7 @@ inline OverridePath resolveScenarioPath(ScenarioSource& src, const std::string& 
 /// Sets the value at PATH from its text, the rule of `--set PATH=VALUE`: VALUE is a number (it
 /// starts with a digit, a sign or '.'; a finite number then, written as an integer where the
 /// document holds one), true, false, or else a string.
-/// \throws std::invalid_argument naming the path or the number (no flag in front).
+/// \throws InvalidInputError naming the path or the number (no flag in front).
 inline void setScenarioValue(ScenarioSource& src, const std::string& path, const std::string& text) {
   const OverridePath p = resolveScenarioPath(src, path, /*any_type=*/true);
   if (text == "true" || text == "false") {
@@ -152,11 +152,11 @@ inline void setScenarioValue(ScenarioSource& src, const std::string& path, const
   else assignOverride(src.doc, p, nlohmann::json(text));
 }
 
-/// One `PATH=VALUE` (setScenarioValue()). \throws std::invalid_argument (no flag in front).
+/// One `PATH=VALUE` (setScenarioValue()). \throws InvalidInputError (no flag in front).
 inline void applySet(ScenarioSource& src, const std::string& arg) {
   const std::size_t eq = arg.find('=');
   if (eq == std::string::npos)
-    throw std::invalid_argument("expected PATH=VALUE, e.g. params.m1=0.65 or controller.reference.yaw[0].to_deg=30");
+    throw InvalidInputError("expected PATH=VALUE, e.g. params.m1=0.65 or controller.reference.yaw[0].to_deg=30");
   setScenarioValue(src, arg.substr(0, eq), arg.substr(eq + 1));
 }
 

@@ -50,7 +50,8 @@ class TrajectoryColumns {
 
   /// Appends a column group (before the first row).
   void addColumns(std::vector<std::string> names, ColumnFunction fn) {
-    if (frozen_) throw std::logic_error("TrajectoryColumns: addColumns() after the header or the first row");
+    if (frozen_)
+      throw Error(ErrorReason::kInvalidCall, "TrajectoryColumns: addColumns() after the header or the first row");
     groups_.push_back({std::move(names), std::move(fn)});
   }
 
@@ -69,7 +70,7 @@ class TrajectoryColumns {
   }
 
   /// The values of one row in column order into `out` (size()).
-  /// 	hrows NonFiniteStateError for a non-finite state, std::runtime_error naming the column
+  /// 	hrows NonFiniteStateError for a non-finite state, InvalidInputError naming the column
   ///         and t for any other non-finite value.
   void values(double t, const VecX& x, const VecTau<double>& Q, double* out) {
     frozen_ = true;
@@ -98,7 +99,7 @@ class TrajectoryColumns {
   void requireFinite(double t, const double* out, std::size_t begin, std::size_t end) const {
     for (std::size_t i = begin; i < end; ++i)
       if (!std::isfinite(out[i]))
-        throw std::runtime_error("non-finite value in column '" + columnName(i) + "' at t = " + formatNumber(t) +
+        throw InvalidInputError("non-finite value in column '" + columnName(i) + "' at t = " + formatNumber(t) +
                                  " s: " + formatNumber(out[i]));
   }
   std::string columnName(std::size_t i) const {
@@ -128,7 +129,7 @@ class TrajectoryCsvWriter : public TrajectoryColumns {
     freeze();
   }
 
-  /// Writes one row. \throws NonFiniteStateError for a non-finite state, std::runtime_error
+  /// Writes one row. \throws NonFiniteStateError for a non-finite state, InvalidInputError
   /// for any other non-finite value (nothing of the row is written then).
   void writeRow(double t, const VecX& x, const VecTau<double>& Q) {
     buf_.resize(size());
@@ -201,9 +202,9 @@ class ScenarioCsvObserver {
 /// Writes the rows of a closed-loop log as CSV (the base columns and the controller's), through
 /// AtomicFile: to "<path>.tmp.<pid>.<n>", renamed over `path` at the end, so a failed write leaves a
 /// previous file intact.
-/// \throws std::invalid_argument if `path` cannot be written (empty, a directory, a missing
-///         directory, no permission); std::runtime_error naming the column and t for a value that
-///         is not finite, or when a write fails (nothing is renamed then).
+/// \throws InvalidInputError if `path` cannot be written (empty, a directory, a missing
+///         directory, no permission), or naming the column and t for a value that is not
+///         finite; IoError when a write fails (nothing is renamed then).
 inline void writeClosedLoopCsv(const ClosedLoopLog& log, const std::string& path) {
   AtomicFile file(path);
   ScenarioCsvObserver csv(file.stream(), true);
@@ -214,11 +215,12 @@ inline void writeClosedLoopCsv(const ClosedLoopLog& log, const std::string& path
       csv(ScenarioRow{r.t, x, r.u.Q, &r.u});
     }
   } catch (const NonFiniteStateError& e) {
-    throw std::runtime_error("closed-loop CSV '" + path + "': non-finite value in column '" +
-                             stateNames()[static_cast<std::size_t>(e.component())] + "' at t = " +
-                             formatNumber(e.time()) + " s; nothing written");
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error("closed-loop CSV '" + path + "': " + e.what() + "; nothing written");
+    throw InvalidInputError("closed-loop CSV '" + path + "': non-finite value in column '" +
+                            stateNames()[static_cast<std::size_t>(e.component())] + "' at t = " +
+                            formatNumber(e.time()) + " s; nothing written");
+  } catch (Error& e) {
+    e.setMessage("closed-loop CSV '" + path + "': " + e.what() + "; nothing written");
+    throw;
   }
   file.commit();
 }
@@ -227,11 +229,11 @@ inline void writeClosedLoopCsv(const ClosedLoopLog& log, const std::string& path
 struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
-  /// Index of a column by name. \throws std::out_of_range if there is none.
+  /// Index of a column by name. \throws InvalidInputError if there is none.
   std::size_t column(const std::string& name) const {
     for (std::size_t i = 0; i < header.size(); ++i)
       if (header[i] == name) return i;
-    throw std::out_of_range("CSV: no column '" + name + "'");
+    throw InvalidInputError("CSV: no column '" + name + "'");
   }
 };
 
@@ -242,21 +244,22 @@ inline constexpr std::uintmax_t kMaxCsvFileBytes = std::uintmax_t{256} << 20;
 
 /// Reads a numeric CSV with a header line (as written by TrajectoryCsvWriter), a regular file of
 /// at most kMaxCsvFileBytes.
-/// \throws std::runtime_error naming the file, and the line and column of the first problem:
-///         a file that cannot be opened, is not a regular file (a directory, a device, a FIFO)
-///         or is too large, an empty file, a row of another length, a field that is no number.
+/// \throws IoError naming the file for a file that cannot be opened, is not a regular file (a
+///         directory, a device, a FIFO) or is too large; InvalidInputError naming the file, and
+///         the line and column of the first problem, for an empty file, a row of another
+///         length, a field that is no number.
 inline CsvTable readCsv(const std::string& path) {
   if (const std::string problem = detail::inputFileProblem(path, kMaxCsvFileBytes); !problem.empty())
-    throw std::runtime_error("CSV '" + path + "': " + problem);
+    throw IoError("CSV '" + path + "': " + problem);
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("CSV '" + path + "': cannot open the file");
+  if (!in) throw IoError("CSV '" + path + "': cannot open the file");
   CsvTable t;
   std::uintmax_t bytes = 0;  // read so far: the limit holds also where the size is unknown (/proc)
   auto next = [&](std::string& line) {
     if (!std::getline(in, line)) return false;
     bytes += line.size() + 1;
     if (bytes > kMaxCsvFileBytes)
-      throw std::runtime_error("CSV '" + path + "': " +
+      throw IoError("CSV '" + path + "': " +
                                detail::tooLargeMessage("over " + std::to_string(kMaxCsvFileBytes), kMaxCsvFileBytes));
     return true;
   };
@@ -271,7 +274,7 @@ inline CsvTable readCsv(const std::string& path) {
     f.push_back(cur);
     return f;
   };
-  if (!next(line)) throw std::runtime_error("CSV '" + path + "': empty file, expected a header");
+  if (!next(line)) throw InvalidInputError("CSV '" + path + "': empty file, expected a header");
   t.header = split(line);
   long lineno = 1;
   while (next(line)) {
@@ -279,7 +282,7 @@ inline CsvTable readCsv(const std::string& path) {
     if (line.empty()) continue;
     const auto f = split(line);
     if (f.size() != t.header.size())
-      throw std::runtime_error("CSV '" + path + "': line " + std::to_string(lineno) + " has " +
+      throw InvalidInputError("CSV '" + path + "': line " + std::to_string(lineno) + " has " +
                                std::to_string(f.size()) + " fields, expected " +
                                std::to_string(t.header.size()));
     std::vector<double> row(f.size());
@@ -287,7 +290,7 @@ inline CsvTable readCsv(const std::string& path) {
       char* end = nullptr;
       row[i] = std::strtod(f[i].c_str(), &end);
       if (f[i].empty() || *end != '\0')
-        throw std::runtime_error("CSV '" + path + "': line " + std::to_string(lineno) + ", column '" +
+        throw InvalidInputError("CSV '" + path + "': line " + std::to_string(lineno) + ", column '" +
                                  t.header[i] + "': expected a number, got '" + f[i] + "'");
     }
     t.rows.push_back(std::move(row));

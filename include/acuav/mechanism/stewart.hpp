@@ -71,7 +71,7 @@ inline std::string fmt(double v) {
 
 template <typename T> void requireFinite(const char* what, const T& v) {
   if (!std::isfinite(value(v)))
-    throw std::invalid_argument(std::string("Stewart: ") + what + ": expected a finite number, got " +
+    throw InvalidInputError(std::string("Stewart: ") + what + ": expected a finite number, got " +
                                 fmt(value(v)));
 }
 
@@ -186,7 +186,7 @@ struct LegsTpl {
 using Legs = LegsTpl<double>;
 
 /// Inverse kinematics, Eqs. (5.36)-(5.40): legs for the tilt (phi2, phi3).
-/// \throws std::invalid_argument on a non-finite angle;
+/// \throws InvalidInputError on a non-finite angle;
 ///         SingularConfigurationError if a leg length vanishes (E_k = D_k).
 template <typename S>
 LegsTpl<S> computeLegs(const GeometryTpl<S>& g, const S& phi2, const S& phi3) {
@@ -269,7 +269,7 @@ struct ForceOptions {
 /// \return f_k along +mu_k on the platform (see the file comment for the sign) [N].
 /// \throws SingularConfigurationError naming the pose and cond(H) when cond(H) > max_condition
 ///         (the legs cannot carry every moment there; the forces would be huge or undefined);
-///         std::invalid_argument on a non-finite moment.
+///         InvalidInputError on a non-finite moment.
 template <typename S>
 Vec3<S> legForces(const GeometryTpl<S>& g, const LegsTpl<S>& L, const Vec3<S>& M1c,
                   ForceOptions opt = {}) {
@@ -328,15 +328,11 @@ template <typename S> Vec3<S> m1cFromReactions(const VecR<S>& R, const VecTau<S>
 }
 
 /// Thrown by forwardKinematics() when the lengths are not reachable by a tilt or the iteration
-/// does not converge. reason() tells which.
-class ForwardKinematicsError : public std::runtime_error {
+/// does not converge. reason() tells which: ErrorReason::kInfeasible or kNoConvergence.
+class ForwardKinematicsError : public Error {
  public:
-  enum class Reason { kInfeasible, kNoConvergence };
-  ForwardKinematicsError(Reason r, const std::string& what) : std::runtime_error(what), reason_(r) {}
-  Reason reason() const { return reason_; }
-
- private:
-  Reason reason_;
+  using Reason = ErrorReason;
+  ForwardKinematicsError(Reason r, const std::string& what) : Error(r, what) {}
 };
 
 /// Options of forwardKinematics().
@@ -514,7 +510,7 @@ GaussNewtonRun<S> gaussNewton(const GeometryTpl<S>& g, const Vec3<S>& s, double 
 /// The result is the closest fit (of equally close fits, the earliest start); a second,
 /// different pose that fits within feasibility_tolerance too is reported as an ambiguity
 /// (ForwardResult::ambiguous, alternative_phi2/3), never dropped silently.
-/// \throws std::invalid_argument if a length is not finite or not positive;
+/// \throws InvalidInputError if a length is not finite or not positive;
 ///         ForwardKinematicsError(kInfeasible) if a length is outside lengthRange() or every
 ///         start settles with a least-squares residual above feasibility_tolerance (lengths no
 ///         tilt produces);
@@ -528,13 +524,13 @@ template <typename S>
 ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
                                       ForwardOptions opt = {}) {
   if (!(opt.double_root_margin >= 0) || !std::isfinite(opt.double_root_margin))
-    throw std::invalid_argument("Stewart: ForwardOptions::double_root_margin: expected a finite number >= 0 "
+    throw InvalidInputError("Stewart: ForwardOptions::double_root_margin: expected a finite number >= 0 "
                                 "(0: off), got " + detail::fmt(opt.double_root_margin));
   const Vec2<S> range = g.lengthRange();
   for (int k = 0; k < 3; ++k) {
     const double sk = detail::value(s(k));
     if (!std::isfinite(sk) || !(sk > 0))
-      throw std::invalid_argument("Stewart: leg length s" + std::to_string(k + 1) +
+      throw InvalidInputError("Stewart: leg length s" + std::to_string(k + 1) +
                                   ": expected a positive finite length, got " + detail::fmt(sk));
     if (sk < detail::value(range(0)) || sk > detail::value(range(1)))
       throw ForwardKinematicsError(

@@ -51,11 +51,12 @@ struct ScenarioResult {
 };
 
 /// A run that failed part-way (CVODE error, divergence, gimbal lock, an exception of the
-/// observer) or whose integrator could not be set up. what() is the cause's message.
-class ScenarioRunError : public std::runtime_error {
+/// observer) or whose integrator could not be set up. what() is the cause's message, reason()
+/// the cause's reason (reasonOf(): kExternal for an exception that is not an acuav::Error).
+class ScenarioRunError : public Error {
  public:
   ScenarioRunError(std::exception_ptr cause, const std::string& what, const IntegratorStats& stats)
-      : std::runtime_error(what), cause_(std::move(cause)), stats_(stats) {}
+      : Error(reasonOf(cause), what), cause_(std::move(cause)), stats_(stats) {}
   /// The original exception (CvodeError, NonFiniteStateError, SingularConfigurationError, ...).
   const std::exception_ptr& cause() const { return cause_; }
   /// The integrator's counters up to the failure (t_reached: how far it got).
@@ -113,7 +114,7 @@ inline double metricsInterval(const Scenario& s) {
 /// among them the step count: an RK4 run takes (t_end - t0) / rk4StepUsed(s) steps, a CVODE run
 /// with max_step at least (t_end - t0) / max_step, and either is refused when that exceeds
 /// integrator.max_total_steps.
-/// \throws std::invalid_argument naming the setting.
+/// \throws InvalidInputError naming the setting.
 inline void validateScenario(const Scenario& s) {
   (void)outputTimes(s.t0, s.t_end, s.dt_out);  // t0, t_end finite, t_end >= t0, dt_out > 0
   detail::requireOption(s.metrics_dt, "metrics_dt", true);
@@ -129,16 +130,16 @@ inline void validateScenario(const Scenario& s) {
   }
   if (s.controller) {
     if (!s.torques.empty())
-      throw std::invalid_argument("scenario '" + s.name + "': torques: a closed-loop scenario takes its torques "
+      throw InvalidInputError("scenario '" + s.name + "': torques: a closed-loop scenario takes its torques "
                                   "from the controller; leave the torque schedule empty");
     if (s.integrator.jacobian == JacobianKind::kExact && s.integrator.kind != IntegratorKind::kRk4)
-      throw std::invalid_argument("scenario '" + s.name + "': integrator.jacobian \"exact\": not available in "
+      throw InvalidInputError("scenario '" + s.name + "': integrator.jacobian \"exact\": not available in "
                                   "closed loop (the controller is not differentiated); use difference quotients");
     detail::requireOption(s.controller->mass_scale, "controller mass_scale", true);
   }
 #if !defined(ACUAV_HAVE_CVODE)
   if (s.integrator.kind != IntegratorKind::kRk4)
-    throw std::invalid_argument(std::string("integrator.method ") + integratorName(s.integrator.kind) +
+    throw InvalidInputError(std::string("integrator.method ") + integratorName(s.integrator.kind) +
                                 ": this program was built without SUNDIALS (CVODE); use rk4");
 #endif
 }
@@ -185,7 +186,7 @@ auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
   }
   return run(sim);
 #else
-  throw std::invalid_argument(std::string("integrator.method ") + integratorName(s.integrator.kind) +
+  throw InvalidInputError(std::string("integrator.method ") + integratorName(s.integrator.kind) +
                               ": this program was built without SUNDIALS (CVODE); use rk4");
 #endif
 }
@@ -303,7 +304,7 @@ inline ScenarioResult runScenarioErased(const Scenario& s, ObserverRef observer)
 /// of the integration, the same for every dt_out. The observer is called through an
 /// ObserverRef, once per row; the right-hand sides inside the integrator are templates, with no
 /// std::function or virtual call.
-/// \throws std::invalid_argument for a scenario validateScenario() rejects (before any work);
+/// \throws InvalidInputError for a scenario validateScenario() rejects (before any work);
 ///         ScenarioRunError when the run fails part-way (its cause() is the integrator's error).
 template <typename Observer>
 ScenarioResult runScenario(const Scenario& s, Observer&& observer) {

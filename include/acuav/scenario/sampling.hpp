@@ -24,6 +24,8 @@
 #include <system_error>
 #include <vector>
 
+#include "acuav/errors.hpp"
+
 namespace acuav::sampling {
 
 // ---- the generator ---------------------------------------------------------------------------
@@ -226,11 +228,11 @@ inline std::string_view samplingTrim(std::string_view s) {
 
 /// Parses SPEC: normal(mu,sigma) | uniform(a,b) | lognormal(mu,sigma) |
 /// truncnormal(mu,sigma,a,b); spaces around the numbers are allowed.
-/// \throws std::invalid_argument with one line that names the spec and what is wrong, e.g.
+/// \throws InvalidInputError with one line that names the spec and what is wrong, e.g.
 ///         "distribution 'normal(1,0)': sigma must be > 0, got 0".
 inline Distribution parseDistribution(std::string_view spec) {
   const std::string quoted = "distribution '" + std::string(spec) + "': ";
-  auto fail = [&](const std::string& msg) { throw std::invalid_argument(quoted + msg); };
+  auto fail = [&](const std::string& msg) { throw InvalidInputError(quoted + msg); };
   const char* const kForms =
       "expected normal(mu,sigma), uniform(a,b), lognormal(mu,sigma) or truncnormal(mu,sigma,a,b)";
   const std::string_view s = detail::samplingTrim(spec);

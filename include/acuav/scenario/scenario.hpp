@@ -199,9 +199,9 @@ struct Scenario {
 
 /// The controller's model of a closed-loop scenario: ControllerSpec::model (or the plant's)
 /// with every mass times ControllerSpec::mass_scale.
-/// \throws std::invalid_argument if `s` has no controller.
+/// \throws InvalidInputError if `s` has no controller.
 inline Model controllerModel(const Scenario& s) {
-  if (!s.controller) throw std::invalid_argument("scenario '" + s.name + "': no controller (open loop)");
+  if (!s.controller) throw InvalidInputError("scenario '" + s.name + "': no controller (open loop)");
   Model m = s.controller->model ? *s.controller->model : s.model;
   const double k = s.controller->mass_scale;
   m.m1 *= k;
@@ -217,13 +217,13 @@ struct ParameterDifference {
   double plant = 0, controller = 0;
 };
 
-/// The parameter `name` of `m`. \throws std::invalid_argument for an unknown name.
+/// The parameter `name` of `m`. \throws InvalidInputError for an unknown name.
 inline double parameterValue(const Model& m, const std::string& name) {
 #define ACUAV_VALUE_FIELD(field, def, kind) \
   if (name == #field) return m.field;
   ACUAV_MODEL_PARAMETERS(ACUAV_VALUE_FIELD)
 #undef ACUAV_VALUE_FIELD
-  throw std::invalid_argument("unknown parameter '" + name + "'");
+  throw InvalidInputError("unknown parameter '" + name + "'");
 }
 
 /// Every parameter in which `plant` and `controller` differ (as doubles compare), in the order

@@ -5,7 +5,6 @@
 ///        sampled ones) sit beside GridPlan. Writes no files.
 #pragma once
 
-#include <cstring>
 #include <exception>
 #include <string>
 #include <vector>
@@ -70,29 +69,31 @@ struct RunSummary {
   }
 };
 
-/// A short reason for a failed run, from the exception and the time the integrator reached.
+/// A short reason for a failed run, from the exception's type and reason() and the time the
+/// integrator reached: "CVODE <flag> at t = ...", "non-finite <component> at t = ...",
+/// "gimbal lock at t = ...", "singular configuration at t = ...", else `what`.
 inline std::string failureReason(const std::exception_ptr& cause, const std::string& what, double t_reached) {
   const std::string at = " at t = " + detail::shortNumber(t_reached) + " s";
   try {
     if (cause) std::rethrow_exception(cause);
-  }
-#if defined(ACUAV_HAVE_CVODE)
-  catch (const CvodeError& c) {
+  } catch (const CvodeError& c) {
     return "CVODE " + c.flagName() + at;
-  }
-#endif
-  catch (const NonFiniteStateError& n) {
-    return "non-finite " + stateNames()[static_cast<std::size_t>(n.component())] + " at t = " +
-           detail::shortNumber(n.time()) + " s";
-  } catch (const SingularConfigurationError& e) {
-    return std::string(std::strstr(e.what(), "gimbal lock") ? "gimbal lock" : "singular configuration") + at;
+  } catch (const NonFiniteStateError& n) {
+    return "non-finite " + n.componentName() + " at t = " + detail::shortNumber(n.time()) + " s";
+  } catch (const Error& e) {
+    switch (e.reason()) {
+      case ErrorReason::kGimbalLock: return "gimbal lock" + at;
+      case ErrorReason::kSingularConfiguration:
+      case ErrorReason::kNonFiniteResult: return "singular configuration" + at;
+      default: break;
+    }
   } catch (...) {
   }
   return what;
 }
 
 /// Runs `s` without output rows: a failure of the run becomes Status::kFailed, not an exception.
-/// \throws std::invalid_argument for a scenario validateScenario() rejects.
+/// \throws InvalidInputError for a scenario validateScenario() rejects.
 inline RunSummary summarizeRun(const Scenario& s) {
   RunSummary out;
   validateScenario(s);
