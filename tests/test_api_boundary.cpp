@@ -104,8 +104,8 @@ TEST_CASE("A changed copy is checked again: with() refuses what the constructor 
     CHECK_THROWS_AS(m.with([&](ModelParameters& p) { p.*f.member = kNaN; }), InvalidParameterError);
     CHECK(m == Model());
   }
-  CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0 = -0.12; }), Contains("'l0'"));
-  const Model no_lift = m.with([](ModelParameters& p) { p.pF2 = -1e-5; });  // finite, but no thrust
+  CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0() = -0.12; }), Contains("'l0'"));
+  const Model no_lift = m.with([](ModelParameters& p) { p.pF2() = -1e-5; });  // finite, but no thrust
   CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
   CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
 }
@@ -114,8 +114,8 @@ TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) is refused unless t
           "with the opt-in, and is then usable at the entry points",
           "[api][model]") {
   ModelParameters p;
-  p.m2 = 0;
-  p.J21 = p.J22 = p.J23 = 0;
+  p.m2() = 0;
+  p.J21() = p.J22() = p.J23() = 0;
   CHECK_THROWS_WITH(Model(p), Contains("'m2'"));
   Model::ValidateOptions opt;
   opt.allow_massless_platform = true;
@@ -126,7 +126,7 @@ TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) is refused unless t
   CHECK(r.qdd.allFinite());
   CHECK(r.R.allFinite());
   // A changed copy keeps the opt-in.
-  CHECK_NOTHROW(m.with([](ModelParameters& q2) { q2.m1 = 0.6; }));
+  CHECK_NOTHROW(m.with([](ModelParameters& q2) { q2.m1() = 0.6; }));
 }
 
 TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and give the results of the "
@@ -154,7 +154,7 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(acuav::test::forwardDynamicsAt(m, qdyn, qddyn, Z).qdd == acuav::test::forwardDynamicsAt(m, q, qd, Z).qdd);
   CHECK(forwardDynamicsDense(m, x.head<kNq>(), qd, Z).qdd == forwardDynamicsDense(m, q, qd, Z).qdd);
   Data ws;
-  CHECK(forwardDynamics(m, ws, q + d, qd, Z).qdd == b.qdd);
+  CHECK(acuav::test::forwardDynamicsAt(m.withLoads(Z), ws, q + d, qd).qdd == b.qdd);
   const AffineSplitTpl<double> s1 = affineSplit(m, x.head<kNq>(), x.tail<kNq>());
   const AffineSplitTpl<double> s2 = affineSplit(m, q, qd);
   CHECK(s1.G == s2.G);
@@ -162,7 +162,7 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(controlMatrices(m, 1.0 * q, qd).Bhat == controlMatrices(m, q, qd).Bhat);
 
   const Eigen::VectorXd short_q = Eigen::VectorXd::Zero(9);
-  CHECK_THROWS_AS(acuav::test::forwardDynamicsAt(m, short_q, qd, Z), std::invalid_argument);
+  CHECK_THROWS_AS(acuav::test::forwardDynamicsAt(m, short_q, qd, Z), acuav::InvalidInputError);
   CHECK_THROWS_WITH(acuav::test::forwardDynamicsAt(m, short_q, qd, Z), "q: expected a vector of dimension 10, got 9 x 1");
 }
 
@@ -186,16 +186,16 @@ TEST_CASE("Data holds the last results and carries nothing into the next call: d
   genericState(q, qd);
   const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
   Data data;
-  const DynamicsResult r = forwardDynamics(m, data, q, qd, Q);
+  const DynamicsResult r = acuav::test::forwardDynamicsAt(m.withLoads(Q), data, q, qd);
   CHECK((data.qdd.array() == r.qdd.array()).all());
   CHECK((data.R.array() == r.R.array()).all());
   // Another state through the same data, then the first again: the same bits as a fresh data.
-  (void)forwardDynamics(m, data, VecQ<double>(q * 0.5), qd, Q);
-  const DynamicsResult again = forwardDynamics(m, data, q, qd, Q);
+  (void)acuav::test::forwardDynamicsAt(m.withLoads(Q), data, VecQ<double>(q * 0.5), qd);
+  const DynamicsResult again = acuav::test::forwardDynamicsAt(m.withLoads(Q), data, q, qd);
   Data fresh;
-  const DynamicsResult first = forwardDynamics(m, fresh, q, qd, Q);
+  const DynamicsResult first = acuav::test::forwardDynamicsAt(m.withLoads(Q), fresh, q, qd);
   CHECK((again.qdd.array() == first.qdd.array()).all());
   CHECK((again.R.array() == first.R.array()).all());
-  const VecQ<double> qdd = reducedDynamics(m, data, q, qd, Q);
+  const VecQ<double> qdd = acuav::test::reducedDynamicsAt(m.withLoads(Q), data, q, qd);
   CHECK((qdd.array() == r.qdd.array()).all());
 }

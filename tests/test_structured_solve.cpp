@@ -36,7 +36,7 @@ TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on ra
     const RandomState s = randomState(rng);
     for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
       const acuav::DynamicsResult ref = acuav::forwardDynamicsDense(model.withLoads(opt), s.q, s.qd, s.Q, dws);
-      const acuav::DynamicsResult st = acuav::forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
+      const acuav::DynamicsResult st = acuav::test::forwardDynamicsAt((model.withLoads(opt)).withLoads(s.Q), ws, s.q, s.qd);
       const double eq = relErr(st.qdd, ref.qdd), eR = relErr(st.R, ref.R);
       worst_qdd = std::max(worst_qdd, eq);
       worst_R = std::max(worst_R, eR);
@@ -60,7 +60,7 @@ TEST_CASE("the structured (qdd, R) solves the 30x30 system: residual K x - (A Q 
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);
     for (const LoadOptions opt : {LoadOptions::none(), LoadOptions::all()}) {
-      const DynamicsResult r = forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
+      const DynamicsResult r = acuav::test::forwardDynamicsAt((model.withLoads(opt)).withLoads(s.Q), ws, s.q, s.qd);
       AugmentedSystemTpl<double> sys;
       assembleAugmentedMatrix(model, ws.kin, ws.loads, sys);
       Vec30<double> x;
@@ -102,15 +102,15 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
   Data ws;
   SECTION("gimbal lock of the base") {
     q[kPitch] = -1.5707963267948966;
-    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
+    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
   }
   SECTION("a non-finite result") {
     qd[kPitch] = 1e200;
-    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
+    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
   }
   SECTION("non-finite input") {
     q[kX] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), std::invalid_argument);
+    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), acuav::InvalidInputError);
   }
 }
 
@@ -120,9 +120,9 @@ TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a n
   const acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
   SECTION("no mass and no inertia anywhere: the qdd columns of [N -D] vanish, rcond = 0") {
     acuav::ModelParameters p;
-    p.m1 = p.m2 = p.m3 = p.m4 = 0;
-    p.J11 = p.J12 = p.J13 = p.J21 = p.J22 = p.J23 = 0;
-    p.J31 = p.J32 = p.J33 = p.J41 = p.J42 = p.J43 = 0;
+    p.m1() = p.m2() = p.m3() = p.m4() = 0;
+    p.J11() = p.J12() = p.J13() = p.J21() = p.J22() = p.J23() = 0;
+    p.J31() = p.J32() = p.J33() = p.J41() = p.J42() = p.J43() = 0;
     // No model can be built so, naming the first parameter ...
     CHECK_THROWS_WITH(acuav::Model(p), Catch::Contains("'m1'"));
     // ... and the factorisation stage still refuses the singular matrix: the stages run by hand

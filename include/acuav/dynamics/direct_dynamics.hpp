@@ -74,7 +74,7 @@ Eigen::Matrix<S, 30, C> luSolve(const Eigen::PartialPivLU<Mat30<S>>& lu,
 }  // namespace detail
 
 /// Runs kinematics -> loads -> assembly -> factorisation for (q, qd). Throws
-/// std::invalid_argument on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
+/// InvalidInputError on non-finite input, SingularConfigurationError at gimbal lock or when [N -D] is
 /// ill-conditioned.
 template <typename S>
 void prepareDynamics(const ModelTpl<S>& model, const VecQ<S>& q, const VecQ<S>& qd,
@@ -105,7 +105,8 @@ DynamicsResultTpl<S> forwardDynamicsDense(const ModelTpl<S>& model, const VecQ<S
   const Vec30<S> x = detail::luSolve(ws.lu, rhs);
   DynamicsResultTpl<S> out{x.template head<kNq>(), x.template tail<kNR>()};
   if (!out.qdd.allFinite() || !out.R.allFinite())
-    throw SingularConfigurationError("forwardDynamicsDense: non-finite result (qdd or R)");
+    throw SingularConfigurationError(ErrorReason::kNonFiniteResult,
+                                     "forwardDynamicsDense: non-finite result (qdd or R)");
   return out;
 }
 

@@ -234,8 +234,8 @@ void choleskySolveInPlace(const Eigen::Matrix<S, N, N>& L, Eigen::Matrix<S, N, 1
 template <typename S> void requireFiniteResult(const VecQ<S>& qdd, const char* who) {
   for (int i = 0; i < kNq; ++i)
     if (!std::isfinite(value(qdd[i])))
-      throw SingularConfigurationError(std::string(who) + ": non-finite result (qdd[" +
-                                       std::to_string(i) + "])");
+      throw NonFiniteAccelerationError(std::string(who) + ": non-finite result (qdd[" +
+                                       std::to_string(i) + "])", i, value(qdd[i]));
 }
 
 [[noreturn]] inline void throwNotPositiveDefinite() {
@@ -294,7 +294,7 @@ void computeAttitudeSchurComplement(const ModelTpl<S>& m, const KinematicsTpl<S>
 }
 
 /// Runs the input checks of forwardDynamics() (q and qd; the model is valid by construction),
-/// then kinematics -> loads -> body loads for (q, qd). Throws std::invalid_argument on
+/// then kinematics -> loads -> body loads for (q, qd). Throws InvalidInputError on
 /// non-finite input, SingularConfigurationError at gimbal lock of the base.
 template <typename S>
 void prepareReducedDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ<S>& q,
@@ -331,7 +331,7 @@ const VecQ<S>& reducedDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& data, c
 /// \param[in,out] data on return it holds the kinematics, loads and body loads of (q, qd), the
 ///                Cholesky factor of S_aa and V_Ua (for reducedAffineSplit()), and data.qdd
 /// \return data.qdd (dim 10)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+/// \throws InvalidInputError on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when M is not positive definite, or on a non-finite result.
 template <typename S, typename Dq, typename Dqd, typename DQ>
 const VecQ<S>& reducedDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const Eigen::MatrixBase<Dq>& q,

@@ -87,7 +87,7 @@ DynamicsResultTpl<S> forwardDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& d
   data.R = recoverReactions(model, data, qdd, Q);
   for (int i = 0; i < kNR; ++i)
     if (!std::isfinite(detail::value(data.R[i])))
-      throw SingularConfigurationError(std::string("forwardDynamics: non-finite result (R[") +
+      throw SingularConfigurationError(ErrorReason::kNonFiniteResult, std::string("forwardDynamics: non-finite result (R[") +
                                        std::to_string(i) + "])");
   return DynamicsResultTpl<S>{qdd, data.R};
 }
@@ -102,7 +102,7 @@ DynamicsResultTpl<S> forwardDynamicsImpl(const ModelTpl<S>& model, DataTpl<S>& d
 /// \param[in] Q actuation [T1c3, Tc22, T233, T243] (dim 4)
 /// \param[in,out] data on return as after reducedDynamics(), and data.qdd, data.R hold the result
 /// \return qdd (dim 10) and R (dim 20)
-/// \throws std::invalid_argument on NaN/Inf input; SingularConfigurationError at gimbal lock,
+/// \throws InvalidInputError on NaN/Inf input; SingularConfigurationError at gimbal lock,
 ///         when the mass matrix is not positive definite, or on a non-finite qdd or R.
 template <typename S, typename Dq, typename Dqd, typename DQ>
 DynamicsResultTpl<S> forwardDynamics(const ModelTpl<S>& model, DataTpl<S>& data, const Eigen::MatrixBase<Dq>& q,

@@ -201,9 +201,9 @@ struct Scenario {
 
 /// The controller's model of a closed-loop scenario: ControllerSpec::model (or the plant's)
 /// with ControllerSpec::loads and every mass times ControllerSpec::mass_scale.
-/// \throws std::invalid_argument if `s` has no controller.
+/// \throws InvalidInputError if `s` has no controller.
 inline Model controllerModel(const Scenario& s) {
-  if (!s.controller) throw std::invalid_argument("scenario '" + s.name + "': no controller (open loop)");
+  if (!s.controller) throw InvalidInputError("scenario '" + s.name + "': no controller (open loop)");
   const Model& m = s.controller->model ? *s.controller->model : s.model;
   const double k = s.controller->mass_scale;
   const LoadOptions& loads = s.controller->loads;
@@ -211,10 +211,10 @@ inline Model controllerModel(const Scenario& s) {
   return m.with([k, &loads](ModelParameters& p) {
     p.loads = loads;
     if (k == 1) return;
-    p.m1 *= k;
-    p.m2 *= k;
-    p.m3 *= k;
-    p.m4 *= k;
+    p.m1() *= k;
+    p.m2() *= k;
+    p.m3() *= k;
+    p.m4() *= k;
   });
 }
 
@@ -224,13 +224,13 @@ struct ParameterDifference {
   double plant = 0, controller = 0;
 };
 
-/// The parameter `name` of `m`. \throws std::invalid_argument for an unknown name.
+/// The parameter `name` of `m`. \throws InvalidInputError for an unknown name.
 inline double parameterValue(const Model& m, const std::string& name) {
 #define ACUAV_VALUE_FIELD(field, def, kind) \
   if (name == #field) return m.field();
   ACUAV_MODEL_PARAMETERS(ACUAV_VALUE_FIELD)
 #undef ACUAV_VALUE_FIELD
-  throw std::invalid_argument("unknown parameter '" + name + "'");
+  throw InvalidInputError("unknown parameter '" + name + "'");
 }
 
 /// Every parameter in which `plant` and `controller` differ (as doubles compare), in the order
