@@ -1,33 +1,29 @@
 // `acuav sweep`: run a scenario, open or closed loop, over a parameter grid (every point a full
 // integration through the library's runner, as `acuav simulate` does it) and write one summary
 // row per run; `--jobs N` runs them on N threads, `--shard K/N` runs only every N-th of them
-// (docs/cli.md, "acuav sweep"). The plan is in sweep_plan.hpp, the file format in
-// sweep_output.hpp, the merge of shards in cmd_sweep_merge.cpp.
+// (docs/cli.md, "acuav sweep"). This file parses the flags; the plan is the library's
+// (io/sweep_plan.hpp on scenario/sweep_design.hpp), and so are the file format and its writer
+// (io/sweep_csv.hpp). The merge of shards is cmd_sweep_merge.cpp.
 //
-// Determinism: a run depends only on its grid point. Every thread owns its integrator (CVODE:
-// its own SUNContext), the base scenario JSON is only read, and the rows of each chunk of runs
-// are stored by run index and written in that order, so the file is byte-identical for every
-// --jobs, and memory does not grow with the number of runs.
-#include <algorithm>
-#include <atomic>
+// Determinism: a run depends only on its index. Every thread owns its integrator (CVODE: its
+// own SUNContext), the base scenario JSON is only read, and the rows of each chunk of runs are
+// written in run order, so the file is byte-identical for every --jobs, and memory does not grow
+// with the number of runs.
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "acuav/io/number_format.hpp"
-#include "acuav/scenario/parallel_for.hpp"
-#include "acuav/scenario/sweep.hpp"
+#include "acuav/io/sweep_csv.hpp"
+#include "acuav/io/sweep_plan.hpp"
+#include "acuav/scenario/sweep_design.hpp"
 #include "common.hpp"
 #include "scenario_source.hpp"
-#include "sweep_output.hpp"
-#include "sweep_plan.hpp"
-#include "sweep_sample.hpp"
 
 namespace acuav::cli {
 namespace {
@@ -41,57 +37,13 @@ struct SweepArgs {
   bool quiet = false;
 };
 
-/// A grid point that makes a bad scenario: bad input of the whole sweep (exit 2).
-struct BadRun : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-/// One row of the output, and its status for the report.
-struct SweepRow {
-  std::string text;  ///< with its '\n'
-  RunSummary::Status status = RunSummary::Status::kOk;
-  bool passed = false;  ///< sweepPassed()
-};
-
-/// Runs handed to the threads at a time: their rows are written, in run order, before the next
-/// are run, so memory does not grow with the number of runs.
-constexpr std::size_t kSweepChunkPerJob = 256;
-
-/// Run `index` = g N + s: grid point g with sample s of the N per point (sweep_sample.hpp); its
-/// values (the grid's, then the draws), its scenario, its run, its CSV row.
-SweepRow runSweepPoint(const SweepPlan& plan, const SweepSampling& sampling, const SweepColumns& cols, std::size_t index) {
-  const std::size_t per = sampling.perPoint();
-  std::vector<double> point = plan.gridPoint(index / per);
-  if (sampling.active()) {
-    const std::vector<double> drawn = sampling.point(index % per);
-    point.insert(point.end(), drawn.begin(), drawn.end());
-  }
-  Scenario s;
-  try {
-    s = plan.scenarioAt(point);
-  } catch (const std::exception& e) {
-    std::string values;
-    for (std::size_t a = 0; a < point.size(); ++a)
-      values += (a ? ", " : "") + cols.paths[a] + " = " + io::formatNumber(point[a]);
-    throw BadRun("sweep run " + std::to_string(index) + (values.empty() ? "" : " (" + values + ")") + ": " + e.what());
-  }
-  const RunSummary r = summarizeRun(s);
-  return {cols.row(index, point, s, r), r.status, sweepPassed(r, cols.targets.empty())};
-}
-
-unsigned parseJobs(const std::string& text) {
-  const std::size_t j = parseCount("--jobs", text, 0, kSweepMaxJobs);
-  if (j > 0) return static_cast<unsigned>(j);
-  return std::max(1u, std::thread::hardware_concurrency());
-}
-
 /// "K/N" with 1 <= K <= N.
-std::pair<std::size_t, std::size_t> parseShard(const std::string& text) {
+SweepShard parseShard(const std::string& text) {
   const std::size_t slash = text.find('/');
   const std::string msg = "--shard: expected K/N with 1 <= K <= N (run the K-th of N slices), got '" + text + "'";
   if (slash == std::string::npos) throw UsageError(msg);
-  const std::size_t k = parseCount("--shard: K of K/N", text.substr(0, slash), 1, kSweepMaxRuns);
-  const std::size_t n = parseCount("--shard: N of K/N", text.substr(slash + 1), 1, kSweepMaxRuns);
+  const std::size_t k = io::parseSweepCount("--shard: K of K/N", text.substr(0, slash), 1, kSweepMaxRuns);
+  const std::size_t n = io::parseSweepCount("--shard: N of K/N", text.substr(slash + 1), 1, kSweepMaxRuns);
   if (k > n) throw UsageError(msg);
   return {k, n};
 }
@@ -100,94 +52,53 @@ std::string sweepSeconds(double t) { return io::formatShort(t, 6); }
 
 int runSweep(const SweepArgs& a) {
   // 1. The scenario, read once; the base must itself be a valid scenario.
-  SweepPlan plan;
-  plan.source = readScenarioSource(a.scenario);
+  io::ScenarioSource source = readScenarioSource(a.scenario);
   CommandFiles files;  // --out may not be the scenario or a file it reads
-  addScenarioInputs(files, plan.source);
+  addScenarioInputs(files, source);
   files.output("--out", a.out);
   files.check();
-  const Scenario base = plan.source.load();  // every check of the file, with its message
-  for (const auto& w : base.warnings) std::cerr << "acuav: warning: " << plan.source.path << ": " << w << "\n";
+  const Scenario base = source.load();  // every check of the file, with its message
+  for (const auto& w : base.warnings) std::cerr << "acuav: warning: " << source.path << ": " << w << "\n";
   try {
     validateScenario(base);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--scenario: ") + e.what());
   }
-  plan.full = writtenOutDocument(plan.source.doc, base);
-  if (!a.t_end.empty()) {
-    plan.t_end = parseFiniteNumber("--t-end", a.t_end);
-    if (*plan.t_end < base.t0)
-      throw UsageError("--t-end: expected a time >= t0 = " + io::formatNumber(base.t0) + " s, got " + a.t_end);
-  }
+  std::optional<double> t_end;
+  if (!a.t_end.empty()) t_end = parseFiniteNumber("--t-end", a.t_end);
+  io::SweepPlan plan = io::makeSweepPlan(std::move(source), base, t_end, {}, a.t_end);
 
   // 2. The grid, its slice and the threads.
-  for (const std::string& v : a.vary) addSweepAxis(plan, v);
-  const SweepSampling sampling = addSweepSamples(plan, a.sample, a.runs, a.seed);
-  SweepColumns cols;
-  for (const SweepAxis& ax : plan.grid.axes) cols.paths.push_back(ax.path);
-  for (const auto& p : sampling.plan.params) cols.paths.push_back(p.path);
-  cols.closed_loop = base.closedLoop();
-  if (base.closedLoop()) cols.model_names = sweepModelColumns(base, cols.paths);
-  if (base.controller)
-    for (const ControlTarget& t : base.controller->targets) cols.targets.push_back(t.metric);
-  const std::pair<std::size_t, std::size_t> shard =
-      a.shard.empty() ? std::pair<std::size_t, std::size_t>{1, 1} : parseShard(a.shard);
-  const std::size_t shard_k = shard.first, shard_n = shard.second;  // plain variables: lambdas capture them (C++17)
-  const unsigned jobs_wanted = parseJobs(a.jobs);
-  const std::size_t count = shard_k - 1 < plan.runs ? (plan.runs - shard_k) / shard_n + 1 : 0;
-  const unsigned jobs = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(jobs_wanted, count)));
+  for (const std::string& v : a.vary) io::addSweepAxis(plan, v);
+  io::addSweepSamples(plan, a.sample, a.runs, a.seed);
+  const io::SweepColumns cols = io::sweepColumns(plan, base);
+  const SweepShard shard = a.shard.empty() ? SweepShard{} : parseShard(a.shard);
+  const std::size_t count = shard.count(plan.design.runs);
+  const unsigned jobs =
+      sweepThreads(static_cast<unsigned>(io::parseSweepCount("--jobs", a.jobs, 0, kSweepMaxJobs)), count);
 
   // 3. The output: fails now if it cannot be written.
   const std::unique_ptr<io::AtomicFile> out = openOutput("--out", a.out);
 
-  // 4. The first lines now; then the runs, this shard's indices shard_k - 1, shard_k - 1 +
-  //    shard_n, ..., a chunk at a time, each chunk's rows written in run order.
-  std::string first = kSweepMagic + std::to_string(plan.runs) + " scenario=" +
-                      std::filesystem::path(plan.source.path).stem().string() + " digest=fnv1a64:" +
-                      sweepDigest(plan.source.doc.dump()) + " t_end=" +
-                      (plan.t_end ? io::formatNumber(*plan.t_end) : std::string("scenario"));
-  for (const SweepAxis& ax : plan.grid.axes) first += " vary=" + ax.path + ax.spec;
-  first += sampling.describe();
-  std::ostream& os = out->stream();
-  os << first << '\n' << cols.header();
+  // 4. The first lines, then the runs of this shard, a chunk at a time in run order.
   const auto start = std::chrono::steady_clock::now();
   auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  std::atomic<std::size_t> done{0};
   double next_report = 1.0;
-  auto tick = [&] {
+  auto tick = [&](std::size_t done) {
     if (a.quiet || wall() < next_report) return;
     next_report = wall() + 1.0;
-    std::cerr << "acuav sweep: " << done.load() << " of " << count << " runs done, " << sweepSeconds(wall()) << " s wall\n";
+    std::cerr << "acuav sweep: " << done << " of " << count << " runs done, " << sweepSeconds(wall()) << " s wall\n";
   };
-  const std::size_t chunk = kSweepChunkPerJob * jobs;
-  std::vector<SweepRow> rows(std::min(chunk, count));
-  std::size_t ok = 0, event = 0, passed = 0;
-  for (std::size_t from = 0; from < count; from += chunk) {
-    const std::size_t n = std::min(chunk, count - from);
-    try {
-      parallelFor(n, jobs, [&](std::size_t k) {
-        rows[k] = runSweepPoint(plan, sampling, cols, shard_k - 1 + (from + k) * shard_n);
-        ++done;
-      }, tick);
-    } catch (const BadRun& e) {
-      throw UsageError(e.what());
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      os << rows[k].text;
-      ok += rows[k].status == RunSummary::Status::kOk;
-      event += rows[k].status == RunSummary::Status::kEvent;
-      passed += rows[k].passed;
-    }
-  }
+  const io::SweepCounts n = io::writeSweep(out->stream(), plan, cols, shard, jobs, tick);
 
   // 5. Rename, report.
   out->commit();
   if (a.quiet) return 0;
-  std::cerr << "acuav sweep: " << count << " of " << plan.runs << " runs";
-  if (shard_n > 1) std::cerr << " (shard " << shard_k << "/" << shard_n << ")";
+  std::cerr << "acuav sweep: " << count << " of " << plan.design.runs << " runs";
+  if (shard.n > 1) std::cerr << " (shard " << shard.k << "/" << shard.n << ")";
   std::cerr << " in " << sweepSeconds(wall()) << " s wall on " << jobs << (jobs == 1 ? " thread" : " threads") << ": "
-            << ok << " ok, " << event << " stopped by an event, " << count - ok - event << " failed; "
-            << passRateText(passed, count, !cols.targets.empty()) << " -> " << a.out << "\n";
+            << n.ok << " ok, " << n.event << " stopped by an event, " << n.failed() << " failed; "
+            << io::passRateText(n.passed, count, !cols.targets.empty()) << " -> " << a.out << "\n";
   return 0;
 }
 

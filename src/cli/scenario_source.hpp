@@ -1,8 +1,8 @@
 /// \file scenario_source.hpp
 /// \brief A scenario file as the subcommands read it: io::ScenarioSource
 ///        (include/acuav/io/scenario_source.hpp: resolved, parsed strictly once, changed in place
-///        by `--set PATH=VALUE` / `--vary PATH=SPEC`, then loaded), with the errors as
-///        UsageError naming the flag. Shared by `simulate` and `sweep`.
+///        by `--set PATH=VALUE`, then loaded), with the errors as UsageError naming the flag.
+///        Shared by `simulate` and `sweep`.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -25,16 +25,6 @@ using io::ScenarioSource;
 /// Resolves and parses `--scenario ARG`. \throws UsageError / io::ScenarioError (exit 2).
 inline ScenarioSource readScenarioSource(const std::string& arg) {
   return io::scenarioSourceFromFile(resolveScenario(arg));
-}
-
-/// io::resolveScenarioPath() for `flag`. \throws UsageError naming the flag.
-inline io::OverridePath resolveScenarioPath(const std::string& flag, ScenarioSource& src, const std::string& path,
-                                            bool any_type) {
-  try {
-    return io::resolveScenarioPath(src, path, any_type);
-  } catch (const std::exception& e) {
-    throw UsageError(flag + ": " + e.what());
-  }
 }
 
 /// Adds the repeatable `--set PATH=VALUE` option (the paths and the plant/controller rule of

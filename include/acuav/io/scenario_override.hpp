@@ -8,7 +8,8 @@
 ///         - "controller.params.NAME" changes the CONTROLLER's model only;
 ///         - "model.NAME" changes both to the same value (the shorthand; in open loop the plant).
 ///        A value is given as PATH=V (set), PATH*=F (the scenario's value times F) or PATH+=D (the
-///        scenario's value plus D); applyOverrideOp() is their arithmetic. Link `acuav::io`.
+///        scenario's value plus D); applyOverrideOp() (scenario/override_op.hpp) is their
+///        arithmetic. Link `acuav::io`.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -17,41 +18,9 @@
 #include <string>
 
 #include "acuav/io/json_path.hpp"
+#include "acuav/scenario/override_op.hpp"
 
 namespace acuav::io {
-
-/// How a value becomes the value at PATH: PATH=V, PATH*=F, PATH+=D.
-enum class OverrideOp { kSet, kScale, kAdd };
-
-/// "=", "*=", "+=".
-inline const char* overrideOpText(OverrideOp op) {
-  return op == OverrideOp::kScale ? "*=" : op == OverrideOp::kAdd ? "+=" : "=";
-}
-
-/// `base` (the scenario's value at the path) combined with `x` by `op`.
-inline double applyOverrideOp(OverrideOp op, double base, double x) {
-  return op == OverrideOp::kScale ? base * x : op == OverrideOp::kAdd ? base + x : x;
-}
-
-/// "PATH=V", "PATH*=V" or "PATH+=V" split at its first '='.
-struct OverrideText {
-  std::string path;   ///< before "=", "*=" or "+="
-  OverrideOp op = OverrideOp::kSet;
-  std::string value;  ///< after it
-};
-
-/// Splits `arg` at its first '='; empty when it has none or nothing before it.
-inline std::optional<OverrideText> splitOverride(const std::string& arg) {
-  const std::size_t eq = arg.find('=');
-  if (eq == std::string::npos || eq == 0) return std::nullopt;
-  const char mark = arg[eq - 1];
-  OverrideText t;
-  t.op = mark == '*' ? OverrideOp::kScale : mark == '+' ? OverrideOp::kAdd : OverrideOp::kSet;
-  t.path = arg.substr(0, t.op == OverrideOp::kSet ? eq : eq - 1);
-  t.value = arg.substr(eq + 1);
-  if (t.path.empty()) return std::nullopt;
-  return t;
-}
 
 /// A resolved override path: the place it names, and for "model.NAME" of a closed loop also the
 /// controller's place, written with the same value.

@@ -5,9 +5,12 @@
 ///        sampled ones) sit beside GridPlan. Writes no files.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "acuav/scenario/run.hpp"
@@ -69,6 +72,26 @@ struct RunSummary {
     return status == Status::kOk ? "ok" : status == Status::kEvent ? "event" : "failed";
   }
 };
+
+/// Whether a run passes: every target met (a run without metrics meets none) when the scenario
+/// has targets, else status ok.
+inline bool sweepPassed(const RunSummary& r, bool no_targets) {
+  if (r.status == RunSummary::Status::kFailed) return false;
+  if (no_targets) return r.status == RunSummary::Status::kOk;
+  return std::all_of(r.targets.begin(), r.targets.end(), [](const TargetResult& t) { return t.passed; });
+}
+
+/// The Wilson score interval of a binomial proportion k / n at 95 % (z = 1.959963984540054, the
+/// 97.5 % normal quantile): (p + z^2/2n -+ z sqrt(p (1 - p)/n + z^2/4n^2)) / (1 + z^2/n).
+inline std::pair<double, double> wilsonInterval(std::size_t k, std::size_t n) {
+  if (n == 0) return {0.0, 1.0};
+  constexpr double z = 1.959963984540054;
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn;
+  const double denom = 1 + z * z / nn;
+  const double centre = (p + z * z / (2 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
 
 /// A short reason for a failed run, from the exception and the time the integrator reached.
 inline std::string failureReason(const std::exception_ptr& cause, const std::string& what, double t_reached) {
