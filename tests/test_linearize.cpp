@@ -2,13 +2,19 @@
 // References: central differences of forwardDynamics() (an independent evaluation of f and R;
 // at hover with Richardson extrapolation, see below), the affine split of the dense LU of
 // Eq. (3.86) (affineSplit()), the hover trim's definition (qdd = 0), and the closed-loop
-// right-hand side f(x, u0 + K x) for the tilt servo.
+// right-hand side f(x, u0 + K x) for the tilt servo. The JSON text of io/linear_model_json.hpp
+// against nlohmann-json's reading of it (the 17-digit round trip: the same doubles).
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "acuav/analysis/linearize.hpp"
 #include "acuav/dynamics/trim.hpp"
+#include "acuav/io/linear_model_json.hpp"
 
 namespace {
 
@@ -225,4 +231,46 @@ TEST_CASE("linearize: a non-finite or singular point is rejected with its name",
   x = h.x;
   x[kPitch] = 1.5707963267948966;
   CHECK_THROWS_AS(linearize(h.model, x, h.u), SingularConfigurationError);
+}
+
+TEST_CASE("linearModelJson: nlohmann-json reads back the names, A, B and every mode to the last bit", "[linearize][io]") {
+  const Hover h;
+  LinearizeOptions opt;
+  opt.loads = h.loads;
+  opt.remove = {"x", "y", "phi3p", "theta3", "theta4"};
+  const LinearModel lm = linearize(h.model, h.x, h.u, opt);
+  const std::string text = io::linearModelJson(lm);
+  CHECK(text.back() == '\n');
+  const nlohmann::json j = nlohmann::json::parse(text);
+  CHECK(j.at("x").get<std::vector<std::string>>() == lm.x_names);
+  CHECK(j.at("u").get<std::vector<std::string>>() == lm.u_names);
+  REQUIRE(j.at("A").size() == static_cast<std::size_t>(lm.A.rows()));
+  REQUIRE(j.at("B").size() == static_cast<std::size_t>(lm.B.rows()));
+  for (Eigen::Index r = 0; r < lm.A.rows(); ++r) {
+    const auto ur = static_cast<std::size_t>(r);
+    REQUIRE(j["A"][ur].size() == static_cast<std::size_t>(lm.A.cols()));
+    for (Eigen::Index c = 0; c < lm.A.cols(); ++c) CHECK(j["A"][ur][static_cast<std::size_t>(c)].get<double>() == lm.A(r, c));
+    for (Eigen::Index c = 0; c < lm.B.cols(); ++c) CHECK(j["B"][ur][static_cast<std::size_t>(c)].get<double>() == lm.B(r, c));
+  }
+  const ModalAnalysis& ma = lm.modal;
+  REQUIRE(!ma.modes.empty());
+  REQUIRE(j.at("modes").size() == ma.modes.size());
+  for (std::size_t k = 0; k < ma.modes.size(); ++k) {
+    const Mode& m = ma.modes[k];
+    const nlohmann::json& jm = j["modes"][k];
+    CHECK(jm.at("re").get<double>() == m.re);
+    CHECK(jm.at("im").get<double>() == m.im);
+    CHECK(jm.at("wn").get<double>() == m.wn);
+    CHECK(jm.at("zeta").get<double>() == m.zeta);
+    CHECK(jm.at("algebraic").get<int>() == m.algebraic);
+    CHECK(jm.at("geometric").get<int>() == m.geometric);
+    CHECK(jm.at("stability").get<std::string>() == io::stabilityName(m.stability));
+    CHECK(jm.at("controllable").get<bool>() == m.controllable);
+    CHECK(jm.at("uncontrollable_directions").get<int>() == m.uncontrollable_directions);
+    CHECK(jm.at("dominant").get<std::vector<std::string>>() == m.dominant);
+  }
+  CHECK(j.at("verdict").at("unstable").get<int>() == ma.unstable);
+  CHECK(j.at("verdict").at("marginal").get<int>() == ma.marginal);
+  CHECK(j.at("verdict").at("stable").get<int>() == ma.stable);
+  CHECK(j.at("controllable_rank").get<int>() == ma.controllable_rank);
 }

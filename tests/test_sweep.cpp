@@ -6,7 +6,9 @@
 //  - the merged shards against the unsharded output: the same bytes;
 //  - a closed-loop sweep row against the library's runScenario() of the same point;
 //  - the exit status 2 with one line on stderr, and the previous --out left as it was, for bad
-//    input (the contract of docs/cli.md).
+//    input (the contract of docs/cli.md);
+//  - the library's plan (io/sweep_plan.hpp) against the closed forms of the grid and of the
+//    uniform draw, and its writer (io/sweep_csv.hpp) against the CLI's file: the same bytes.
 // Fails when the CLI is not built.
 #include <catch2/catch.hpp>
 
@@ -22,8 +24,13 @@
 
 #include "acuav/io/params_json.hpp"
 #include "acuav/io/scenario_json.hpp"
+#include "acuav/io/scenario_source.hpp"
+#include "acuav/io/sweep_csv.hpp"
+#include "acuav/io/sweep_plan.hpp"
 #include "acuav/io/trajectory_csv.hpp"
 #include "acuav/scenario/run.hpp"
+#include "acuav/scenario/sampling.hpp"
+#include "acuav/scenario/sweep_design.hpp"
 #include "cli_run.hpp"
 #include "sweep_file.hpp"
 
@@ -362,4 +369,59 @@ TEST_CASE("acuav sweep of a closed-loop scenario: each row's metrics and target 
     CHECK(row[s.col("all_passed")] == (lib.allPassed() ? "1" : "0"));
     CHECK(std::stol(row[s.col("steps")]) == lib.integration.stats.steps);
   }
+}
+
+TEST_CASE("sweep library: run r = g N + s is grid point g with draw s (closed forms), the rows are their fields, "
+          "and io::writeSweep writes the bytes of acuav sweep",
+          "[sweep][io]") {
+  using namespace acuav;
+  io::ScenarioSource src = io::scenarioSourceFromFile(kOpenLoop);
+  const Scenario base = src.load();
+  io::SweepPlan plan = io::makeSweepPlan(src, base, 0.3);
+  io::addSweepAxis(plan, kAmplitude + "=0:1e-4:3");
+  io::addSweepSamples(plan, {"params.m1*=uniform(0.9,1.1)"}, "2", "5");
+  REQUIRE(plan.design.runs == 6);
+  CHECK(plan.design.paths() == std::vector<std::string>{kAmplitude, "params.m1"});
+  for (std::size_t r = 0; r < 6; ++r) {
+    INFO("run " << r);
+    const std::size_t g = r / 2, s = r % 2;
+    const std::vector<double> p = plan.design.point(r);
+    REQUIRE(p.size() == 2);
+    // a + (b - a) k / (n - 1), the last exactly b; m1 times a + (b - a) u, u = uniform01(seed, s, 0).
+    CHECK(p[0] == (g == 2 ? 1e-4 : 1e-4 * static_cast<double>(g) / 2));
+    CHECK(p[1] == base.model.m1 * (0.9 + (1.1 - 0.9) * sampling::uniform01(5, s, 0)));
+  }
+  const io::SweepColumns cols = io::sweepColumns(plan, base);
+  const std::string row3 = io::runSweepPoint(plan, 3, [&](std::size_t i, const std::vector<double>& p, const Scenario& sc,
+                                                          const RunSummary& sum) {
+    const std::vector<io::SweepField> f = cols.fields(i, p, sc, sum);
+    CHECK(f.size() == cols.columns().size());
+    std::string joined;
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (k) joined += ',';
+      f[k].appendTo(joined);
+    }
+    CHECK(joined + "\n" == cols.row(i, p, sc, sum));
+    return joined + "\n";
+  });
+  std::ostringstream whole, shard;
+  const io::SweepCounts n = io::writeSweep(whole, plan, cols, SweepShard{}, 2, [](std::size_t) {});
+  CHECK(n.runs == 6);
+  CHECK(n.ok + n.event + n.failed() == 6);
+  CHECK(whole.str().find("\n" + row3) != std::string::npos);
+  CHECK(io::writeSweep(shard, plan, cols, SweepShard{2, 4}, 1, [](std::size_t) {}).runs == 2);  // runs 1 and 5
+  const Sweep part = [&] {
+    writeFile(path("lib_shard.csv"), shard.str());
+    return readSweep(path("lib_shard.csv"));
+  }();
+  REQUIRE(part.rows.size() == 2);
+  CHECK(part.rows[0][0] == "1");
+  CHECK(part.rows[1][0] == "5");
+  if (!haveCli()) return;
+  const std::string out = path("lib.csv");
+  const Run r = runCli("sweep --scenario '" + kOpenLoop + "' --t-end 0.3 --vary '" + kAmplitude +
+                       "=0:1e-4:3' --sample 'params.m1*=uniform(0.9,1.1)' --runs 2 --seed 5 --quiet --out '" + out + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(slurp(out) == whole.str());
 }

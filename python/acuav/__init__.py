@@ -13,9 +13,12 @@ Order of q (10): x y z phi1p phi2p phi3p phi2 phi3 theta3 theta4 (Eq. 2.5); qd t
 rates; tau (4): T1c3 Tc22 T233 T243 [N m]; R (20): the reactions of Eq. (3.85).
 Batches: q, qd (N, 10) and tau (N, 4) give qdd (N, 10), R (N, 20), computed in C++ with the
 GIL released. rollout() integrates many trajectories in C++ threads. linearize() gives the
-exact A, B and the modes at a state; simulate() runs a scenario as `acuav simulate` does.
+exact A, B and the modes at a state; simulate() runs a scenario as `acuav simulate` does, and
+sweep() runs it over a grid and Monte-Carlo samples as `acuav sweep` does.
 """
 import sys as _sys
+
+import numpy as _np
 
 from ._core import (
     PARAMETER_NAMES,
@@ -33,6 +36,7 @@ from ._core import (
     __version__,
     _simulate,
     _simulate_batch,
+    _sweep,
     forward_dynamics,
     hover_state,
     hover_trim,
@@ -156,13 +160,93 @@ def simulate_batch(scenarios, *, jobs=0, reactions=False, base_dir=None, **overr
                                      base_dir)]
 
 
+class SweepResult:
+    """The result of sweep(): the rows `acuav sweep` writes, one per run, as numpy arrays.
+
+    Attributes:
+      columns (dict str -> ndarray (runs,)): every column by its CSV header name, in the CLI's
+        order (docs/cli.md, "acuav sweep"): run (int64), one column per vary / sample path (the
+        value used), closed loop plant:NAME and controller:NAME, status and reason (str), t_final,
+        x y z phi1p phi2p phi3p, max_abs_phi1p max_abs_phi2p max_abs_phi2 [m, rad, s], steps and
+        rhs_evals (int64); closed loop the metrics x_rms ... (float64, NaN where the CLI's field
+        is empty), pass:<metric> per target and all_passed (int64, 0 or 1).
+      column_names (list of str): the CSV header.
+      numeric_names (list of str): the columns of to_numpy() (all but status and reason).
+      first_line (str): the CLI's first line '# acuav-sweep/1 runs=N ...' of this sweep.
+      closed_loop (bool); targets (list of str): the scenario's target metrics.
+    """
+
+    def __init__(self, raw):
+        self.column_names = list(raw["column_names"])
+        text = set(raw["text_columns"])
+        self.columns = {}
+        for name, values in zip(self.column_names, raw["columns"]):
+            a = _np.array(values, dtype=str) if name in text else values
+            a.flags.writeable = False
+            self.columns[name] = a
+        self.numeric_names = [n for n in self.column_names if n not in text]
+        self.first_line = raw["first_line"]
+        self.closed_loop = bool(raw["closed_loop"])
+        self.targets = list(raw["targets"])
+
+    def to_numpy(self):
+        """The numeric columns as one new float64 array (runs, len(numeric_names)), in the order
+        of numeric_names (whole numbers exactly, empty metrics NaN)."""
+        if not self.numeric_names:
+            return _np.empty((len(self), 0))
+        return _np.column_stack([self.columns[n].astype(_np.float64) for n in self.numeric_names])
+
+    def __len__(self):
+        return len(self.columns["run"])
+
+    def __repr__(self):
+        return (f"acuav.SweepResult({len(self)} runs x {len(self.column_names)} columns"
+                + (", closed loop" if self.closed_loop else "") + ")")
+
+
+def sweep(scenario, *, vary=None, sample=None, runs=None, seed=None, jobs=0, t_end=None,
+          base_dir=None, **overrides):
+    """sweep(scenario, *, vary=None, sample=None, runs=None, seed=None, jobs=0, t_end=None,
+    base_dir=None, **overrides) -> SweepResult
+
+    Runs a scenario over a parameter grid and/or Monte-Carlo samples the way
+    `acuav sweep --scenario SCENARIO [--vary PATH=SPEC ...] [--sample PATH=DIST ... --runs N
+    [--seed S]] [--t-end T]` does, with the library's plan and row code: the rows equal that
+    CSV's bit for bit, for every jobs (docs/python.md, docs/cli.md "acuav sweep").
+
+    scenario: a NAME, a FILE path or a dict, as for simulate() (with base_dir).
+    vary: {PATH: values}, one grid axis per entry in order, the first varying slowest
+      (run = i1 n2 n3 ... + i2 n3 ... + ...): values is a list of numbers or a SPEC str as
+      --vary takes it ("a:b:n", "v1,v2,..."). PATH is a path of --vary (params.NAME the plant
+      only, controller.params.NAME the controller's model, model.NAME both, time.t_end,
+      controller.gains.altitude.kp, ...); a PATH ending in "*" multiplies the scenario's value
+      by each value ({"params.m1*": [0.9, 1, 1.1]} is --vary 'params.m1*=0.9,1,1.1'), one
+      ending in "+" adds it.
+    sample: {PATH: DIST}, DIST a str as --sample takes it: normal(mu,sigma), uniform(a,b),
+      lognormal(mu,sigma), truncnormal(mu,sigma,a,b); "PATH*" and "PATH+" as for vary
+      ({"params.m1*": "uniform(0.9,1.1)"} is --sample 'params.m1*=uniform(0.9,1.1)').
+    runs: the samples per grid point (--runs; required with sample); seed: the sampler's seed
+      0 ... 2**64 - 1 (--seed, default 0). With vary, run = g runs + s.
+    jobs: C++ threads (0: one per core), the GIL released; the result does not depend on it.
+    t_end: the end time of every run (--t-end), else the scenario's.
+    overrides: PATH=VALUE changes of the document before the sweep, as for simulate().
+
+    Raises ValueError for a bad scenario, path, SPEC, DIST, runs or seed (the message names it),
+    and for a run whose values make a bad scenario ("sweep run 3 (params.m1 = -1): ...").
+    A run that fails part-way (CVODE error, gimbal lock, divergence) is a row with status
+    "failed", not an exception.
+    """
+    return SweepResult(_sweep(scenario, vary, sample, runs, seed, int(jobs), t_end,
+                              dict(overrides), base_dir))
+
+
 __all__ = [
     "COORDINATE_NAMES", "DynamicsResult", "ForwardKinematicsError", "HoverTrim",
     "IntegrationError", "InvalidParameterError", "LinearModel", "Loads", "Mode", "Model",
     "PARAMETER_NAMES", "REACTION_NAMES", "STATE_NAMES", "SimulationResult",
-    "SingularConfigurationError", "TORQUE_NAMES", "UncontrollableDirection", "forward_dynamics",
-    "hover_state", "hover_trim", "linearize", "reduced_dynamics", "rollout", "simulate",
-    "simulate_batch", "stewart",
+    "SingularConfigurationError", "SweepResult", "TORQUE_NAMES", "UncontrollableDirection",
+    "forward_dynamics", "hover_state", "hover_trim", "linearize", "reduced_dynamics", "rollout",
+    "simulate", "simulate_batch", "stewart", "sweep",
 ]
 if _HAVE_SIMULATOR:
     __all__.append("Simulator")

@@ -182,6 +182,7 @@ class LinearModel:
     def controllable_rank(self) -> int: ...
     @property
     def uncontrollable(self) -> List[UncontrollableDirection]: ...
+    def to_json(self) -> str: ...     # the JSON text of `acuav linearize`
 
 def linearize(model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike,
               loads: Optional[Loads] = None, remove: Union[None, str, Sequence[str]] = None,
@@ -222,3 +223,22 @@ def simulate_batch(scenarios: Iterable[Union[_Scenario, Tuple[_Scenario, Mapping
                    jobs: int = 0, reactions: bool = False, base_dir: Optional[_Path] = None,
                    **overrides: Union[float, int, bool, str]) -> List[SimulationResult]:
     """simulate() of many scenarios in `jobs` C++ threads (GIL released), results in order."""
+
+class SweepResult:
+    """The rows `acuav sweep` writes: columns (dict CSV name -> (runs,)), in the CLI's order."""
+    columns: dict[str, npt.NDArray[Any]]
+    column_names: List[str]
+    numeric_names: List[str]
+    first_line: str
+    closed_loop: bool
+    targets: List[str]
+    def to_numpy(self) -> NDArray: ...   # (runs, len(numeric_names))
+    def __len__(self) -> int: ...
+
+def sweep(scenario: _Scenario, *, vary: Optional[Mapping[str, Union[str, Sequence[float]]]] = None,
+          sample: Optional[Mapping[str, str]] = None, runs: Optional[int] = None,
+          seed: Optional[int] = None, jobs: int = 0, t_end: Optional[float] = None,
+          base_dir: Optional[_Path] = None,
+          **overrides: Union[float, int, bool, str]) -> SweepResult:
+    """Runs a scenario over the grid of vary ({PATH: values or SPEC}) and the samples of sample
+    ({PATH: DIST}, runs, seed) like `acuav sweep`; the rows bit for bit the CLI's."""

@@ -16,6 +16,13 @@
 
 namespace py = pybind11;
 
+namespace acuav {
+struct Scenario;
+namespace io {
+struct ScenarioSource;
+}  // namespace io
+}  // namespace acuav
+
 namespace acuav::python {
 
 /// A C-contiguous float64 array (pybind11 copies anything else into one).
@@ -52,6 +59,19 @@ const Model& modelOf(const py::handle& obj, const char* name = "model");
 /// Python's os.fspath(obj) as a string (str, bytes or os.PathLike).
 std::string fspath(const py::handle& obj);
 
+/// os.fspath(obj), or "" for None.
+std::string fspathOrEmpty(const py::handle& obj);
+
+/// A scenario argument of acuav.simulate() and acuav.sweep(): a NAME (looked up like the CLI:
+/// $ACUAV_SCENARIO_PATH, then the module's own places), a FILE path (str or os.PathLike) or a
+/// dict in the JSON schema (relative "params" files against `base_dir`, default "."), with the
+/// `overrides` (a dict PATH -> number, bool or str, the rule of `--set`; "__" in a key stands
+/// for ".") written into its document (simulate.cpp). \throws py::value_error / ScenarioError.
+io::ScenarioSource scenarioSourceOf(const py::handle& obj, const py::dict& overrides, const std::string& base_dir);
+
+/// The scenario of `src`, its warnings issued as Python warnings, validated (validateScenario()).
+Scenario loadScenario(const io::ScenarioSource& src);
+
 /// Re-throws the active exception with `prefix` in front of its message, keeping its type
 /// (so that the Python exception class stays the same). Call it in a catch block.
 [[noreturn]] void rethrowWithContext(const std::string& prefix);
@@ -64,5 +84,6 @@ void registerRollout(py::module_& m);
 void registerSimulator(py::module_& m);  // with ACUAV_PYTHON_SIMULATOR
 void registerLinearize(py::module_& m);
 void registerSimulate(py::module_& m);
+void registerSweep(py::module_& m);
 
 }  // namespace acuav::python

@@ -10,6 +10,7 @@
 #include <pybind11/complex.h>
 
 #include "acuav/analysis/linearize.hpp"
+#include "acuav/io/linear_model_json.hpp"
 #include "common.hpp"
 
 namespace acuav::python {
@@ -178,10 +179,8 @@ void registerLinearize(py::module_& m) {
       .def_readonly("geometric", &Mode::geometric, "geometric multiplicity n - rank(A - lambda I)")
       .def_property_readonly("count", &Mode::count,
                              "the eigenvalues this mode stands for (2 x algebraic for a pair, else algebraic)")
-      .def_property_readonly("stability", [](const Mode& md) {
-        return md.stability == Stability::unstable ? "unstable" : md.stability == Stability::marginal ? "marginal"
-                                                                                                   : "stable";
-      }, "'unstable', 'marginal' (zero or on the imaginary axis) or 'stable'")
+      .def_property_readonly("stability", [](const Mode& md) { return io::stabilityName(md.stability); },
+                             "'unstable', 'marginal' (zero or on the imaginary axis) or 'stable'")
       .def_property_readonly("vector", [](const Mode& md) { return complexArray(md.vector); },
                              "an eigenvector (n,) complex, unit 2-norm, largest component real > 0 (the "
                              "eigenspace's first column); order of LinearModel.x_names")
@@ -241,6 +240,9 @@ void registerLinearize(py::module_& m) {
                              "dimension of the controllable subspace of (A, B) (staircase reduction)")
       .def_property_readonly("uncontrollable", [](const LinearModel& l) { return l.modal.uncontrollable; },
                              "list of UncontrollableDirection (PBH)")
+      .def("to_json", [](const LinearModel& l) { return io::linearModelJson(l); },
+           "to_json() -> str: the JSON text `acuav linearize` prints (x, u, A, B, modes, verdict, "
+           "controllable_rank; 17 significant digits, so json.loads gives A and B to the last bit)")
       .def("__repr__", [](const LinearModel& l) {
         return "acuav.LinearModel(" + std::to_string(l.x_names.size()) + " states, " +
                std::to_string(l.modal.modes.size()) + " modes, controllable rank " +

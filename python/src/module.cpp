@@ -151,6 +151,7 @@ PYBIND11_MODULE(_core, m) {
   registerRollout(m);
   registerLinearize(m);
   registerSimulate(m);
+  registerSweep(m);
 #if defined(ACUAV_PYTHON_SIMULATOR)
   registerSimulator(m);
 #endif

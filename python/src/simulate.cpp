@@ -62,9 +62,9 @@ std::vector<std::filesystem::path> scenarioDirs() {
   return dirs;
 }
 
-/// Reads a scenario argument (NAME, FILE, os.PathLike, or a dict) and applies the overrides
-/// (a dict PATH -> value; "__" in a key stands for "."). \throws py::value_error / ScenarioError.
-Scenario readScenario(const py::handle& obj, const py::dict& overrides, const std::string& base_dir) {
+}  // namespace
+
+io::ScenarioSource scenarioSourceOf(const py::handle& obj, const py::dict& overrides, const std::string& base_dir) {
   io::ScenarioSource src;
   if (py::isinstance<py::dict>(obj)) {
     const std::string text = py::module_::import("json").attr("dumps")(obj, py::arg("allow_nan") = false).cast<std::string>();
@@ -88,6 +88,10 @@ Scenario readScenario(const py::handle& obj, const py::dict& overrides, const st
       throw py::value_error("overrides['" + path + "']: " + e.what());
     }
   }
+  return src;
+}
+
+Scenario loadScenario(const io::ScenarioSource& src) {
   Scenario s = src.load();
   if (!s.warnings.empty()) {
     const py::object warn = py::module_::import("warnings").attr("warn");
@@ -95,6 +99,16 @@ Scenario readScenario(const py::handle& obj, const py::dict& overrides, const st
   }
   validateScenario(s);
   return s;
+}
+
+std::string fspathOrEmpty(const py::handle& obj) { return obj.is_none() ? std::string() : fspath(obj); }
+
+namespace {
+
+/// Reads a scenario argument (NAME, FILE, os.PathLike, or a dict) and applies the overrides
+/// (a dict PATH -> value; "__" in a key stands for "."). \throws py::value_error / ScenarioError.
+Scenario readScenario(const py::handle& obj, const py::dict& overrides, const std::string& base_dir) {
+  return loadScenario(scenarioSourceOf(obj, overrides, base_dir));
 }
 
 /// Runs one job (no Python calls; the GIL may be released). Errors are kept in job.error.
@@ -174,8 +188,6 @@ py::dict jobResult(const Job& job, const std::string& context) {
   }
   return d;
 }
-
-std::string fspathOrEmpty(const py::handle& obj) { return obj.is_none() ? std::string() : fspath(obj); }
 
 py::dict simulatePy(const py::handle& scenario, const py::dict& overrides, bool reactions,
                     const py::handle& base_dir) {

@@ -1,7 +1,7 @@
 // `acuav linearize`: the exact A = df/dx and B = df/du of x' = f(x, u) at a state (default: the
 // hover trim), optionally with the tilt-servo PD closed (A + B K) or about the initial hover of
 // a closed-loop scenario (the computed-torque loop), and its modal analysis
-// (include/acuav/analysis/, docs/linearization.md).
+// (include/acuav/analysis/, docs/linearization.md); the JSON text is io/linear_model_json.hpp's.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +13,7 @@
 #include "acuav/analysis/linearize.hpp"
 #include "acuav/control/linearize_closed_loop.hpp"
 #include "acuav/dynamics/trim.hpp"
+#include "acuav/io/linear_model_json.hpp"
 #include "acuav/io/scenario_json.hpp"
 #include "acuav/scenario/scenario.hpp"
 #include "common.hpp"
@@ -43,40 +44,6 @@ std::vector<std::string> splitNames(const std::string& text) {
     if (end == std::string::npos) return out;
     begin = end + 1;
   }
-}
-
-const char* stabilityName(Stability s) {
-  return s == Stability::unstable ? "unstable" : s == Stability::marginal ? "marginal" : "stable";
-}
-
-/// The JSON object: x, u, A, B, modes (one per distinct eigenvalue), verdict, controllable_rank.
-std::string linearModelJson(const LinearModel& m) {
-  auto names = [](const std::vector<std::string>& v) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", \"" : "\"") + v[i] + "\"";
-    return s + "]";
-  };
-  auto matrix = [](const Eigen::MatrixXd& M) {
-    std::string s = "[";
-    for (Eigen::Index i = 0; i < M.rows(); ++i) s += (i ? ",\n    " : "\n    ") + jsonArray(M.row(i));
-    return s + "]";
-  };
-  std::string s = "{\"x\": " + names(m.x_names) + ",\n \"u\": " + names(m.u_names) + ",\n \"A\": " +
-                  matrix(m.A) + ",\n \"B\": " + matrix(m.B) + ",\n \"modes\": [";
-  for (std::size_t k = 0; k < m.modal.modes.size(); ++k) {
-    const Mode& md = m.modal.modes[k];
-    s += std::string(k ? ",\n   " : "\n   ") + "{\"re\": " + formatNumber(md.re) + ", \"im\": " + formatNumber(md.im) +
-         ", \"wn\": " + formatNumber(md.wn) + ", \"zeta\": " + formatNumber(md.zeta) +
-         ", \"algebraic\": " + std::to_string(md.algebraic) + ", \"geometric\": " + std::to_string(md.geometric) +
-         ", \"stability\": \"" + stabilityName(md.stability) + "\", \"controllable\": " +
-         (md.controllable ? "true" : "false") +
-         ", \"uncontrollable_directions\": " + std::to_string(md.uncontrollable_directions) +
-         ", \"dominant\": " + names(md.dominant) + "}";
-  }
-  const ModalAnalysis& ma = m.modal;
-  return s + "],\n \"verdict\": {\"unstable\": " + std::to_string(ma.unstable) +
-         ", \"marginal\": " + std::to_string(ma.marginal) + ", \"stable\": " + std::to_string(ma.stable) +
-         "},\n \"controllable_rank\": " + std::to_string(ma.controllable_rank) + "}\n";
 }
 
 std::string fixed(double v, const char* f = "%.4g") {
@@ -217,7 +184,7 @@ int runLinearize(const LinearizeArgs& a) {
   }
   requireFiniteOutput(Eigen::Map<const Eigen::VectorXd>(lm.A.data(), lm.A.size()), "A");
   requireFiniteOutput(Eigen::Map<const Eigen::VectorXd>(lm.B.data(), lm.B.size()), "B");
-  const std::string out = a.format == "json" ? linearModelJson(lm) : modalTable(lm, title);
+  const std::string out = a.format == "json" ? io::linearModelJson(lm) : modalTable(lm, title);
   std::fputs(out.c_str(), stdout);
   return std::fflush(stdout) == 0 ? 0 : 1;
 }

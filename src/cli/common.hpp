@@ -115,15 +115,7 @@ void requireFiniteOutput(const Eigen::MatrixBase<Derived>& v, const std::string&
 }
 
 /// "[a, b, c]" with 17 significant digits.
-template <typename Derived>
-std::string jsonArray(const Eigen::MatrixBase<Derived>& v) {
-  std::string s = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (i) s += ", ";
-    s += formatNumber(v(i));
-  }
-  return s + "]";
-}
+using io::jsonArray;
 
 // ---- --params --------------------------------------------------------------------------------
 

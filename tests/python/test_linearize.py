@@ -1,10 +1,12 @@
 """acuav.linearize: agreement with `acuav linearize` to the last bit, A and B against central
 differences of acuav.reduced_dynamics, the modes against numpy's eigenvalues, bad input."""
+import json
+
 import numpy as np
 import pytest
 
 import acuav
-from conftest import csv_arg, random_states, requires_cli, run_cli_json
+from conftest import csv_arg, random_states, requires_cli, run_cli, run_cli_json
 
 FREE = ["x", "y", "phi3p", "theta3", "theta4"]  # the coordinates that do not enter f at hover
 
@@ -31,6 +33,18 @@ def test_generic_state_equals_cli_bit_for_bit(model):
                        "--torques", csv_arg(tau[0]), "--remove", "theta3,theta4")
     assert len(lm.x_names) == 18 and lm.A.shape == (18, 18) and lm.B.shape == (18, 4)
     assert_equals_cli(lm, ref)
+
+
+@requires_cli
+def test_to_json_is_the_cli_text_and_reads_back_exactly(model):
+    # References: the text `acuav linearize` prints for the same state (another front end), and
+    # the 17-digit round trip (json.loads gives A and B to the last bit).
+    q, qd, tau = random_states(1, seed=22)
+    lm = acuav.linearize(model, q[0], qd[0], tau[0], remove=["theta3", "theta4"])
+    text = lm.to_json()
+    assert text == run_cli("linearize", "--state", csv_arg(np.concatenate([q[0], qd[0]])),
+                           "--torques", csv_arg(tau[0]), "--remove", "theta3,theta4")
+    assert_equals_cli(lm, json.loads(text))
 
 
 @requires_cli

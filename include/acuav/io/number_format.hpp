@@ -39,6 +39,18 @@ inline std::string formatShort(double v, int digits = 6) {
   return s;
 }
 
+/// "[a, b, c]": the elements v(0) ... v(n-1) of a vector (an Eigen vector, a matrix row) with
+/// 17 significant digits (formatNumber()), for JSON output.
+template <typename Vector>
+std::string jsonArray(const Vector& v) {
+  std::string s = "[";
+  for (decltype(v.size()) i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    appendNumber(s, v(i), 17);
+  }
+  return s + "]";
+}
+
 /// Parses one finite number; `what` names it in the message ("--q element 3 (phi1')"; empty:
 /// no name). Accepts what strtod accepts (decimal, exponent, leading sign), rejects trailing
 /// junk, NaN, Inf and overflow (1e999).
