@@ -83,7 +83,7 @@ inline void validateReplayTable(const CsvTable& table, const std::string& path) 
 }
 
 /// Whether `head`, the first bytes of a file, is the start of an output of `acuav sweep` or
-/// `acuav sweep-merge` (src/cli/sweep_output.hpp) rather than a trajectory: its first line is the
+/// `acuav sweep-merge` (io/sweep_csv.hpp) rather than a trajectory: its first line is the
 /// format tag "# acuav-sweep/...", or its header starts with the column "run" and has the
 /// columns status, reason and t_final of a sweep row.
 inline bool isSweepOutput(const std::string& head) {
