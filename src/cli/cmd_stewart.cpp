@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/io/atomic_file.hpp"
 #include "acuav/mechanism/stewart.hpp"
 #include "common.hpp"
@@ -34,7 +35,6 @@ std::string jsonNumber(double v) {
   return formatNumber(v);
 }
 
-constexpr double kPi = 3.14159265358979323846;
 
 /// The range of the tilt parametrisation C12 = Rz(phi3) Ry(phi2): |phi2| <= pi/2 (the shaft
 /// u3^(2) points at or above the base plane, cos(phi2) >= 0) and |phi3| <= pi (one turn; the

@@ -37,6 +37,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/control/control_matrix_analysis.hpp"
 #include "acuav/control/extended_control_matrices.hpp"
 #include "acuav/control/flight_reference.hpp"
@@ -49,9 +50,9 @@ namespace acuav {
 
 /// Width of the ramp that makes the azimuth map of tiltFromDirection() continuous [rad]
 /// (20 deg; our choice, docs/control.md).
-constexpr double kAzimuthRampDefault = 20 * 3.14159265358979323846 / 180;
+constexpr double kAzimuthRampDefault = 20 * kPi / 180;
 /// The widest ramp accepted (exclusive) [rad]: 45 deg (ComputedTorqueController::checked() says why).
-constexpr double kAzimuthRampMax = 45 * 3.14159265358979323846 / 180;
+constexpr double kAzimuthRampMax = 45 * kPi / 180;
 
 /// How the tilt reference phi2* becomes Tc22.
 enum class TiltServoMode {
@@ -84,7 +85,7 @@ struct ComputedTorqueOptions {
   /// to the commanded azimuth with weight tilt^2 / (tilt^2 + threshold^2) [rad]. Holding a
   /// position leaves an x-y limit cycle whose size scales with it (hover from a 5 mm offset,
   /// 300 s: 27 mm at 0.5 deg, 2.8 mm at 0.05 deg, 0.28 mm at 0.005 deg; docs/control.md).
-  double azimuth_tilt_threshold = 0.005 * 3.14159265358979323846 / 180.0;
+  double azimuth_tilt_threshold = 0.005 * kPi / 180.0;
   double azimuth_rest = 0;  ///< phi3 held at zero tilt [rad], modulo pi (the nearest of rest + k pi)
   /// Width of the ramp that keeps the azimuth reference continuous where the wanted azimuth is
   /// 90 deg from phi3 (tiltFromDirection()), in (0, pi/4) [rad].

@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/control/closed_loop.hpp"
 #include "acuav/control/computed_torque.hpp"
 #include "acuav/integration/common.hpp"
@@ -125,7 +126,7 @@ class MetricsAccumulator {
   /// \throws InvalidInputError if no sample was added.
   ClosedLoopMetrics finish(const IntegratorStats& stats) const {
     if (n_ == 0) throw InvalidInputError("closed-loop metrics: no samples");
-    constexpr double deg = 180.0 / 3.14159265358979323846;
+    constexpr double deg = 180.0 / kPi;
     ClosedLoopMetrics m;
     const char* names[4] = {"x", "y", "z", "yaw"};
     if (tracked_) {

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/errors.hpp"
 
 namespace acuav {
@@ -170,7 +171,6 @@ class PiecewiseTrajectory {
 
 /// Wraps an angle into (-pi, pi].
 inline double wrapToPi(double a) {
-  constexpr double kPi = 3.14159265358979323846;
   a = std::remainder(a, 2 * kPi);  // in [-pi, pi]
   return a <= -kPi ? a + 2 * kPi : a;
 }

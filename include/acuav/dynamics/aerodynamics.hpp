@@ -8,6 +8,7 @@
 #include <array>
 
 #include "acuav/kinematics/influence_coefficients.hpp"
+#include "acuav/math/scalar.hpp"
 
 namespace acuav {
 
@@ -21,13 +22,6 @@ struct LoadsTpl {
   S drag3, drag4;                 ///< M_D3, M_D4 magnitudes [N m], Eqs. (3.51)-(3.52)
   S f_dw;                         ///< downwash force magnitude [N], Eq. (3.33)
 };
-
-namespace detail {
-template <typename S> double value(const S& x) {
-  if constexpr (std::is_arithmetic_v<S>) return static_cast<double>(x);
-  else return value(x.value());
-}
-}  // namespace detail
 
 /// Lift magnitude of one propeller, Eq. (3.47): pF2 w^2 + pF1 |w|. (SV: the scalar of the
 /// speed, which may carry derivatives that the parameters' SP does not; computeLoadsFrom().)
@@ -88,7 +82,7 @@ void computeLoadsFrom(const ModelTpl<SP>& m, const VecQ<SV>& qd, const Mat3<SP>&
     // The thrust T_r is the lift of Eq. (3.34), whether or not the lift load itself is on.
     const S thrust = liftMagnitude(m, w3) + liftMagnitude(m, w4);
     const SP hz = downwashDistance(m);
-    const SP pi = SP(3.14159265358979323846);
+    const SP pi = SP(kPi);
     L.f_dw = SP(50) * m.CD() * m.lf() * m.hf() * thrust / (pi * hz * hz);
     const Vec3<SP> n_dw = -C12.col(2);  // -u3^(2) in F1, Eq. (3.37)
     const SP depth = -(m.c1() + (m.tp() + m.hf()) / SP(2));

@@ -31,21 +31,6 @@ constexpr double kGimbalLockTolerance = 1e-6;
 constexpr double kMinReciprocalCondition = 1e-14;
 
 namespace detail {
-/// Throws InvalidInputError if any entry is NaN or Inf, naming the vector, the index and,
-/// for the vectors of state.hpp (dim 10: q, qd; dim 4: Q), the component:
-/// "q[6] (phi2): expected a finite number, got nan".
-template <typename Vec> void requireFinite(const Vec& v, const char* name) {
-  for (int i = 0; i < v.size(); ++i)
-    if (!std::isfinite(value(v[i]))) {
-      std::ostringstream os;
-      os << name << "[" << i << "]";
-      if (v.size() == kNq) os << " (" << kCoordNames[static_cast<std::size_t>(i)] << ")";
-      else if (v.size() == kNQ) os << " (" << kTorqueNames[static_cast<std::size_t>(i)] << ")";
-      os << ": expected a finite number, got " << value(v[i]);
-      throw InvalidInputError(os.str());
-    }
-}
-
 /// An Eigen argument as the fixed-size vector of dimension N: a reference to it when it is one
 /// (no copy), else the evaluated expression. Pinocchio's way of taking Eigen::MatrixBase
 /// arguments: `q + 0.1 * qd`, `x.head<10>()` and VectorXd bind.

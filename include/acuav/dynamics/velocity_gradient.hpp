@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/dynamics/reduced_dynamics.hpp"
 
 namespace acuav {
@@ -81,7 +82,7 @@ ACUAV_COMPILED_INLINE VecQ<double> bodyLoadsVelocityGradient(const Model& m, con
   if (opt.downwash) {
     // F = f_dw n_dw[axis] e_axis and M = (depth e3) x F on B1 for axis 0, 1; f_dw = c (lift3 + lift4).
     const double hz = downwashDistance(m);
-    const double c = 50.0 * m.CD() * m.lf() * m.hf() / (3.14159265358979323846 * hz * hz);
+    const double c = 50.0 * m.CD() * m.lf() * m.hf() / (kPi * hz * hz);
     const Vec3<double> n_dw = -k.C12.col(2);
     const double depth = -(m.c1() + (m.tp() + m.hf()) / 2.0);
     const double kappa = n_dw[0] * (lf[kB1][0] + depth * ln[kB1][1]) + n_dw[1] * (lf[kB1][1] - depth * ln[kB1][0]);

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/control/computed_torque.hpp"
 #include "acuav/control/metrics.hpp"
 #include "acuav/dynamics/trim.hpp"
@@ -174,7 +175,7 @@ inline PiecewiseTrajectory readMoves(const ScenarioReader& r, const nlohmann::js
                                      const std::string& f, double initial, bool angle) {
   if (!v.is_array()) r.fail(f, "expected an array of moves {\"t0\", \"t1\", \"to\"}, got " + describe(v));
   PiecewiseTrajectory p(initial);
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kDeg = kPi / 180.0;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::string fi = ScenarioReader::index(f, i);
     const auto& m = r.object(v[i], fi);
@@ -250,7 +251,7 @@ inline ControllerSpec readController(const ScenarioReader& r, const nlohmann::js
   if (j.contains("compensate_base_tilt"))
     o.compensate_base_tilt = r.boolean(j["compensate_base_tilt"], F + ".compensate_base_tilt");
   if (j.contains("compensate_drag")) o.compensate_drag = r.boolean(j["compensate_drag"], F + ".compensate_drag");
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  constexpr double kDeg = kPi / 180.0;
   if (j.contains("azimuth_tilt_threshold_deg"))
     o.azimuth_tilt_threshold = r.positive(j["azimuth_tilt_threshold_deg"], F + ".azimuth_tilt_threshold_deg") * kDeg;
   if (j.contains("azimuth_rest_deg")) o.azimuth_rest = r.number(j["azimuth_rest_deg"], F + ".azimuth_rest_deg") * kDeg;
@@ -454,7 +455,7 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     auto angle = [&](const char* key) {
       const std::string f = std::string("events.") + key;
       const double a = r.positive(ev[key], f);
-      if (!(a < 3.141592653589793)) r.fail(f, "expected an angle in (0, pi) rad, got " + ev[key].dump());
+      if (!(a < kPi)) r.fail(f, "expected an angle in (0, pi) rad, got " + ev[key].dump());
       return a;
     };
     if (ev.contains("base_tilt_max")) s.events.base_tilt_max = angle("base_tilt_max");

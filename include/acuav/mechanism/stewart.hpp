@@ -38,6 +38,7 @@
 
 #include "acuav/fwd.hpp"
 #include "acuav/math/rotation.hpp"
+#include "acuav/math/scalar.hpp"
 #include "acuav/state.hpp"
 
 namespace acuav {
@@ -52,11 +53,7 @@ constexpr double kDefaultMaxCondition = 1e6;
 constexpr double kDefaultMinSinPhi2 = 1e-6;
 
 namespace detail {
-/// The double value of a scalar (plain arithmetic type or Eigen::AutoDiffScalar).
-template <typename T> double value(const T& v) {
-  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(v);
-  else return value(v.value());
-}
+using acuav::detail::value;
 
 /// The shortest of 15 or 17 significant digits that reads back to the same double.
 inline std::string fmt(double v) {
@@ -69,10 +66,9 @@ inline std::string fmt(double v) {
   return {};
 }
 
-template <typename T> void requireFinite(const char* what, const T& v) {
-  if (!std::isfinite(value(v)))
-    throw InvalidInputError(std::string("Stewart: ") + what + ": expected a finite number, got " +
-                                fmt(value(v)));
+/// acuav::detail::requireFinite() with the "Stewart: " prefix of this file's messages.
+template <typename T> void requireFinite(const T& v, const char* what) {
+  acuav::detail::requireFinite(v, std::string("Stewart: ") + what);
 }
 
 /// Smallest singular value of a 3 x 2 matrix, from the 2 x 2 Gram matrix in closed form.
@@ -122,7 +118,7 @@ struct GeometryTpl {
       throw InvalidParameterError(std::string("parameter '") + key + "': expected " + expected +
                                   ", got " + detail::fmt(got));
     };
-    const double pi = 3.14159265358979323846;
+    const double pi = kPi;
     for (auto [key, v] : {std::pair<const char*, double>{"b0", detail::value(b0)},
                           {"d0", detail::value(d0)}, {"l0", detail::value(l0)}})
       if (!std::isfinite(v) || !(v > 0)) fail(key, "a positive finite length", v);
@@ -191,8 +187,8 @@ using Legs = LegsTpl<double>;
 template <typename S>
 LegsTpl<S> computeLegs(const GeometryTpl<S>& g, const S& phi2, const S& phi3) {
   using std::sqrt;
-  detail::requireFinite("phi2", phi2);
-  detail::requireFinite("phi3", phi3);
+  detail::requireFinite(phi2, "phi2");
+  detail::requireFinite(phi3, "phi3");
   LegsTpl<S> L;
   L.phi2 = phi2;
   L.phi3 = phi3;
@@ -246,8 +242,8 @@ template <typename S> Mat32<S> legJacobian(const GeometryTpl<S>& g, const S& phi
 template <typename S>
 Vec3<S> legVelocities(const GeometryTpl<S>& g, const S& phi2, const S& phi3, const S& phi2dot,
                       const S& phi3dot) {
-  detail::requireFinite("phi2dot", phi2dot);
-  detail::requireFinite("phi3dot", phi3dot);
+  detail::requireFinite(phi2dot, "phi2dot");
+  detail::requireFinite(phi3dot, "phi3dot");
   return legJacobian(g, phi2, phi3) * Vec2<S>(phi2dot, phi3dot);
 }
 
@@ -273,7 +269,7 @@ struct ForceOptions {
 template <typename S>
 Vec3<S> legForces(const GeometryTpl<S>& g, const LegsTpl<S>& L, const Vec3<S>& M1c,
                   ForceOptions opt = {}) {
-  for (int i = 0; i < 3; ++i) detail::requireFinite("M1c", M1c(i));
+  for (int i = 0; i < 3; ++i) detail::requireFinite(M1c(i), "M1c");
   const double c = conditionNumber(L.H);
   if (!(c <= opt.max_condition))
     throw SingularConfigurationError(
@@ -304,9 +300,9 @@ Vec3<S> m1cFromActuation(const S& phi2, const S& phi3, const VecTau<S>& Q,
                          double min_sin_phi2 = kDefaultMinSinPhi2) {
   using std::cos;
   using std::sin;
-  detail::requireFinite("phi2", phi2);
-  detail::requireFinite("phi3", phi3);
-  for (int i = 0; i < kNQ; ++i) detail::requireFinite("Q", Q(i));
+  detail::requireFinite(phi2, "phi2");
+  detail::requireFinite(phi3, "phi3");
+  for (int i = 0; i < kNQ; ++i) detail::requireFinite(Q(i), "Q");
   const S s2 = sin(phi2), c2 = cos(phi2), s3 = sin(phi3), c3 = cos(phi3);
   if (!(std::abs(detail::value(s2)) >= min_sin_phi2))
     throw SingularConfigurationError(
@@ -378,7 +374,7 @@ using ForwardResult = ForwardResultTpl<double>;
 namespace detail {
 /// phi wrapped into (-pi, pi] (value and derivatives shift by a multiple of 2 pi).
 template <typename S> S wrapAngle(const S& phi) {
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   const double v = value(phi);
   const double w = std::remainder(v, 2 * pi);  // in [-pi, pi]
   const double shifted = (w == -pi) ? pi : w;
@@ -539,7 +535,7 @@ ForwardResultTpl<S> forwardKinematics(const GeometryTpl<S>& g, const Vec3<S>& s,
               " m is infeasible: every leg lies in [" + detail::fmt(detail::value(range(0))) + ", " +
               detail::fmt(detail::value(range(1))) + "] m");
   }
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   const double pp = detail::value(g.phi3pp);
   double fold[2][2];
   detail::foldStarts(g, s, fold);

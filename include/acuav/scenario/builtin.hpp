@@ -7,11 +7,12 @@
 
 #include <string>
 
+#include "acuav/math/scalar.hpp"
 #include "acuav/scenario/scenario.hpp"
 
 namespace acuav {
 
-constexpr double kDegree = 3.14159265358979323846 / 180.0;
+constexpr double kDegree = kPi / 180.0;
 
 /// A closed-loop scenario of `plant` (with its loads): hover trim at rest, the default controller.
 inline Scenario closedLoopScenario(std::string name, std::string description, double t_end, const Model& plant = {}) {
