@@ -104,8 +104,8 @@ TEST_CASE("A changed copy is checked again: with() refuses what the constructor 
     CHECK_THROWS_AS(m.with([&](ModelParameters& p) { p.*f.member = kNaN; }), InvalidParameterError);
     CHECK(m == Model());
   }
-  CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0() = -0.12; }), Contains("'l0'"));
-  const Model no_lift = m.with([](ModelParameters& p) { p.pF2() = -1e-5; });  // finite, but no thrust
+  CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0 = -0.12; }), Contains("'l0'"));
+  const Model no_lift = m.with([](ModelParameters& p) { p.pF2 = -1e-5; });  // finite, but no thrust
   CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
   CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
 }
@@ -114,8 +114,8 @@ TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) is refused unless t
           "with the opt-in, and is then usable at the entry points",
           "[api][model]") {
   ModelParameters p;
-  p.m2() = 0;
-  p.J21() = p.J22() = p.J23() = 0;
+  p.m2 = 0;
+  p.J21 = p.J22 = p.J23 = 0;
   CHECK_THROWS_WITH(Model(p), Contains("'m2'"));
   Model::ValidateOptions opt;
   opt.allow_massless_platform = true;
@@ -126,7 +126,7 @@ TEST_CASE("A massless platform (m2 = 0, J2 = 0, Section 5.1) is refused unless t
   CHECK(r.qdd.allFinite());
   CHECK(r.R.allFinite());
   // A changed copy keeps the opt-in.
-  CHECK_NOTHROW(m.with([](ModelParameters& q2) { q2.m1() = 0.6; }));
+  CHECK_NOTHROW(m.with([](ModelParameters& q2) { q2.m1 = 0.6; }));
 }
 
 TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and give the results of the "

@@ -194,8 +194,8 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
   // m g / 2 = 4.05 N, so z_dd = 0 has no root; hoverTrim refuses the fit up front, naming pF2.
   c.push_back({"hoverTrim: the lift cannot carry the weight", [] {
                  hoverTrim(Model().with([](ModelParameters& p) {
-                   p.pF2() = -1e-6;
-                   p.pF1() = 1e-3;
+                   p.pF2 = -1e-6;
+                   p.pF1 = 1e-3;
                  }));
                }, kArgument, {"hoverTrim", "pF2"}});
   // The weight (m1 + m2 + m3 + m4) g overflows a double (1e308 * 9.81 > DBL_MAX = 1.8e308): the
@@ -206,8 +206,8 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                [=] { dynamicsAt(z, hoverQd(), Q0, withParameter(&ModelParameters::m1, 1e308)); }, kParam, {"'m1'", "weight"}});
   c.push_back({"Model: a gravity whose weight overflows (m1 = 10 kg, g = 1e308)", [=] {
                  dynamicsAt(z, hoverQd(), Q0, Model().with([](ModelParameters& p) {
-                   p.g() = 1e308;
-                   p.m1() = 10;
+                   p.g = 1e308;
+                   p.m1 = 10;
                  }));
                }, kParam, {"'g'", "weight"}});
   // g = 0: the lift that balances the weight is zero, so there is no hover to trim.
@@ -220,7 +220,7 @@ void addDynamicsCases(std::vector<BatteryCase>& c) {
                  Model::ValidateOptions opt;
                  opt.allow_massless_platform = true;
                  ModelParameters p;
-                 p.J21() = p.J22() = p.J23() = 0;
+                 p.J21 = p.J22 = p.J23 = 0;
                  dynamicsAt(z, hoverQd(), Q0, Model(p, opt));
                }, kParam, {"'J23'", "m2 = ", "singular at phi2 = 0"}});
 }

@@ -61,7 +61,7 @@ Eigen::Matrix3d aa(double angle, const Vector3d& axis) {
 
 TEST_CASE("Stewart geometry from the model: keys b0 d0 l0 gamma phi3pp (Table 6.1, Ch. 5)",
           "[stewart]") {
-  const acuav::Model m = acuav::Model().with([](acuav::ModelParameters& p) { p.phi3pp() = 0.3; });
+  const acuav::Model m = acuav::Model().with([](acuav::ModelParameters& p) { p.phi3pp = 0.3; });
   const st::Geometry g = st::Geometry::fromModel(m);
   CHECK(g.b0 == 0.11);
   CHECK(g.d0 == 0.075);
@@ -69,9 +69,9 @@ TEST_CASE("Stewart geometry from the model: keys b0 d0 l0 gamma phi3pp (Table 6.
   CHECK(g.gamma == Approx(2 * kPi / 3).epsilon(1e-15));
   CHECK(g.phi3pp == 0.3);
   // legs 2 and 3 would swap sides: a valid model, but no Stewart geometry
-  const acuav::Model swapped = m.with([](acuav::ModelParameters& p) { p.gamma() = 4.0; });
+  const acuav::Model swapped = m.with([](acuav::ModelParameters& p) { p.gamma = 4.0; });
   CHECK_THROWS_AS(st::Geometry::fromModel(swapped), acuav::InvalidParameterError);
-  CHECK_THROWS_WITH(m.with([](acuav::ModelParameters& p) { p.d0() = -1; }), Catch::Contains("'d0'"));
+  CHECK_THROWS_WITH(m.with([](acuav::ModelParameters& p) { p.d0 = -1; }), Catch::Contains("'d0'"));
 }
 
 TEST_CASE("Zero tilt, phi3''=0: closed form s = sqrt(l0^2 + (d0 - b0)^2), three-fold symmetry "
@@ -596,14 +596,14 @@ TEST_CASE("M1c from (5.29)-(5.31) equals M1c from the reactions R of the core wh
   acuav::Model::ValidateOptions vopt;
   vopt.allow_massless_platform = true;
   acuav::ModelParameters p_massless;  // the assumption of Section 5.1: m2 = 0, J2 = 0
-  p_massless.m2() = 0;
-  p_massless.J21() = p_massless.J22() = p_massless.J23() = 0;
+  p_massless.m2 = 0;
+  p_massless.J21 = p_massless.J22 = p_massless.J23 = 0;
   const acuav::Model massless(p_massless, vopt);
   acuav::ModelParameters p_no_J2;  // m2 of Table 6.1, J2 = 0: refused (singular at phi2 = 0, see below)
-  p_no_J2.J21() = p_no_J2.J22() = p_no_J2.J23() = 0;
+  p_no_J2.J21 = p_no_J2.J22 = p_no_J2.J23 = 0;
   CHECK_THROWS_AS(acuav::Model(p_no_J2, vopt), acuav::InvalidParameterError);
   acuav::ModelParameters p_no_m2;  // J2 of Table 6.1, m2 = 0
-  p_no_m2.m2() = 0;
+  p_no_m2.m2 = 0;
   const acuav::Model no_m2(p_no_m2, vopt);
   const acuav::Model real;  // Table 6.1
 
@@ -693,11 +693,11 @@ TEST_CASE("The mass matrix at phi2 = 0 needs J23 > 0 and nothing else of B2 (clo
   const double eps = std::numeric_limits<double>::epsilon();
 
   acuav::ModelParameters no_J2;  // m2 of Table 6.1, J2 = 0
-  no_J2.J21() = no_J2.J22() = no_J2.J23() = 0;
+  no_J2.J21 = no_J2.J22 = no_J2.J23 = 0;
   acuav::ModelParameters p_massless = no_J2;  // Section 5.1: m2 = 0, J2 = 0
-  p_massless.m2() = 0;
+  p_massless.m2 = 0;
   acuav::ModelParameters only_J23;  // J23 = 0, the rest Table 6.1
-  only_J23.J23() = 0;
+  only_J23.J23 = 0;
   // The massless platform is the opt-in's idealisation and is accepted (usable only away from
   // phi2 = 0): v is a null vector of its M at phi2 = 0.
   const acuav::Model massless(p_massless, opt);
@@ -711,7 +711,7 @@ TEST_CASE("The mass matrix at phi2 = 0 needs J23 > 0 and nothing else of B2 (clo
   // positive definite; M is linear in J23, so J23 = 0 makes v a null vector.
   for (const double J23 : {6.7377e-4, 1e-7}) {
     acuav::ModelParameters p = no_J2;
-    p.J23() = J23;
+    p.J23 = J23;
     const acuav::Model m(p, opt);
     const acuav::MatQ<double> M = massMatrix(m, 0.0);
     CHECK(v.dot(M * v) == Approx(J23).epsilon(1e-9));

@@ -120,9 +120,9 @@ TEST_CASE("Dense solve: the rcond check refuses a singular 30x30 matrix, and a n
   const acuav::VecQ<double> q = acuav::VecQ<double>::Zero(), qd = acuav::VecQ<double>::Zero();
   SECTION("no mass and no inertia anywhere: the qdd columns of [N -D] vanish, rcond = 0") {
     acuav::ModelParameters p;
-    p.m1() = p.m2() = p.m3() = p.m4() = 0;
-    p.J11() = p.J12() = p.J13() = p.J21() = p.J22() = p.J23() = 0;
-    p.J31() = p.J32() = p.J33() = p.J41() = p.J42() = p.J43() = 0;
+    p.m1 = p.m2 = p.m3 = p.m4 = 0;
+    p.J11 = p.J12 = p.J13 = p.J21 = p.J22 = p.J23 = 0;
+    p.J31 = p.J32 = p.J33 = p.J41 = p.J42 = p.J43 = 0;
     // No model can be built so, naming the first parameter ...
     CHECK_THROWS_WITH(acuav::Model(p), Catch::Contains("'m1'"));
     // ... and the factorisation stage still refuses the singular matrix: the stages run by hand

@@ -211,10 +211,10 @@ inline Model controllerModel(const Scenario& s) {
   return m.with([k, &loads](ModelParameters& p) {
     p.loads = loads;
     if (k == 1) return;
-    p.m1() *= k;
-    p.m2() *= k;
-    p.m3() *= k;
-    p.m4() *= k;
+    p.m1 *= k;
+    p.m2 *= k;
+    p.m3 *= k;
+    p.m4 *= k;
   });
 }
 
