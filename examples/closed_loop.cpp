@@ -72,9 +72,9 @@ int main(int argc, char** argv) {
 
     acuav::Scenario s = acuav::io::loadClosedLoopScenario(scenario);
     for (const auto& w : s.warnings) std::cerr << "closed_loop: warning: " << w << "\n";
-    if (integrator == "cvode-bdf") s.integrator.kind = acuav::IntegratorKind::kCvodeBdf;
-    else if (integrator == "cvode-adams") s.integrator.kind = acuav::IntegratorKind::kCvodeAdams;
-    else if (integrator == "rk4") s.integrator.kind = acuav::IntegratorKind::kRk4;
+    if (integrator == "cvode-bdf") s.integrator.method = acuav::IntegratorMethod::kCvodeBdf;
+    else if (integrator == "cvode-adams") s.integrator.method = acuav::IntegratorMethod::kCvodeAdams;
+    else if (integrator == "rk4") s.integrator.method = acuav::IntegratorMethod::kRk4;
     else if (!integrator.empty())
       throw std::invalid_argument("--integrator: expected cvode-bdf, cvode-adams or rk4, got '" + integrator + "'");
     if (rk4_step > 0) s.integrator.rk4_step = rk4_step;

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
   q0[kPhi2] = 3.0 * kDeg;  // the platform starts tilted by 3 deg
 
   SimulatorOptions opt;
-  opt.method = rk4 ? SimulatorMethod::kRk4 : SimulatorMethod::kCvode;  // RK4: 1 ms substeps
+  opt.integrator.method = rk4 ? IntegratorMethod::kRk4 : IntegratorMethod::kCvodeBdf;  // RK4: 1 ms substeps
   Simulator sim(model, q0, qd0, opt);
 
   TiltPid pid;

@@ -77,7 +77,8 @@ void rk4Run(double step, const VecX& x0, const std::vector<double>& t_out, long 
 /// One Simulator::step(dt) from hover with RK4 substeps of at most rk4_step.
 void simulatorStep(double rk4_step, double dt) {
   SimulatorOptions o;
-  o.rk4_step = rk4_step;
+  o.integrator.method = IntegratorMethod::kRk4;
+  o.integrator.rk4_step = rk4_step;
   Simulator sim(Model(), hoverX().head<kNq>(), hoverX().tail<kNq>(), o);
   sim.setTorques(hoverTorque().Q);
   sim.step(dt);
@@ -85,15 +86,15 @@ void simulatorStep(double rk4_step, double dt) {
 
 /// validateScenario() of 1 s from hover (rows every 10 ms) with `kind` and its step setting
 /// (RK4: rk4_step; CVODE: max_step).
-void validateWith(IntegratorKind kind, double step) {
+void validateWith(IntegratorMethod kind, double step) {
   Scenario s;
   s.name = "budget";
   s.t_end = 1.0;
   s.dt_out = 0.01;
   s.q0 = hoverX().head<kNq>();
   s.qd0 = hoverX().tail<kNq>();
-  s.integrator.kind = kind;
-  (kind == IntegratorKind::kRk4 ? s.integrator.rk4_step : s.integrator.max_step) = step;
+  s.integrator.method = kind;
+  (kind == IntegratorMethod::kRk4 ? s.integrator.rk4_step : s.integrator.max_step) = step;
   validateScenario(s);
 }
 
@@ -145,9 +146,9 @@ TEST_CASE("Bad-input battery, API: integrators (forced CVODE failures, NaN, bad 
        {"step budget of 120 steps exhausted at t = "}},
       {"Simulator: RK4 step(0.01) with rk4_step 1e-300", [] { simulatorStep(1e-300, 0.01); }, kArgument,
        {"rk4_step", "makes 1e+298 steps"}},
-      {"validateScenario: rk4_step 1e-300 over 1 s", [] { validateWith(IntegratorKind::kRk4, 1e-300); }, kArgument,
+      {"validateScenario: rk4_step 1e-300 over 1 s", [] { validateWith(IntegratorMethod::kRk4, 1e-300); }, kArgument,
        {"integrator.rk4_step", "makes 1e+300 steps", "integrator.max_total_steps"}},
-      {"validateScenario: CVODE max_step 1e-300 over 1 s", [] { validateWith(IntegratorKind::kCvodeBdf, 1e-300); }, kArgument,
+      {"validateScenario: CVODE max_step 1e-300 over 1 s", [] { validateWith(IntegratorMethod::kCvodeBdf, 1e-300); }, kArgument,
        {"integrator.max_step", "makes 1e+300 steps"}},
       {"RK4: Inf in the initial state", [] { rk4Run(1e-3, hoverWith(kTheta4, kInf), {0.0, 0.01}); }, kNonFinite,
        {"theta4", "initial state"}},

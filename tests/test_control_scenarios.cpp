@@ -128,7 +128,7 @@ TEST_CASE("The thesis' literal tilt PD on the torque (Tc22 = 200 e - 50 e') is s
   // RK4 at 1 ms: stable with the acceleration servo (poles -4.4, -45.6), unstable with the torque
   // PD (h |lambda| = 1e-3 * 5e4 >> 2.79, the RK4 limit on the real axis). One second suffices.
   acuav::Scenario h = f;
-  h.integrator.kind = acuav::IntegratorKind::kRk4;
+  h.integrator.method = acuav::IntegratorMethod::kRk4;
   h.integrator.rk4_step = 1e-3;
   h.t_end = 1.0;
   const Run rk_accel = run(h);

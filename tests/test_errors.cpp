@@ -244,9 +244,9 @@ TEST_CASE("A divergence is an IntegrationError: the qdd that a direct call refus
     CHECK_THROWS_AS(cv.integrate(0.0, x0, {0.0, 0.1}, [](double, const VecX&) {}), NonFiniteStateError);
   }
   SECTION("Simulator step, RK4 and CVODE; the state stays at the last good one") {
-    for (const SimulatorMethod method : {SimulatorMethod::kRk4, SimulatorMethod::kCvode}) {
+    for (const IntegratorMethod method : {IntegratorMethod::kRk4, IntegratorMethod::kCvodeBdf}) {
       SimulatorOptions o;
-      o.method = method;
+      o.integrator.method = method;
       Simulator sim(m, x0.head<kNq>(), x0.tail<kNq>(), o);
       sim.setTorques(huge);
       CHECK_THROWS_AS(sim.step(0.01), IntegrationError);
@@ -287,7 +287,7 @@ TEST_CASE("A sweep run's summary names the failure of a real run: gimbal lock, a
   s.t_end = 0.1;
   s.dt_out = 0.01;
   s.qd0 = hoverRates();
-  s.integrator.kind = IntegratorKind::kRk4;
+  s.integrator.method = IntegratorMethod::kRk4;
 
   SECTION("the pitch crosses +90 deg (a root of the gimbal-lock check)") {
     s.q0[kPitch] = 1.5;
@@ -303,7 +303,7 @@ TEST_CASE("A sweep run's summary names the failure of a real run: gimbal lock, a
     CHECK_THAT(r.reason, StartsWith("non-finite ") && Contains("_ddot at t = 0 s"));
   }
   SECTION("CVODE with max_steps 1") {
-    s.integrator.kind = IntegratorKind::kCvodeBdf;
+    s.integrator.method = IntegratorMethod::kCvodeBdf;
     s.integrator.max_steps = 1;
     s.torques.channel[0].offset = 0.01;
     const RunSummary r = summarizeRun(s);

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -130,6 +131,25 @@ TEST_CASE("acuav simulate: rk4, cvode-adams and a scenario FILE run, the open-lo
       CHECK(t.rows.back()[c] != t.rows.front()[c]);
     }
   }
+}
+
+TEST_CASE("acuav simulate: --jacobian takes the names of the scenario file and their short forms, "
+          "difference-quotient = dq and scaled-difference-quotient = scaled-dq bit for bit (identity)",
+          "[sim][cli]") {
+  if (!haveCli()) return;
+  auto csvOf = [](const std::string& jacobian) {
+    const fs::path out = workDir() / ("jac_" + jacobian + ".csv");
+    const Run r = simulate("--scenario open-loop --t-end 0.5 --jacobian " + jacobian + " --out '" + out.string() + "'");
+    INFO(jacobian << ": " << r.err);
+    REQUIRE(r.status == 0);
+    std::ifstream in(out);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::string dq = csvOf("dq"), scaled = csvOf("scaled-dq");
+  CHECK(!dq.empty());
+  CHECK(csvOf("difference-quotient") == dq);
+  CHECK(csvOf("scaled-difference-quotient") == scaled);
+  CHECK(scaled != dq);  // another Newton matrix: other steps, other rounding
 }
 
 TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", "[sim][cli]") {

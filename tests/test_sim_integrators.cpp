@@ -342,7 +342,9 @@ TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops between (acos(1e-6)
   }
   SECTION("Simulator (RK4, step(0.01) at a time)") {
     const VecX x0 = pitchSpin();
-    Simulator sim(model, x0.head<kNq>(), x0.tail<kNq>(), SimulatorOptions{SimulatorMethod::kRk4, LoadOptions::none()});
+    SimulatorOptions so;
+    so.integrator.method = IntegratorMethod::kRk4;
+    Simulator sim(model.withLoads(LoadOptions::none()), x0.head<kNq>(), x0.tail<kNq>(), so);
     bool threw = false;
     try {
       while (sim.t() < 1.0) sim.step(0.01);

@@ -58,7 +58,7 @@ TEST_CASE("runScenario: the metrics come from the integration, not the rows: dt_
   CHECK(a.integration.stats.steps == b.integration.stats.steps);
 
   acuav::Scenario rk = acuav::io::loadScenario(scenarioPath("altitude_yaw"));
-  rk.integrator.kind = acuav::IntegratorKind::kRk4;
+  rk.integrator.method = acuav::IntegratorMethod::kRk4;
   rk.integrator.rk4_step = 2e-3;
   rk.t_end = 3.0;
   acuav::Scenario rk_coarse = rk;
@@ -120,20 +120,20 @@ TEST_CASE("Scenario loader: a setting the chosen integrator does not read is rej
 TEST_CASE("integrator.jacobian: the file's choice reaches CVODE, and unset, closed loop takes the scaled "
           "difference quotients (20 RHS per Jacobian) and open loop CVODE's (identity of the counters)",
           "[io][runner][jacobian]") {
-  using acuav::JacobianKind;
+  using acuav::JacobianMethod;
   nlohmann::json cl = scenarioJson("altitude_yaw");
   cl["time"]["t_end"] = 1.0;
   const acuav::Scenario closed = fromJson(cl);
-  CHECK(closed.integrator.jacobian == JacobianKind::kAuto);
-  CHECK(acuav::effectiveJacobian(closed.integrator, true) == JacobianKind::kScaledDifferenceQuotient);
-  CHECK(acuav::effectiveJacobian(closed.integrator, false) == JacobianKind::kDifferenceQuotient);
+  CHECK(closed.integrator.jacobian == JacobianMethod::kAuto);
+  CHECK(acuav::effectiveJacobian(closed.integrator, true) == JacobianMethod::kScaledDifferenceQuotient);
+  CHECK(acuav::effectiveJacobian(closed.integrator, false) == JacobianMethod::kDifferenceQuotient);
   const acuav::ScenarioResult a = acuav::runScenario(closed);
   // Every Jacobian of acuav's difference quotients costs exactly kNx right-hand sides.
   CHECK(a.integration.stats.jacobian_evals > 0);
   CHECK(a.integration.stats.rhs_evals_jacobian == acuav::kNx * a.integration.stats.jacobian_evals);
   cl["integrator"]["jacobian"] = "difference-quotient";
   const acuav::Scenario cvode_dq = fromJson(cl);
-  CHECK(cvode_dq.integrator.jacobian == JacobianKind::kDifferenceQuotient);
+  CHECK(cvode_dq.integrator.jacobian == JacobianMethod::kDifferenceQuotient);
   const acuav::ScenarioResult b = acuav::runScenario(cvode_dq);
   CHECK(b.integration.stats.jacobian_evals > 0);
   CHECK(b.integration.stats.rhs_evals_jacobian == acuav::kNx * b.integration.stats.jacobian_evals);
@@ -150,7 +150,7 @@ TEST_CASE("integrator.jacobian: the file's choice reaches CVODE, and unset, clos
     CHECK(std::abs(a.metrics.at(k) - b.metrics.at(k)) <= 1e-7);
   }
   cl["integrator"]["jacobian"] = "scaled-difference-quotient";
-  CHECK(fromJson(cl).integrator.jacobian == JacobianKind::kScaledDifferenceQuotient);
+  CHECK(fromJson(cl).integrator.jacobian == JacobianMethod::kScaledDifferenceQuotient);
   cl["integrator"]["jacobian"] = "scaled";
   CHECK_THROWS_WITH(fromJson(cl), Contains("field 'integrator.jacobian'") && Contains("scaled-difference-quotient"));
 }

@@ -35,10 +35,17 @@ struct Start {
   }
 };
 
-CvodeOptions tightCvode() {
-  CvodeOptions o;
+/// CVODE BDF at rtol 1e-10, atol 1e-12, as the Simulator's options and as CvodeIntegrator's.
+IntegratorOptions tightCvode() {
+  IntegratorOptions o;
   o.rtol = 1e-10;
   o.atol = 1e-12;
+  return o;
+}
+/// RK4 with the default 1 ms substeps.
+SimulatorOptions rk4Simulator() {
+  SimulatorOptions o;
+  o.integrator.method = IntegratorMethod::kRk4;
   return o;
 }
 
@@ -59,12 +66,11 @@ TEST_CASE("Simulator with CVODE, constant input, 100 steps of 10 ms: the traject
           "[sim][simulator][cvode]") {
   const Start s;
   SimulatorOptions so;
-  so.method = SimulatorMethod::kCvode;
-  so.cvode = tightCvode();
+  so.integrator = tightCvode();
   Simulator sim(s.m, s.q, s.qd, so);
   sim.setTorques(s.Q);
 
-  CvodeIntegrator<ConstantTorque> ref(s.m, ConstantTorque{s.Q}, tightCvode());
+  CvodeIntegrator<ConstantTorque> ref(s.m, ConstantTorque{s.Q}, cvodeOptions(tightCvode(), false));
   Trajectory tr;
   const IntegrationResult r = ref.integrate(0.0, stackState(s.q, s.qd), outputTimes(0, 1, 0.01), tr);
   double worst = 0;
@@ -96,8 +102,8 @@ TEST_CASE("Simulator with RK4: step(h) is Rk4Integrator::step bit for bit, and 2
           "[sim][simulator][rk4]") {
   const Start s;
   const double h = 1.0 / 1024;  // exact in binary: t = k h without rounding
-  SimulatorOptions so;
-  so.rk4_step = h;
+  SimulatorOptions so = rk4Simulator();
+  so.integrator.rk4_step = h;
   Simulator sim(s.m, s.q, s.qd, so);
   sim.setTorques(s.Q);
 
@@ -136,10 +142,9 @@ TEST_CASE("A sampled 100 Hz PD with an integral term: CVODE (reinitialised at ea
     return std::make_pair(sim.x(), sim.stats());
   };
   SimulatorOptions cv;
-  cv.method = SimulatorMethod::kCvode;
-  cv.cvode = tightCvode();
+  cv.integrator = tightCvode();
   const auto reinit = run(cv);
-  const auto rk = run(SimulatorOptions{});
+  const auto rk = run(rk4Simulator());
   std::printf("PD at 100 Hz, 1 s, rtol 1e-10: CVODE %ld steps (%ld restarts, %ld RHS); RK4 %ld steps\n",
               reinit.second.steps, reinit.second.restarts, reinit.second.totalRhsEvals(), rk.second.steps);
   CHECK((reinit.first - rk.first).head<8>().cwiseAbs().maxCoeff() <= kCrossIntegrator);
@@ -161,18 +166,17 @@ TEST_CASE("Simulator refuses bad input with one-line messages naming the value",
   VecQ<double> q = s.q;
   q[kPhi2] = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_WITH(Simulator(s.m, q, s.qd), Contains("q0[6] (phi2)"));
-  SimulatorOptions so;
-  so.rk4_step = 0;
+  SimulatorOptions so = rk4Simulator();
+  so.integrator.rk4_step = 0;
   CHECK_THROWS_WITH(Simulator(s.m, s.q, s.qd, so), Contains("rk4_step"));
   so = SimulatorOptions{};
-  so.method = SimulatorMethod::kCvode;
-  so.cvode.jacobian = CvodeJacobian::kExact;
-  CHECK_THROWS_WITH(Simulator(s.m, s.q, s.qd, so), Contains("cvode.jacobian"));
+  so.integrator.jacobian = JacobianMethod::kExact;
+  CHECK_THROWS_WITH(Simulator(s.m, s.q, s.qd, so), Contains("integrator.jacobian"));
 
   // A step that fails (the state diverges) leaves t, q, qd at their last good values.
-  for (const SimulatorMethod method : {SimulatorMethod::kRk4, SimulatorMethod::kCvode}) {
+  for (const IntegratorMethod method : {IntegratorMethod::kRk4, IntegratorMethod::kCvodeBdf}) {
     SimulatorOptions o;
-    o.method = method;
+    o.integrator.method = method;
     Simulator blow(s.m, s.q, s.qd, o);
     blow.step(0.01);
     const VecX before = blow.x();
@@ -189,10 +193,10 @@ TEST_CASE("Simulator accessors: qdd() and reactions() equal the dense 30x30 solv
           "held Q (independent formulation), setState() continues like a fresh Simulator from that state "
           "(time invariance), and a dt below the resolution of t is refused", "[sim][simulator]") {
   const Start s;
-  for (const SimulatorMethod method : {SimulatorMethod::kRk4, SimulatorMethod::kCvode}) {
+  for (const IntegratorMethod method : {IntegratorMethod::kRk4, IntegratorMethod::kCvodeBdf}) {
     SimulatorOptions o;
-    o.method = method;
-    o.cvode = tightCvode();
+    o.integrator = tightCvode();
+    o.integrator.method = method;
     Simulator sim(s.m, s.q, s.qd, o);
     sim.setTorques(s.Q);
     sim.step(0.01);

@@ -27,18 +27,11 @@ template <int N> Eigen::Matrix<double, N, 1> vectorArg(const py::handle& obj, co
   return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
 }
 
-SimulatorMethod methodOf(const std::string& integrator, CvodeMethod& cvode_method) {
-  if (integrator == "rk4") return SimulatorMethod::kRk4;
-  if (integrator == "cvode-bdf") {
-    cvode_method = CvodeMethod::kBdf;
-    return SimulatorMethod::kCvode;
-  }
-  if (integrator == "cvode-adams") {
-    cvode_method = CvodeMethod::kAdams;
-    return SimulatorMethod::kCvode;
-  }
-  throw py::value_error("integrator: expected \"cvode-bdf\", \"cvode-adams\" or \"rk4\", got \"" +
-                        integrator + "\"");
+/// The method of a name of the one table (integration/options.hpp), as scenario files and the CLI take it.
+IntegratorMethod methodOf(const std::string& integrator) {
+  if (const auto m = parseIntegratorMethod(integrator)) return *m;
+  throw py::value_error("integrator: expected one of " + acuav::detail::optionChoices(kIntegratorMethodNames, false) +
+                        ", got \"" + integrator + "\"");
 }
 
 /// The Simulator and a guard against two Python threads stepping it at once (the GIL is
@@ -80,18 +73,18 @@ one).)")
                        const std::string& integrator, const py::handle& loads, double t0,
                        double rk4_step, double rtol, double atol, double max_step) {
              SimulatorOptions o;
-             o.method = methodOf(integrator, o.cvode.method);
+             o.integrator.method = methodOf(integrator);
              o.t0 = t0;
-             o.rk4_step = rk4_step;
-             o.cvode.rtol = rtol;
-             o.cvode.atol = atol;
-             o.cvode.max_step = max_step;
+             o.integrator.rk4_step = rk4_step;
+             o.integrator.rtol = rtol;
+             o.integrator.atol = atol;
+             o.integrator.max_step = max_step;
              return new PySimulator(modelWithLoads(model, loads), vectorArg<kNq>(q0, "q0"), vectorArg<kNq>(qd0, "qd0"), o);
            }),
-           py::arg("model"), py::arg("q0"), py::arg("qd0"), py::arg("integrator") = "cvode-bdf",
+           py::arg("model"), py::arg("q0"), py::arg("qd0"), py::arg("integrator") = integratorMethodName(IntegratorOptions{}.method),
            py::kw_only(), py::arg("loads") = py::none(), py::arg("t0") = 0.0,
-           py::arg("rk4_step") = 1e-3, py::arg("rtol") = CvodeOptions{}.rtol,
-           py::arg("atol") = CvodeOptions{}.atol, py::arg("max_step") = CvodeOptions{}.max_step)
+           py::arg("rk4_step") = IntegratorOptions{}.rk4_step, py::arg("rtol") = IntegratorOptions{}.rtol,
+           py::arg("atol") = IntegratorOptions{}.atol, py::arg("max_step") = IntegratorOptions{}.max_step)
       .def(
           "step",
           [](PySimulator& self, const py::handle& tau, double dt) {
@@ -134,7 +127,7 @@ one).)")
         std::ostringstream os;
         os.precision(17);
         os << "acuav.Simulator(t=" << s.sim.t() << ", integrator="
-           << (s.sim.options().method == SimulatorMethod::kRk4 ? "rk4" : "cvode") << ")";
+           << integratorMethodName(s.sim.options().integrator.method) << ")";
         return os.str();
       });
 }

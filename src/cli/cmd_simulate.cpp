@@ -117,8 +117,8 @@ std::string legPeaksLine(const LegPeaks& p) {
 struct RunOverrides {
   std::optional<double> t_end, dt_out, rtol, atol, rk4_step;
   std::optional<long> max_steps, max_total_steps;
-  std::optional<IntegratorKind> kind;
-  std::optional<JacobianKind> jacobian;
+  std::optional<IntegratorMethod> kind;  ///< --integrator
+  std::optional<JacobianMethod> jacobian;
 
   explicit RunOverrides(const SimulateArgs& a) {
     auto positive = [](const char* flag, const std::string& text) {
@@ -142,16 +142,16 @@ struct RunOverrides {
     if (!a.max_steps.empty()) max_steps = count("--max-steps", a.max_steps);
     if (!a.max_total_steps.empty()) max_total_steps = count("--max-total-steps", a.max_total_steps);
     if (!a.integrator.empty()) {
-      if (a.integrator == "cvode-bdf") kind = IntegratorKind::kCvodeBdf;
-      else if (a.integrator == "cvode-adams") kind = IntegratorKind::kCvodeAdams;
-      else if (a.integrator == "rk4") kind = IntegratorKind::kRk4;
-      else throw UsageError("--integrator: expected cvode-bdf, cvode-adams or rk4, got '" + a.integrator + "'");
+      kind = parseIntegratorMethod(a.integrator);
+      if (!kind)
+        throw UsageError("--integrator: expected one of " + acuav::detail::optionChoices(kIntegratorMethodNames, false) +
+                         ", got '" + a.integrator + "'");
     }
     if (!a.jacobian.empty()) {
-      if (a.jacobian == "exact") jacobian = JacobianKind::kExact;
-      else if (a.jacobian == "dq") jacobian = JacobianKind::kDifferenceQuotient;
-      else if (a.jacobian == "scaled-dq") jacobian = JacobianKind::kScaledDifferenceQuotient;
-      else throw UsageError("--jacobian: expected dq, scaled-dq or exact, got '" + a.jacobian + "'");
+      jacobian = parseJacobianMethod(a.jacobian);
+      if (!jacobian)
+        throw UsageError("--jacobian: expected one of " + acuav::detail::optionChoices(kJacobianMethodNames, true) +
+                         ", got '" + a.jacobian + "'");
     }
   }
 
@@ -163,10 +163,10 @@ struct RunOverrides {
       s.t_end = *t_end;
     }
     if (dt_out) s.dt_out = *dt_out;
-    IntegratorSettings& I = s.integrator;
-    if (kind) I.kind = *kind;
-    const bool rk4 = I.kind == IntegratorKind::kRk4;
-    const std::string method = std::string(integratorName(I.kind)) + (kind ? " (--integrator)" : " (the scenario's integrator.method)");
+    IntegratorOptions& I = s.integrator;
+    if (kind) I.method = *kind;
+    const bool rk4 = I.method == IntegratorMethod::kRk4;
+    const std::string method = std::string(integratorMethodName(I.method)) + (kind ? " (--integrator)" : " (the scenario's integrator.method)");
     auto cvodeOnly = [&](const char* flag, bool given) {
       if (given && rk4) throw UsageError(std::string(flag) + ": only for the CVODE integrators; the integrator is " + method);
     };
@@ -181,26 +181,26 @@ struct RunOverrides {
     if (max_steps) I.max_steps = *max_steps;
     if (max_total_steps) I.max_total_steps = *max_total_steps;
     if (jacobian) I.jacobian = *jacobian;
-    if (s.controller && I.jacobian == JacobianKind::kExact && !rk4)
+    if (s.controller && I.jacobian == JacobianMethod::kExact && !rk4)
       throw UsageError("--jacobian exact: not available in closed loop (the controller is not differentiated); use "
                        "scaled-dq (the default) or dq");
   }
 };
 
 /// The Newton matrix in the report's words.
-const char* jacobianLabel(JacobianKind k) {
+const char* jacobianLabel(JacobianMethod k) {
   switch (k) {
-    case JacobianKind::kExact: return "exact";
-    case JacobianKind::kScaledDifferenceQuotient: return "scaled difference quotients";
+    case JacobianMethod::kExact: return "exact";
+    case JacobianMethod::kScaledDifferenceQuotient: return "scaled difference quotients";
     default: return "CVODE's difference quotients";
   }
 }
 
 /// The integrator's name and settings, for the report; RK4 says the step it takes.
 std::string integratorLabel(const Scenario& s) {
-  const IntegratorSettings& I = s.integrator;
-  std::string label = integratorName(I.kind);
-  if (I.kind == IntegratorKind::kRk4) {
+  const IntegratorOptions& I = s.integrator;
+  std::string label = integratorMethodName(I.method);
+  if (I.method == IntegratorMethod::kRk4) {
     const double used = rk4StepUsed(s);
     if (used == I.rk4_step) return label + " (step " + shortNum(I.rk4_step) + " s)";
     return label + " (step " + shortNum(I.rk4_step) + " s requested; steps of at most " + shortNum(used) +
@@ -382,15 +382,17 @@ const CommandRegistrar kSimulateRegistrar{Command{
                      "output interval [s] (default: the scenario's time.dt_out); the metrics do not depend on it")
           ->type_name("DT");
       sub.add_option("--integrator", a->integrator, "cvode-bdf (default), cvode-adams or rk4")
-          ->type_name("cvode-bdf|cvode-adams|rk4");
+          ->type_name(acuav::detail::optionChoices(kIntegratorMethodNames, false));
       sub.add_option("--rtol", a->rtol, "CVODE only: relative tolerance (default: scenario, else 1e-8)")->type_name("R");
       sub.add_option("--atol", a->atol, "CVODE only: absolute tolerance (default: scenario, else 1e-10)")->type_name("A");
       sub.add_option("--jacobian", a->jacobian,
-                     "CVODE only: Newton matrix (default: the scenario's integrator.jacobian, else scaled-dq "
-                     "in closed loop and dq in open loop); dq = CVODE's difference quotients, scaled-dq = "
-                     "acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = automatic "
-                     "differentiation (open loop only)")
-          ->type_name("dq|scaled-dq|exact");
+                     "CVODE only: Newton matrix (default: the scenario's integrator.jacobian, else "
+                     "scaled-difference-quotient in closed loop and difference-quotient in open loop); "
+                     "difference-quotient (dq) = CVODE's difference quotients, scaled-difference-quotient "
+                     "(scaled-dq) = acuav's, increments sqrt(eps) max(|x_j|, 1) (docs/scenarios.md), exact = "
+                     "automatic differentiation (open loop only); the names of the scenario file's "
+                     "integrator.jacobian")
+          ->type_name(acuav::detail::optionChoices(kJacobianMethodNames, true));
       sub.add_option("--max-steps", a->max_steps, "CVODE only: steps per output interval (default 500000)")->type_name("N");
       sub.add_option("--max-total-steps", a->max_total_steps,
                      "step budget of the whole run (default: the scenario's integrator.max_total_steps, else " +

@@ -26,6 +26,7 @@
 
 #include "acuav/dynamics/direct_dynamics.hpp"
 #include "acuav/dynamics/reduced_split.hpp"
+#include "acuav/integration/options.hpp"
 #include "acuav/state.hpp"
 
 namespace acuav {
@@ -93,14 +94,6 @@ class NonFiniteStateError : public IntegrationError {
   bool rate_;
 };
 
-/// The default step budget of one run (CvodeOptions, Rk4Options, IntegratorSettings::
-/// max_total_steps): the steps allowed over the whole run, whatever the output interval. The
-/// largest count of a shipped scenario is 15 000 (RK4 at 1 ms over 15 s; CVODE: 1 001,
-/// docs/scenarios.md, "Step budget"), so a run that needs 13 times that has diverged or was
-/// given a step far too small: it fails (StepBudgetError), or, where the count is known before
-/// the run (RK4: duration / step; CVODE with max_step: duration / max_step), it is refused up
-/// front.
-constexpr long kDefaultMaxTotalSteps = 200000;
 
 /// A run used up its step budget (max_total_steps): it stops there with this error.
 class StepBudgetError : public IntegrationError {

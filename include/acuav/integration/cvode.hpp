@@ -109,6 +109,24 @@ struct CvodeOptions {
   bool optimized_kernels = true;
 };
 
+/// The CVODE options of an IntegratorOptions (method, tolerances, step limits, Jacobian) in
+/// closed or open loop (effectiveJacobian()); the other fields keep their defaults.
+inline CvodeOptions cvodeOptions(const IntegratorOptions& s, bool closed_loop) {
+  CvodeOptions o;
+  o.method = s.method == IntegratorMethod::kCvodeAdams ? CvodeMethod::kAdams : CvodeMethod::kBdf;
+  o.rtol = s.rtol;
+  o.atol = s.atol;
+  o.max_steps = s.max_steps;
+  o.max_total_steps = s.max_total_steps;
+  o.max_step = s.max_step;
+  switch (effectiveJacobian(s, closed_loop)) {
+    case JacobianMethod::kExact: o.jacobian = CvodeJacobian::kExact; break;
+    case JacobianMethod::kScaledDifferenceQuotient: o.jacobian = CvodeJacobian::kScaledDifferenceQuotient; break;
+    default: o.jacobian = CvodeJacobian::kDifferenceQuotient; break;
+  }
+  return o;
+}
+
 namespace detail {
 /// CVODE's name of a return flag ("CV_TOO_MUCH_WORK"). CVodeGetReturnFlagName() returns
 /// malloc'ed memory (SUNDIALS documentation); it is freed here, or LeakSanitizer reports it.

@@ -35,6 +35,14 @@ struct Rk4Options {
   long max_total_steps = kDefaultMaxTotalSteps;  ///< steps allowed over one integrate() (> 0)
 };
 
+/// The RK4 options of an IntegratorOptions (rk4_step, max_total_steps).
+inline Rk4Options rk4Options(const IntegratorOptions& s) {
+  Rk4Options o;
+  o.step = s.rk4_step;
+  o.max_total_steps = s.max_total_steps;
+  return o;
+}
+
 /// \tparam Actuation callable `VecTau<double>(double t, const VecQ<double>& q, const VecQ<double>& qd)`.
 template <typename Actuation>
 class Rk4Integrator {

@@ -5,7 +5,7 @@
 ///        step(). Needs `acuav::cvode` (SUNDIALS) like cvode.hpp.
 ///
 /// \code
-///   acuav::SimulatorOptions opt;                         // RK4, 1 ms substeps
+///   acuav::SimulatorOptions opt;                         // CVODE BDF; opt.integrator.method = kRk4: 1 ms substeps
 ///   acuav::Simulator sim(model, q0, qd0, opt);
 ///   while (sim.t() < 10.0) {
 ///     sim.setTorques(myController(sim.t(), sim.q(), sim.qd()));   // 100 Hz
@@ -37,7 +37,7 @@
 /// restarts CVODE).
 ///
 /// Budgets and gimbal lock: each step(dt) is a run of duration dt with a step budget of
-/// SimulatorOptions::max_total_steps. RK4 refuses a dt that needs more substeps; CVODE stops
+/// SimulatorOptions::integrator.max_total_steps. RK4 refuses a dt that needs more substeps; CVODE stops
 /// with StepBudgetError. A step(dt) whose state crosses pitch = +-90 deg (the root of
 /// detail::gimbalLockRoot()) throws SingularConfigurationError at the crossing's time
 /// (CVODE: its rootfinding; RK4: a sign change over a substep, located on the substep's
@@ -57,22 +57,14 @@
 
 namespace acuav {
 
-/// The integrator of a Simulator.
-enum class SimulatorMethod {
-  kRk4,   ///< classical RK4 with a fixed substep (SimulatorOptions::rk4_step)
-  kCvode  ///< CVODE (SimulatorOptions::cvode), one solver run across steps
-};
-
 struct SimulatorOptions {
-  SimulatorMethod method = SimulatorMethod::kRk4;
-  double t0 = 0;            ///< initial time [s]
-  /// Largest RK4 substep [s]: step(dt) takes n = ceil(dt / rk4_step) equal substeps of dt / n
-  /// (one substep when dt == rk4_step).
-  double rk4_step = 1e-3;
-  /// Steps allowed per step(dt) call (RK4 substeps, CVODE steps); > 0.
-  long max_total_steps = kDefaultMaxTotalSteps;
-  CvodeOptions cvode{};     ///< CVODE's options (difference-quotient Jacobian only; its
-                            ///< max_total_steps is replaced by the one above)
+  /// The integrator and its settings: the type, names and defaults of a scenario's "integrator"
+  /// block (integration/options.hpp; default cvode-bdf). For RK4, rk4_step is the largest
+  /// substep: step(dt) takes n = ceil(dt / rk4_step) equal substeps of dt / n (one substep when
+  /// dt == rk4_step). max_total_steps is the budget of each step(dt) call (RK4 substeps, CVODE
+  /// steps). The Jacobian is a difference quotient (kAuto: CVODE's; kExact is refused).
+  IntegratorOptions integrator{};
+  double t0 = 0;  ///< initial time [s]
 };
 
 /// A plant simulation that is stepped by the caller. Movable, not copyable.
@@ -85,23 +77,22 @@ class Simulator {
             const SimulatorOptions& opts = {})
       : opts_(opts) {
     detail::requireOption(opts.t0, "t0", false);
-    detail::requireOption(opts.rk4_step, "rk4_step", true);
-    detail::requireStepBudget(opts.max_total_steps, "max_total_steps");
+    detail::requireOption(opts.integrator.rk4_step, "rk4_step", true);
+    detail::requireStepBudget(opts.integrator.max_total_steps, "max_total_steps");
     detail::requireFinite(q0, "q0");
     detail::requireFinite(qd0, "qd0");
-    if (opts.method == SimulatorMethod::kCvode && opts.cvode.jacobian == CvodeJacobian::kExact)
+    const bool rk4 = opts.integrator.method == IntegratorMethod::kRk4;
+    if (!rk4 && opts.integrator.jacobian == JacobianMethod::kExact)
       throw InvalidInputError(
-          "cvode.jacobian: the Simulator uses difference-quotient Jacobians (kExact needs "
+          "integrator.jacobian: the Simulator uses difference-quotient Jacobians (kExact needs "
           "CvodeIntegrator with acuav::useExactJacobian)");
     t_ = opts.t0;
     x_ = stackState(q0, qd0);
-    if (opts.method == SimulatorMethod::kRk4)
-      rk4_ = std::make_unique<Rk4Integrator<ConstantTorque>>(model, ConstantTorque{}, Rk4Options{opts.rk4_step});
-    else {
-      CvodeOptions cvode = opts.cvode;
-      cvode.max_total_steps = opts.max_total_steps;
-      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{}, cvode);
-    }
+    if (rk4)
+      rk4_ = std::make_unique<Rk4Integrator<ConstantTorque>>(model, ConstantTorque{}, rk4Options(opts.integrator));
+    else
+      cvode_ = std::make_unique<CvodeIntegrator<ConstantTorque>>(model, ConstantTorque{},
+                                                                 cvodeOptions(opts.integrator, false));
   }
 
   /// The torques Q = [T1c3, Tc22, T233, T243] held over the next steps (default 0).
@@ -128,9 +119,9 @@ class Simulator {
       throw InvalidInputError(os.str());
     }
     if (rk4_) {
-      detail::requireStepCount(dt, opts_.rk4_step, opts_.max_total_steps, "rk4_step");
+      detail::requireStepCount(dt, opts_.integrator.rk4_step, opts_.integrator.max_total_steps, "rk4_step");
       rk4_->actuation().Q = Q_;
-      const double n = std::ceil(dt / opts_.rk4_step * (1 - 1e-12));
+      const double n = std::ceil(dt / opts_.integrator.rk4_step * (1 - 1e-12));
       const long substeps = n < 1 ? 1 : static_cast<long>(n);
       VecX x = x_;
       double t = t_;

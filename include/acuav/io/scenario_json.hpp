@@ -46,8 +46,8 @@ using ScenarioReader = JsonReader<ScenarioError>;
 
 // The scenario types live in scenario/scenario.hpp; these names keep io:: spellings working.
 using acuav::EventSettings;
-using acuav::IntegratorKind;
-using acuav::IntegratorSettings;
+using acuav::IntegratorMethod;
+using acuav::IntegratorOptions;
 using acuav::integratorName;
 using acuav::Scenario;
 using acuav::TorqueProfile;
@@ -424,9 +424,9 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
                        {"method", "rtol", "atol", "max_steps", "max_total_steps", "max_step", "rk4_step", "jacobian"});
     auto& I = s.integrator;
     if (in.contains("method")) {
-      const std::string m = r.choice(in["method"], "integrator.method", {"cvode-bdf", "cvode-adams", "rk4"});
-      I.kind = m == "cvode-bdf" ? IntegratorKind::kCvodeBdf
-               : m == "cvode-adams" ? IntegratorKind::kCvodeAdams : IntegratorKind::kRk4;
+      const std::optional<IntegratorMethod> m = parseIntegratorMethod(r.string(in["method"], "integrator.method"));
+      if (!m) r.choice(in["method"], "integrator.method", acuav::detail::optionNames(kIntegratorMethodNames));
+      I.method = *m;
     }
     if (in.contains("rtol")) I.rtol = r.positive(in["rtol"], "integrator.rtol");
     if (in.contains("atol")) I.atol = r.positive(in["atol"], "integrator.atol");
@@ -439,11 +439,9 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
     }
     if (in.contains("rk4_step")) I.rk4_step = r.positive(in["rk4_step"], "integrator.rk4_step");
     if (in.contains("jacobian")) {
-      const std::string jk = r.choice(in["jacobian"], "integrator.jacobian",
-                                      {"difference-quotient", "scaled-difference-quotient", "exact"});
-      I.jacobian = jk == "exact" ? JacobianKind::kExact
-                   : jk == "scaled-difference-quotient" ? JacobianKind::kScaledDifferenceQuotient
-                                                        : JacobianKind::kDifferenceQuotient;
+      const std::optional<JacobianMethod> jk = parseJacobianMethod(r.string(in["jacobian"], "integrator.jacobian"));
+      if (!jk) r.choice(in["jacobian"], "integrator.jacobian", acuav::detail::optionNames(kJacobianMethodNames));
+      I.jacobian = *jk;
     }
   }
 
@@ -470,14 +468,14 @@ inline Scenario scenarioFromJson(const nlohmann::json& j, const std::string& sou
   // A setting that only one kind of integrator reads, given for the other, is rejected.
   if (j.contains("integrator")) {
     const auto& in = j["integrator"];
-    const bool rk4 = s.integrator.kind == IntegratorKind::kRk4;
+    const bool rk4 = s.integrator.method == IntegratorMethod::kRk4;
     for (const char* k : {"rtol", "atol", "max_steps", "max_step", "jacobian"})
       if (rk4 && in.contains(k))
         r.fail(std::string("integrator.") + k, "only for the CVODE methods; the method is \"rk4\" (remove it)");
     if (!rk4 && in.contains("rk4_step"))
-      r.fail("integrator.rk4_step", std::string("only for \"rk4\"; the method is \"") + integratorName(s.integrator.kind) +
+      r.fail("integrator.rk4_step", std::string("only for \"rk4\"; the method is \"") + integratorMethodName(s.integrator.method) +
                                         "\" (remove it)");
-    if (s.controller && s.integrator.jacobian == JacobianKind::kExact)
+    if (s.controller && s.integrator.jacobian == JacobianMethod::kExact)
       r.fail("integrator.jacobian", "\"exact\" is not available in closed loop (the controller is not "
                                     "differentiated); use \"scaled-difference-quotient\" (the default) or "
                                     "\"difference-quotient\"");

@@ -2,7 +2,7 @@
 /// \brief runScenario(): runs one Scenario (scenario.hpp), open or closed loop, with the
 ///        integrator its settings ask for, streams the output rows to an observer and returns
 ///        the metrics, computed from a fixed sampling grid of the integration (not from the
-///        rows). The one place that turns IntegratorSettings into CvodeOptions / Rk4Options.
+///        rows). The one place that turns IntegratorOptions into CvodeOptions / Rk4Options.
 ///        With acuav::cvode (which defines ACUAV_HAVE_CVODE) it runs CVODE too; without it,
 ///        RK4 only. Writes no files.
 ///
@@ -67,34 +67,6 @@ class ScenarioRunError : public Error {
   IntegratorStats stats_;
 };
 
-#if defined(ACUAV_HAVE_CVODE)
-/// The CVODE options of an integrator block (method, tolerances, step limits, Jacobian) in closed
-/// or open loop (effectiveJacobian()).
-inline CvodeOptions cvodeOptions(const IntegratorSettings& s, bool closed_loop) {
-  CvodeOptions o;
-  o.method = s.kind == IntegratorKind::kCvodeAdams ? CvodeMethod::kAdams : CvodeMethod::kBdf;
-  o.rtol = s.rtol;
-  o.atol = s.atol;
-  o.max_steps = s.max_steps;
-  o.max_total_steps = s.max_total_steps;
-  o.max_step = s.max_step;
-  switch (effectiveJacobian(s, closed_loop)) {
-    case JacobianKind::kExact: o.jacobian = CvodeJacobian::kExact; break;
-    case JacobianKind::kScaledDifferenceQuotient: o.jacobian = CvodeJacobian::kScaledDifferenceQuotient; break;
-    default: o.jacobian = CvodeJacobian::kDifferenceQuotient; break;
-  }
-  return o;
-}
-#endif
-
-/// The RK4 options of an integrator block.
-inline Rk4Options rk4Options(const IntegratorSettings& s) {
-  Rk4Options o;
-  o.step = s.rk4_step;
-  o.max_total_steps = s.max_total_steps;
-  return o;
-}
-
 /// The largest RK4 step a run of `s` takes: rk4_step, or dt_out when the rows are closer (a
 /// step is cut to land on each output time).
 inline double rk4StepUsed(const Scenario& s) {
@@ -104,7 +76,7 @@ inline double rk4StepUsed(const Scenario& s) {
 /// The metrics' sampling interval of `s`: Scenario::metrics_dt, for RK4 rounded to a whole number
 /// of steps (so that the samples fall on the step grid and do not change the steps).
 inline double metricsInterval(const Scenario& s) {
-  if (s.integrator.kind != IntegratorKind::kRk4) return s.metrics_dt;
+  if (s.integrator.method != IntegratorMethod::kRk4) return s.metrics_dt;
   const double h = s.integrator.rk4_step;
   const double n = std::max(1.0, std::round(s.metrics_dt / h));
   return n * h;
@@ -118,9 +90,9 @@ inline double metricsInterval(const Scenario& s) {
 inline void validateScenario(const Scenario& s) {
   (void)outputTimes(s.t0, s.t_end, s.dt_out);  // t0, t_end finite, t_end >= t0, dt_out > 0
   detail::requireOption(s.metrics_dt, "metrics_dt", true);
-  const IntegratorSettings& I = s.integrator;
+  const IntegratorOptions& I = s.integrator;
   detail::requireStepBudget(I.max_total_steps, "integrator.max_total_steps");
-  if (I.kind == IntegratorKind::kRk4) {
+  if (I.method == IntegratorMethod::kRk4) {
     detail::requireOption(I.rk4_step, "integrator.rk4_step", true);
     const bool rows = s.dt_out < I.rk4_step;  // each step ends on an output time
     detail::requireStepCount(s.t_end - s.t0, rk4StepUsed(s), I.max_total_steps,
@@ -132,14 +104,14 @@ inline void validateScenario(const Scenario& s) {
     if (!s.torques.empty())
       throw InvalidInputError("scenario '" + s.name + "': torques: a closed-loop scenario takes its torques "
                                   "from the controller; leave the torque schedule empty");
-    if (s.integrator.jacobian == JacobianKind::kExact && s.integrator.kind != IntegratorKind::kRk4)
+    if (s.integrator.jacobian == JacobianMethod::kExact && s.integrator.method != IntegratorMethod::kRk4)
       throw InvalidInputError("scenario '" + s.name + "': integrator.jacobian \"exact\": not available in "
                                   "closed loop (the controller is not differentiated); use difference quotients");
     detail::requireOption(s.controller->mass_scale, "controller mass_scale", true);
   }
 #if !defined(ACUAV_HAVE_CVODE)
-  if (s.integrator.kind != IntegratorKind::kRk4)
-    throw InvalidInputError(std::string("integrator.method ") + integratorName(s.integrator.kind) +
+  if (s.integrator.method != IntegratorMethod::kRk4)
+    throw InvalidInputError(std::string("integrator.method ") + integratorMethodName(s.integrator.method) +
                                 ": this program was built without SUNDIALS (CVODE); use rk4");
 #endif
 }
@@ -173,7 +145,7 @@ inline std::vector<RunTime> runTimes(const std::vector<double>& rows, const std:
 
 template <typename Actuation, typename Run>
 auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
-  if (s.integrator.kind == IntegratorKind::kRk4) {
+  if (s.integrator.method == IntegratorMethod::kRk4) {
     Rk4Integrator<Actuation> sim(s.model, actuation, rk4Options(s.integrator));
     return run(sim);
   }
@@ -182,11 +154,11 @@ auto withIntegrator(const Scenario& s, const Actuation& actuation, Run&& run) {
   // The exact Jacobian is installed on request only (integration/cvode_jacobian.hpp); a closed
   // loop never asks for it (validateScenario refuses "exact" there).
   if constexpr (std::is_same_v<Actuation, std::decay_t<decltype(s.torques)>>) {
-    if (s.integrator.jacobian == JacobianKind::kExact) useExactJacobian(sim);
+    if (s.integrator.jacobian == JacobianMethod::kExact) useExactJacobian(sim);
   }
   return run(sim);
 #else
-  throw InvalidInputError(std::string("integrator.method ") + integratorName(s.integrator.kind) +
+  throw InvalidInputError(std::string("integrator.method ") + integratorMethodName(s.integrator.method) +
                               ": this program was built without SUNDIALS (CVODE); use rk4");
 #endif
 }
@@ -201,7 +173,7 @@ ScenarioResult runWith(const Scenario& s, const Actuation& actuation, std::vecto
       runTimes(rows, outputTimes(s.t0, s.t_end, res.metrics_dt), 1e-9 * std::min(s.dt_out, res.metrics_dt));
   std::vector<double> t_out(times.size());
   for (std::size_t i = 0; i < times.size(); ++i) t_out[i] = times[i].t;
-  if (s.integrator.kind == IntegratorKind::kRk4) res.rk4_step = rk4StepUsed(s);
+  if (s.integrator.method == IntegratorMethod::kRk4) res.rk4_step = rk4StepUsed(s);
   try {
     res.integration = withIntegrator(s, actuation, [&](auto& sim) {
       try {
@@ -234,7 +206,7 @@ ScenarioResult runWith(const Scenario& s, const Actuation& actuation, std::vecto
   } catch (const std::exception& e) {  // the integrator's set-up
     IntegratorStats stats;
     stats.t_reached = s.t0;
-    stats.fixed_step = s.integrator.kind == IntegratorKind::kRk4;
+    stats.fixed_step = s.integrator.method == IntegratorMethod::kRk4;
     throw ScenarioRunError(std::current_exception(), e.what(), stats);
   }
   // Rows, not samples: the integrator counted every call.

@@ -16,6 +16,7 @@
 #include "acuav/control/metrics.hpp"
 #include "acuav/dynamics/trim.hpp"
 #include "acuav/integration/common.hpp"
+#include "acuav/integration/options.hpp"
 #include "acuav/model.hpp"
 #include "acuav/state.hpp"
 
@@ -81,50 +82,6 @@ struct TorqueSchedule {
 };
 
 // ---- integrator and events -------------------------------------------------------------------
-
-enum class IntegratorKind { kCvodeBdf, kCvodeAdams, kRk4 };
-
-/// "cvode-bdf", "cvode-adams", "rk4".
-inline const char* integratorName(IntegratorKind k) {
-  switch (k) {
-    case IntegratorKind::kCvodeAdams: return "cvode-adams";
-    case IntegratorKind::kRk4: return "rk4";
-    case IntegratorKind::kCvodeBdf: break;
-  }
-  return "cvode-bdf";
-}
-
-/// The Newton matrix of a CVODE run (integrator.jacobian).
-enum class JacobianKind {
-  kAuto,                      ///< unset: scaled in closed loop, CVODE's in open loop
-  kDifferenceQuotient,        ///< "difference-quotient": CVODE's own difference quotients
-  kScaledDifferenceQuotient,  ///< "scaled-difference-quotient": acuav's (CvodeJacobian::kScaledDifferenceQuotient)
-  kExact                      ///< "exact": AutoDiff (open loop only)
-};
-
-/// The integrator block of a scenario. CVODE reads rtol, atol, max_steps, max_step and
-/// jacobian; RK4 reads rk4_step; both read max_total_steps. runScenario() builds the
-/// integrator's options from it (scenario/run.hpp, the one place that does).
-struct IntegratorSettings {
-  IntegratorKind kind = IntegratorKind::kCvodeBdf;
-  double rtol = 1e-8;
-  double atol = 1e-10;
-  long max_steps = 500000;     ///< CVODE: steps per output interval
-  /// Both: steps over the whole run. RK4 (and CVODE with max_step) refuse a run that needs
-  /// more before it starts (validateScenario); otherwise the run fails with StepBudgetError.
-  long max_total_steps = kDefaultMaxTotalSteps;
-  double max_step = 0;         ///< CVODE: largest step [s], 0 = no limit
-  double rk4_step = 1e-3;      ///< RK4: fixed step [s]
-  JacobianKind jacobian = JacobianKind::kAuto;  ///< CVODE's Newton matrix
-};
-
-/// The Newton matrix a CVODE run uses: `jacobian`, or for kAuto the scaled difference
-/// quotients in closed loop (fewer steps than CVODE's, docs/performance.md "The Newton matrix of
-/// closed-loop runs") and CVODE's own in open loop.
-inline JacobianKind effectiveJacobian(const IntegratorSettings& s, bool closed_loop) {
-  if (s.jacobian != JacobianKind::kAuto) return s.jacobian;
-  return closed_loop ? JacobianKind::kScaledDifferenceQuotient : JacobianKind::kDifferenceQuotient;
-}
 
 /// Optional terminal events (integration/common.hpp helpers).
 struct EventSettings {
@@ -192,7 +149,7 @@ struct Scenario {
   VecQ<double> q0 = VecQ<double>::Zero(), qd0 = VecQ<double>::Zero();
   TorqueSchedule torques;                 ///< open loop: the actuation
   std::optional<ControllerSpec> controller;  ///< closed loop: the actuation (torques unused, empty)
-  IntegratorSettings integrator;
+  IntegratorOptions integrator;  ///< the file's "integrator" block
   EventSettings events;
 
   VecX x0() const { return stackState(q0, qd0); }
