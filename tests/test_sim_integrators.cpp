@@ -343,7 +343,7 @@ TEST_CASE("Gimbal lock: a constant-rate pitch rotation stops between (acos(1e-6)
   SECTION("Simulator (RK4, step(0.01) at a time)") {
     const VecX x0 = pitchSpin();
     SimulatorOptions so;
-    so.method = SimulatorMethod::kRk4;
+    so.integrator.method = IntegratorMethod::kRk4;
     Simulator sim(model.withLoads(LoadOptions::none()), x0.head<kNq>(), x0.tail<kNq>(), so);
     bool threw = false;
     try {
