@@ -81,3 +81,15 @@ def test_simulator_bad_input(model, trim):
     qq = q.copy(); qq[4] = np.pi / 2
     with pytest.raises(acuav.SingularConfigurationError):
         acuav.Simulator(model, qq, qd, integrator="rk4").step(trim.tau, 0.01)
+
+
+def test_default_integrator_is_the_scenario_default(model, trim, tmp_path):
+    # Identity: the Simulator's default integrator is the one a scenario file without an
+    # "integrator" block runs (the C++ IntegratorOptions default, cvode-bdf), and the names are
+    # those of the one table (integration/options.hpp).
+    q, qd = acuav.hover_state(trim)
+    assert "integrator=cvode-bdf" in repr(acuav.Simulator(model, q, qd))
+    for name in ("cvode-bdf", "cvode-adams", "rk4"):
+        assert f"integrator={name}" in repr(acuav.Simulator(model, q, qd, integrator=name))
+    with pytest.raises(ValueError, match="cvode-bdf|cvode-adams|rk4"):
+        acuav.Simulator(model, q, qd, integrator="dq")
