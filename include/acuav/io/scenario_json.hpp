@@ -48,7 +48,7 @@ using ScenarioReader = JsonReader<ScenarioError>;
 using acuav::EventSettings;
 using acuav::IntegratorMethod;
 using acuav::IntegratorOptions;
-using acuav::integratorName;
+using acuav::integratorMethodName;
 using acuav::Scenario;
 using acuav::TorqueProfile;
 using acuav::TorqueSchedule;
