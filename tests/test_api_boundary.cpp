@@ -154,7 +154,7 @@ TEST_CASE("Eigen expressions, blocks and VectorXd bind to the entry points and g
   CHECK(acuav::test::forwardDynamicsAt(m, qdyn, qddyn, Z).qdd == acuav::test::forwardDynamicsAt(m, q, qd, Z).qdd);
   CHECK(forwardDynamicsDense(m, x.head<kNq>(), qd, Z).qdd == forwardDynamicsDense(m, q, qd, Z).qdd);
   Data ws;
-  CHECK(acuav::test::forwardDynamicsAt(m.withLoads(Z), ws, q + d, qd).qdd == b.qdd);
+  CHECK(forwardDynamics(m, ws, q + d, qd, Z).qdd == b.qdd);
   const AffineSplitTpl<double> s1 = affineSplit(m, x.head<kNq>(), x.tail<kNq>());
   const AffineSplitTpl<double> s2 = affineSplit(m, q, qd);
   CHECK(s1.G == s2.G);
@@ -186,16 +186,16 @@ TEST_CASE("Data holds the last results and carries nothing into the next call: d
   genericState(q, qd);
   const VecTau<double> Q(0.01, -0.02, -0.6, 0.6);
   Data data;
-  const DynamicsResult r = acuav::test::forwardDynamicsAt(m.withLoads(Q), data, q, qd);
+  const DynamicsResult r = forwardDynamics(m, data, q, qd, Q);
   CHECK((data.qdd.array() == r.qdd.array()).all());
   CHECK((data.R.array() == r.R.array()).all());
   // Another state through the same data, then the first again: the same bits as a fresh data.
-  (void)acuav::test::forwardDynamicsAt(m.withLoads(Q), data, VecQ<double>(q * 0.5), qd);
-  const DynamicsResult again = acuav::test::forwardDynamicsAt(m.withLoads(Q), data, q, qd);
+  (void)forwardDynamics(m, data, VecQ<double>(q * 0.5), qd, Q);
+  const DynamicsResult again = forwardDynamics(m, data, q, qd, Q);
   Data fresh;
-  const DynamicsResult first = acuav::test::forwardDynamicsAt(m.withLoads(Q), fresh, q, qd);
+  const DynamicsResult first = forwardDynamics(m, fresh, q, qd, Q);
   CHECK((again.qdd.array() == first.qdd.array()).all());
   CHECK((again.R.array() == first.R.array()).all());
-  const VecQ<double> qdd = acuav::test::reducedDynamicsAt(m.withLoads(Q), data, q, qd);
+  const VecQ<double> qdd = reducedDynamics(m, data, q, qd, Q);
   CHECK((qdd.array() == r.qdd.array()).all());
 }

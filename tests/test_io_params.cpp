@@ -164,7 +164,7 @@ TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 read
   const double a = 1.508e-5 - 1.44e-6, b = -0.02154 - pM1, c = 7.674;
   const double upper = (-b + std::sqrt(b * b - 4 * a * c)) / (2 * a);
   const Model m;  // omega_switch derived from Table 6.1's fits
-  CHECK_FALSE(m.omega_switch_given);
+  CHECK_FALSE(m.omegaSwitchGiven());
   nlohmann::json j = toJson(m);
   CHECK_FALSE(j.contains("omega_switch"));
   j["pM1"] = pM1;
@@ -173,7 +173,7 @@ TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 read
   CHECK(other.omega_switch() != m.omega_switch());
   CHECK(other == modelFromJson(nlohmann::json{{"pM1", pM1}}));  // the same as a fresh model
   // A changed copy (with()) derives it again from the changed fit.
-  const Model changed = m.with([&](ModelParameters& p) { p.pM1 = pM1; });
+  const Model changed = m.with([&](acuav::ModelParameters& p) { p.pM1 = pM1; });
   CHECK(changed.omega_switch() == other.omega_switch());
   // Given (the file's key, or setOmegaSwitch()): kept, written, and not derived again.
   const Model given = modelFromJson(R"({"omega_switch": 900})");
@@ -182,12 +182,12 @@ TEST_CASE("a derived omega_switch stays derived: toJson(m) with another pM1 read
   CHECK(g["omega_switch"] == 900.0);
   g["pM1"] = pM1;
   CHECK(modelFromJson(g).omega_switch() == 900.0);
-  const Model set = m.with([&](ModelParameters& p) {
+  const Model set = m.with([&](acuav::ModelParameters& p) {
     p.setOmegaSwitch(950.0);
     p.pM1 = pM1;
   });
   CHECK(set.omega_switch() == 950.0);
-  CHECK(set.with([&](ModelParameters& p) { p.pM1 = 2 * pM1; }).omega_switch() == 950.0);
+  CHECK(set.with([&](acuav::ModelParameters& p) { p.pM1 = 2 * pM1; }).omega_switch() == 950.0);
 }
 
 TEST_CASE("a subset of keys overrides Table 6.1, the rest keeps its defaults", "[io]") {
@@ -235,7 +235,7 @@ TEST_CASE("a subset of keys overrides Table 6.1, the rest keeps its defaults", "
 TEST_CASE("round trip toJson -> modelFromJson reproduces every parameter exactly (identity)",
           "[io]") {
   // Values that have no short decimal form, so that a lossy writer would show.
-  const Model m = Model().with([](ModelParameters& p) {
+  const Model m = Model().with([](acuav::ModelParameters& p) {
     p.m1 = 1.0 / 3.0;
     p.J13 = std::nextafter(0.0031, 1.0);
     p.c2 = -1e-3 / 7.0;
@@ -403,7 +403,7 @@ TEST_CASE("Model::validate() errors come through and name the key", "[io][errors
     CHECK_FALSE(errorOf([&] { modelFromJson(text); }).empty());
     Model::ValidateOptions opt;
     opt.allow_massless_platform = true;
-    CHECK(modelFromJson(text, nullptr, opt).m2 == 0.0);
+    CHECK(modelFromJson(text, nullptr, opt).m2() == 0.0);
   }
 }
 

@@ -235,7 +235,6 @@ TEST_CASE("linearize: a non-finite or singular point is rejected with its name",
 TEST_CASE("linearModelJson: nlohmann-json reads back the names, A, B and every mode to the last bit", "[linearize][io]") {
   const Hover h;
   LinearizeOptions opt;
-  opt.loads = h.loads;
   opt.remove = {"x", "y", "phi3p", "theta3", "theta4"};
   const LinearModel lm = linearize(h.model, h.x, h.u, opt);
   const std::string text = io::linearModelJson(lm);

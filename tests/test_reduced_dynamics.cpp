@@ -66,7 +66,7 @@ TEST_CASE("reduced dynamics agrees with the 30x30 augmented system (independent 
     const RandomState s = randomState(rng);
     for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
       const Vq ref = acuav::forwardDynamicsDense(model.withLoads(opt), s.q, s.qd, s.Q, dws).qdd;
-      const Vq qdd = acuav::test::reducedDynamicsAt((model.withLoads(opt)).withLoads(s.Q), rws, s.q, s.qd);
+      const Vq qdd = acuav::reducedDynamics(model.withLoads(opt), rws, s.q, s.qd, s.Q);
       const double e = relErr(qdd, ref);
       worst = std::max(worst, e);
       INFO("state " << n << " loads " << (opt.lift ? "on" : "off") << ": rel. error " << e);
@@ -112,7 +112,7 @@ TEST_CASE("Kane projection of the 30x30 equations: P [N -D] = [M 0], P A = S, P 
     const Eigen::LLT<Eigen::Matrix<double, kNq, kNq>> llt(M);
     REQUIRE(llt.info() == Eigen::Success);
     const Vq rhs = h + generalizedActuation(s.Q);
-    const Vq qdd = acuav::test::reducedDynamicsAt(model.withLoads(s.Q), ws, s.q, s.qd);
+    const Vq qdd = reducedDynamics(model, ws, s.q, s.qd, s.Q);
     CHECK(relErr(qdd, llt.solve(rhs)) <= kAgreeTol);
     // The 5x5 attitude Schur complement built directly (two-body form) equals the one of M
     // after eliminating translations {x, y, z} and rotor spins {theta3, theta4}.
@@ -151,7 +151,7 @@ TEST_CASE("reduced dynamics passes Eigen::AutoDiffScalar: dqdd/dQ equals G of th
     }
     for (int i = 0; i < kNQ; ++i) Q[i] = AD(s.Q[i], kNQ, i);
     DataTpl<AD> ws;
-    const VecQ<AD> qdd = acuav::test::reducedDynamicsAt((model.cast<AD>()).withLoads(Q), ws, q, qd);
+    const VecQ<AD> qdd = reducedDynamics(model.cast<AD>(), ws, q, qd, Q);
     const AffineSplitTpl<double> split = affineSplit(model, s.q, s.qd);
     Eigen::Matrix<double, kNq, kNQ> G;
     Vq val;
@@ -172,20 +172,20 @@ TEST_CASE("reduced dynamics has the input checks of forwardDynamics", "[reduced]
   Data ws;
   SECTION("non-finite input names the vector and the index") {
     q[kPhi2] = std::numeric_limits<double>::quiet_NaN();
-    REQUIRE_THROWS_WITH(acuav::test::reducedDynamicsAt(model.withLoads(Q), ws, q, qd), Catch::Contains("q[6]"));
+    REQUIRE_THROWS_WITH(reducedDynamics(model, ws, q, qd, Q), Catch::Contains("q[6]"));
     q[kPhi2] = 0;
     qd[kTheta4] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(acuav::test::reducedDynamicsAt(model.withLoads(Q), ws, q, qd), acuav::InvalidInputError);
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), acuav::InvalidInputError);
     qd[kTheta4] = 0;
     Q[kT243] = std::numeric_limits<double>::quiet_NaN();
-    REQUIRE_THROWS_WITH(acuav::test::reducedDynamicsAt(model.withLoads(Q), ws, q, qd), Catch::Contains("Q[3]"));
+    REQUIRE_THROWS_WITH(reducedDynamics(model, ws, q, qd, Q), Catch::Contains("Q[3]"));
   }
   SECTION("gimbal lock of the base") {
     q[kPitch] = 1.5707963267948966;
-    REQUIRE_THROWS_AS(acuav::test::reducedDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("a non-finite result") {
     qd[kRoll] = 1e200;  // finite input whose squares overflow
-    REQUIRE_THROWS_AS(acuav::test::reducedDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
+    REQUIRE_THROWS_AS(reducedDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
 }

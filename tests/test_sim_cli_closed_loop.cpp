@@ -250,11 +250,8 @@ TEST_CASE("acuav simulate --set PATH=VALUE equals the file with that value writt
   // starts in this plant's hover trim, as the CLI's does (replacing ref.model after the load
   // would keep the nominal plant's trim: another initial state).
   acuav::io::ScenarioOverrides ov;
-  ov.model = acuav::Model();
-  ov.model->m1 = 0.65;
-  ov.model->omega_switch = ov.model->dragFitCrossing();  // as the parameter loader recomputes it
+  ov.model = acuav::Model().with([](acuav::ModelParameters& p) { p.m1 = 0.65; });  // omega_switch derived again
   ov.controller_model = acuav::Model();
-  ov.controller_model->omega_switch = ov.controller_model->dragFitCrossing();
   acuav::Scenario ref = acuav::io::loadScenario(scenarioFile("mission"), ov);
   ref.t_end = 4;
   const acuav::ScenarioResult lib = acuav::runScenario(ref);

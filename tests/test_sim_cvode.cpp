@@ -297,7 +297,7 @@ std::pair<IntegratorStats, IntegratorStats> runAgainstExact(CvodeJacobian jacobi
   dq.jacobian = jacobian;
   CvodeOptions ex = dq;
   ex.jacobian = CvodeJacobian::kExact;
-  CvodeIntegrator<ConstantTorque> a(m, Q, dq), b(m, Q, {}, ex);
+  CvodeIntegrator<ConstantTorque> a(m, Q, dq), b(m, Q, ex);
   useExactJacobian(b);
   Trajectory ta, tb;
   a.integrate(0, x0, outputTimes(0, 1, 0.5), ta);

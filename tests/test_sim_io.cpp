@@ -67,7 +67,7 @@ TEST_CASE("CSV round trip: exact header names, 25 (45 with reactions) columns, e
     std::ofstream f(path);
     io::TrajectoryCsvWriter w(f);
     CHECK(w.columns().size() == 25);
-    io::addReactionColumns(w, m, LoadOptions::all());
+    io::addReactionColumns(w, m);
     w.writeHeader();
     for (unsigned k = 0; k < 20; ++k) {
       const VecX x = test::randomState(1000u + k);

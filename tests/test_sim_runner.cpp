@@ -164,14 +164,14 @@ TEST_CASE("The controller's own model: controller.params equal to the plant's gi
   j["controller"]["params"] = {{"m1", 0.6}};
   const acuav::Scenario explicit_model = fromJson(j);
   REQUIRE(explicit_model.controller->model.has_value());
-  CHECK(acuav::controllerModel(explicit_model).m1 == 0.6);
+  CHECK(acuav::controllerModel(explicit_model).m1() == 0.6);
   const acuav::ScenarioResult a = acuav::runScenario(same_model), b = acuav::runScenario(explicit_model);
   CHECK(a.integration.x_final == b.integration.x_final);
 
   j["controller"]["params"] = "thesis";  // plant m1 = 0.6, controller nominal
   const acuav::Scenario nominal = fromJson(j);
   CHECK(nominal.model.m1() == 0.6);
-  CHECK(acuav::controllerModel(nominal).m1 == acuav::Model().m1());
+  CHECK(acuav::controllerModel(nominal).m1() == acuav::Model().m1());
   const acuav::ScenarioResult c = acuav::runScenario(nominal);
   CHECK(c.integration.x_final != a.integration.x_final);
   CHECK(c.metrics.at("z_rms") > a.metrics.at("z_rms"));  // a wrong model tracks worse

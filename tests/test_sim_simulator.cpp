@@ -84,7 +84,7 @@ TEST_CASE("Simulator with CVODE, constant input, 100 steps of 10 ms: the traject
   CHECK(sim.stats().restarts == 0);
   // Measured: the same solver run; a loop of integrate() per 10 ms restarts CVODE 100 times.
   long loop_steps = 0;
-  CvodeIntegrator<ConstantTorque> loop(s.m, ConstantTorque{s.Q}, tightCvode());
+  CvodeIntegrator<ConstantTorque> loop(s.m, ConstantTorque{s.Q}, cvodeOptions(tightCvode(), false));
   VecX x = stackState(s.q, s.qd);
   for (int k = 0; k < 100; ++k) {
     const IntegrationResult rk = loop.integrate(0.01 * k, x, {0.01 * k, 0.01 * (k + 1)}, [](double, const VecX&) {});

@@ -36,7 +36,7 @@ TEST_CASE("structured solve equals the dense 30x30 LU solution (qdd and R) on ra
     const RandomState s = randomState(rng);
     for (const acuav::LoadOptions opt : {acuav::LoadOptions::none(), acuav::LoadOptions::all()}) {
       const acuav::DynamicsResult ref = acuav::forwardDynamicsDense(model.withLoads(opt), s.q, s.qd, s.Q, dws);
-      const acuav::DynamicsResult st = acuav::test::forwardDynamicsAt((model.withLoads(opt)).withLoads(s.Q), ws, s.q, s.qd);
+      const acuav::DynamicsResult st = acuav::forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
       const double eq = relErr(st.qdd, ref.qdd), eR = relErr(st.R, ref.R);
       worst_qdd = std::max(worst_qdd, eq);
       worst_R = std::max(worst_R, eR);
@@ -60,7 +60,7 @@ TEST_CASE("the structured (qdd, R) solves the 30x30 system: residual K x - (A Q 
   for (int n = 0; n < kRandomStates; ++n) {
     const RandomState s = randomState(rng);
     for (const LoadOptions opt : {LoadOptions::none(), LoadOptions::all()}) {
-      const DynamicsResult r = acuav::test::forwardDynamicsAt((model.withLoads(opt)).withLoads(s.Q), ws, s.q, s.qd);
+      const DynamicsResult r = acuav::forwardDynamics(model.withLoads(opt), ws, s.q, s.qd, s.Q);
       AugmentedSystemTpl<double> sys;
       assembleAugmentedMatrix(model, ws.kin, ws.loads, sys);
       Vec30<double> x;
@@ -102,15 +102,15 @@ TEST_CASE("structured solve: singular and invalid configurations", "[structured]
   Data ws;
   SECTION("gimbal lock of the base") {
     q[kPitch] = -1.5707963267948966;
-    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("a non-finite result") {
     qd[kPitch] = 1e200;
-    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), SingularConfigurationError);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), SingularConfigurationError);
   }
   SECTION("non-finite input") {
     q[kX] = std::numeric_limits<double>::infinity();
-    REQUIRE_THROWS_AS(acuav::test::forwardDynamicsAt(model.withLoads(Q), ws, q, qd), acuav::InvalidInputError);
+    REQUIRE_THROWS_AS(forwardDynamics(model, ws, q, qd, Q), acuav::InvalidInputError);
   }
 }
 

@@ -357,7 +357,7 @@ TEST_CASE("acuav sweep of a closed-loop scenario: each row's metrics and target 
     j["controller"]["params"] = nlohmann::json{{"m1", 0.55}};
     const acuav::Scenario ref = acuav::io::scenarioFromJson(j, file, std::string(ACUAV_SOURCE_DIR) + "/examples/scenarios");
     REQUIRE(ref.model.m1() == m1);
-    REQUIRE((ref.controller->model && ref.controller->model->m1 == 0.55));
+    REQUIRE((ref.controller->model && ref.controller->model->m1() == 0.55));
     const acuav::ScenarioResult lib = acuav::runScenario(ref);
     const auto& row = s.rows[k];
     CHECK(row[s.col("status")] == "ok");

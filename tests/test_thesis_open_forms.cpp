@@ -37,10 +37,10 @@ TEST_CASE("Omega rows of B1 equal the printed Eq. (2.57)", "[thesis]") {
     // alpha13 = -phi2'dd s(phi1') + phi3'dd c(phi1') c(phi2').
     W(0, 3) = 1;
     W(0, 5) = -a.s2;
-    W(1, 4) = a.c1();
-    W(1, 5) = a.c2() * a.s1;
+    W(1, 4) = a.c1;
+    W(1, 5) = a.c2 * a.s1;
     W(2, 4) = -a.s1;
-    W(2, 5) = a.c1() * a.c2();
+    W(2, 5) = a.c1 * a.c2;
     REQUIRE((k.Omega[acuav::kB1] - W).norm() <= kTol);
   }
 }
@@ -52,19 +52,19 @@ TEST_CASE("Omega rows of B2, B3, B4 equal the printed Eqs. (2.58)-(2.60)", "[the
     const auto q = randomQ(rng);
     const auto k = acuav::computeKinematics(m, q, acuav::VecQ<double>(acuav::VecQ<double>::Zero()));
     const Angles a = angles(q);
-    const double O216 = a.cp2 * a.c2() * a.sp3 * a.s1 - a.c1() * a.c2() * a.sp2 - a.cp2 * a.cp3 * a.s2;
-    const double O236 = a.cp2 * a.c1() * a.c2() - a.cp3 * a.sp2 * a.s2 + a.c2() * a.sp2 * a.sp3 * a.s1;
+    const double O216 = a.cp2 * a.c2 * a.sp3 * a.s1 - a.c1 * a.c2 * a.sp2 - a.cp2 * a.cp3 * a.s2;
+    const double O236 = a.cp2 * a.c1 * a.c2 - a.cp3 * a.sp2 * a.s2 + a.c2 * a.sp2 * a.sp3 * a.s1;
     Eigen::Matrix<double, 3, 10> W = Eigen::Matrix<double, 3, 10>::Zero();
     W(0, 3) = a.cp2 * a.cp3;
-    W(0, 4) = a.sp2 * a.s1 + a.cp2 * a.c1() * a.sp3;
+    W(0, 4) = a.sp2 * a.s1 + a.cp2 * a.c1 * a.sp3;
     W(0, 5) = O216;
     W(0, 7) = -a.sp2;
     W(1, 3) = -a.sp3;
-    W(1, 4) = a.cp3 * a.c1();
-    W(1, 5) = a.sp3 * a.s2 + a.cp3 * a.c2() * a.s1;
+    W(1, 4) = a.cp3 * a.c1;
+    W(1, 5) = a.sp3 * a.s2 + a.cp3 * a.c2 * a.s1;
     W(1, 6) = 1;
     W(2, 3) = a.cp3 * a.sp2;
-    W(2, 4) = a.c1() * a.sp2 * a.sp3 - a.cp2 * a.s1;
+    W(2, 4) = a.c1 * a.sp2 * a.sp3 - a.cp2 * a.s1;
     W(2, 5) = O236;
     W(2, 7) = a.cp2;
     REQUIRE((k.Omega[acuav::kB2] - W).norm() <= kTol);
@@ -86,20 +86,20 @@ TEST_CASE("qdd coefficients of a1 equal the printed Eq. (2.107), x/y parts vanis
     const Angles a = angles(q);
     const double c1 = m.c1();
     Eigen::Matrix<double, 3, 10> V = Eigen::Matrix<double, 3, 10>::Zero();
-    V(0, 0) = a.c2() * a.c3;
-    V(0, 1) = a.c2() * a.s3;
+    V(0, 0) = a.c2 * a.c3;
+    V(0, 1) = a.c2 * a.s3;
     V(0, 2) = -a.s2;
-    V(0, 4) = a.c1() * c1;          // V_{1,15} without its (vanishing) x, y parts
-    V(0, 5) = a.c2() * a.s1 * c1;   // V_{1,16}
-    V(1, 0) = a.c3 * a.s1 * a.s2 - a.c1() * a.s3;
-    V(1, 1) = a.c1() * a.c3 + a.s1 * a.s2 * a.s3;
-    V(1, 2) = a.c2() * a.s1;
+    V(0, 4) = a.c1 * c1;          // V_{1,15} without its (vanishing) x, y parts
+    V(0, 5) = a.c2 * a.s1 * c1;   // V_{1,16}
+    V(1, 0) = a.c3 * a.s1 * a.s2 - a.c1 * a.s3;
+    V(1, 1) = a.c1 * a.c3 + a.s1 * a.s2 * a.s3;
+    V(1, 2) = a.c2 * a.s1;
     V(1, 3) = -c1;
     V(1, 4) = 0;                  // V_{1,25} = C_{1,25x} x + C_{1,25y} y = 0 identically
     V(1, 5) = a.s2 * c1;          // V_{1,26}
-    V(2, 0) = a.s1 * a.s3 + a.c1() * a.c3 * a.s2;
-    V(2, 1) = a.c1() * a.s2 * a.s3 - a.c3 * a.s1;
-    V(2, 2) = a.c1() * a.c2();
+    V(2, 0) = a.s1 * a.s3 + a.c1 * a.c3 * a.s2;
+    V(2, 1) = a.c1 * a.s2 * a.s3 - a.c3 * a.s1;
+    V(2, 2) = a.c1 * a.c2;
     V(2, 5) = 0;                  // V_{1,36}
     REQUIRE((k.V[acuav::kB1] - V).norm() <= kTol);
   }
@@ -114,31 +114,31 @@ TEST_CASE("qdd coefficients of a2 equal the printed Eqs. (2.111)-(2.114)", "[the
     const Angles a = angles(q);
     const double l0 = m.l0(), c2 = m.c2();
     Eigen::Matrix<double, 3, 10> V = Eigen::Matrix<double, 3, 10>::Zero();
-    V(0, 0) = a.cp2 * a.cp3 * a.c2() * a.c3 - a.cp2 * a.sp3 * (a.c1() * a.s3 - a.c3 * a.s1 * a.s2) -
-              a.sp2 * (a.s1 * a.s3 + a.c1() * a.c3 * a.s2);
-    V(0, 1) = a.cp2 * a.cp3 * a.c2() * a.s3 + a.cp2 * a.sp3 * (a.c1() * a.c3 + a.s1 * a.s2 * a.s3) +
-              a.sp2 * (a.c3 * a.s1 - a.c1() * a.s2 * a.s3);
-    V(0, 2) = a.cp2 * (a.c2() * a.sp3 * a.s1 - a.cp3 * a.s2) - a.c1() * a.c2() * a.sp2;
+    V(0, 0) = a.cp2 * a.cp3 * a.c2 * a.c3 - a.cp2 * a.sp3 * (a.c1 * a.s3 - a.c3 * a.s1 * a.s2) -
+              a.sp2 * (a.s1 * a.s3 + a.c1 * a.c3 * a.s2);
+    V(0, 1) = a.cp2 * a.cp3 * a.c2 * a.s3 + a.cp2 * a.sp3 * (a.c1 * a.c3 + a.s1 * a.s2 * a.s3) +
+              a.sp2 * (a.c3 * a.s1 - a.c1 * a.s2 * a.s3);
+    V(0, 2) = a.cp2 * (a.c2 * a.sp3 * a.s1 - a.cp3 * a.s2) - a.c1 * a.c2 * a.sp2;
     V(0, 3) = -a.sp3 * (c2 + l0 * a.cp2);
-    V(0, 4) = a.cp3 * a.c1() * (c2 + l0 * a.cp2);
-    V(0, 5) = c2 * (a.sp3 * a.s2 + a.cp3 * a.c2() * a.s1) + l0 * a.cp2 * (a.sp3 * a.s2 + a.cp3 * a.c2() * a.s1);
+    V(0, 4) = a.cp3 * a.c1 * (c2 + l0 * a.cp2);
+    V(0, 5) = c2 * (a.sp3 * a.s2 + a.cp3 * a.c2 * a.s1) + l0 * a.cp2 * (a.sp3 * a.s2 + a.cp3 * a.c2 * a.s1);
     V(0, 6) = c2;
-    V(1, 0) = -a.cp3 * (a.c1() * a.s3 - a.c3 * a.s1 * a.s2) - a.sp3 * a.c2() * a.c3;
-    V(1, 1) = a.cp3 * (a.c1() * a.c3 + a.s1 * a.s2 * a.s3) - a.sp3 * a.c2() * a.s3;
-    V(1, 2) = a.sp3 * a.s2 + a.cp3 * a.c2() * a.s1;
+    V(1, 0) = -a.cp3 * (a.c1 * a.s3 - a.c3 * a.s1 * a.s2) - a.sp3 * a.c2 * a.c3;
+    V(1, 1) = a.cp3 * (a.c1 * a.c3 + a.s1 * a.s2 * a.s3) - a.sp3 * a.c2 * a.s3;
+    V(1, 2) = a.sp3 * a.s2 + a.cp3 * a.c2 * a.s1;
     V(1, 3) = -a.cp3 * (l0 + c2 * a.cp2);
-    V(1, 4) = -l0 * a.c1() * a.sp3 - c2 * (a.sp2 * a.s1 + a.cp2 * a.sp3 * a.c1());
-    V(1, 5) = l0 * (a.cp3 * a.s2 - a.c2() * a.sp3 * a.s1) +
-              c2 * (a.cp2 * a.cp3 * a.s2 + a.c1() * a.c2() * a.sp2 - a.cp2 * a.c2() * a.sp3 * a.s1);
+    V(1, 4) = -l0 * a.c1 * a.sp3 - c2 * (a.sp2 * a.s1 + a.cp2 * a.sp3 * a.c1);
+    V(1, 5) = l0 * (a.cp3 * a.s2 - a.c2 * a.sp3 * a.s1) +
+              c2 * (a.cp2 * a.cp3 * a.s2 + a.c1 * a.c2 * a.sp2 - a.cp2 * a.c2 * a.sp3 * a.s1);
     V(1, 7) = c2 * a.sp2;
-    V(2, 0) = a.cp2 * (a.s1 * a.s3 + a.c1() * a.c3 * a.s2) - a.sp2 * a.sp3 * (a.c1() * a.s3 - a.c3 * a.s1 * a.s2) +
-              a.sp2 * a.cp3 * a.c2() * a.c3;
-    V(2, 1) = -a.cp2 * (a.c3 * a.s1 - a.c1() * a.s2 * a.s3) + a.sp2 * a.sp3 * (a.c1() * a.c3 + a.s1 * a.s2 * a.s3) +
-              a.sp2 * a.cp3 * a.c2() * a.s3;
-    V(2, 2) = a.cp2 * a.c1() * a.c2() - a.sp2 * a.cp3 * a.s2 + a.sp2 * a.sp3 * a.c2() * a.s1;
+    V(2, 0) = a.cp2 * (a.s1 * a.s3 + a.c1 * a.c3 * a.s2) - a.sp2 * a.sp3 * (a.c1 * a.s3 - a.c3 * a.s1 * a.s2) +
+              a.sp2 * a.cp3 * a.c2 * a.c3;
+    V(2, 1) = -a.cp2 * (a.c3 * a.s1 - a.c1 * a.s2 * a.s3) + a.sp2 * a.sp3 * (a.c1 * a.c3 + a.s1 * a.s2 * a.s3) +
+              a.sp2 * a.cp3 * a.c2 * a.s3;
+    V(2, 2) = a.cp2 * a.c1 * a.c2 - a.sp2 * a.cp3 * a.s2 + a.sp2 * a.sp3 * a.c2 * a.s1;
     V(2, 3) = -l0 * a.sp2 * a.sp3;
-    V(2, 4) = l0 * a.sp2 * a.cp3 * a.c1();
-    V(2, 5) = l0 * (a.sp2 * (a.sp3 * a.s2 + a.cp3 * a.c2() * a.s1));
+    V(2, 4) = l0 * a.sp2 * a.cp3 * a.c1;
+    V(2, 5) = l0 * (a.sp2 * (a.sp3 * a.s2 + a.cp3 * a.c2 * a.s1));
     REQUIRE((k.V[acuav::kB2] - V).norm() <= kTol);
   }
 }
