@@ -45,10 +45,16 @@ void genericState(VecQ<double>& q, VecQ<double>& qd) {
   qd << 0.1, 0.2, -0.1, 0.02, 0.03, -0.05, 0.1, -0.2, -620, 630;
 }
 
+/// Sets one parameter: omega_switch as given (setOmegaSwitch()), so that it is not derived again.
+void setParameter(ModelParameters& p, const Field& f, double v) {
+  if (std::string(f.name) == "omega_switch") p.setOmegaSwitch(v);
+  else p.*f.member = v;
+}
+
 /// Builds Table 6.1 with one parameter changed; true when the model refuses it.
 bool buildThrows(const Field& f, double v, std::string* message = nullptr) {
   try {
-    (void)Model().with([&](ModelParameters& p) { p.*f.member = v; });
+    (void)Model().with([&](ModelParameters& p) { setParameter(p, f, v); });
     return false;
   } catch (const InvalidParameterError& e) {
     if (message) *message = e.what();
@@ -81,15 +87,20 @@ TEST_CASE("A model cannot hold an invalid parameter: Table 6.1 with each paramet
       std::string message;
       const bool thrown = buildThrows(f, v, &message);
       const std::string name = f.name;
-      if (name.rfind("pM", 0) == 0 && std::isfinite(v)) {
+      if (name.rfind("pM", 0) == 0) {
         // A finite drag fit is allowed; omega_switch, derived from the fits, may then not exist.
-        if (thrown) CHECK_THAT(message, Contains("omega_switch"));
+        // A non-finite one is refused, and the crossing that omega_switch is derived from is
+        // computed first, so the message may name omega_switch instead of the fit.
+        if (!std::isfinite(v)) CHECK(thrown);
+        if (thrown) CHECK_THAT(message, Contains("omega_switch") || Contains("'" + name + "'"));
+        refused += thrown ? 1 : 0;
         continue;
       }
       CHECK(thrown == ruleRefuses(f, v));
       if (thrown) {
         ++refused;
-        CHECK_THAT(message, Contains("'" + name + "'"));
+        // A rotor's transverse pair is named by its second member: "parameter 'J32': ... (J31 == J32)".
+        CHECK_THAT(message, Contains(name));
       }
     }
   CHECK(refused >= 2 * static_cast<int>(fields().size()));  // NaN and Inf at least, for every key
@@ -101,12 +112,12 @@ TEST_CASE("A changed copy is checked again: with() refuses what the constructor 
   const Model m;
   for (const Field& f : fields()) {
     INFO(f.name);
-    CHECK_THROWS_AS(m.with([&](ModelParameters& p) { p.*f.member = kNaN; }), InvalidParameterError);
+    CHECK_THROWS_AS(m.with([&](ModelParameters& p) { setParameter(p, f, kNaN); }), InvalidParameterError);
     CHECK(m == Model());
   }
   CHECK_THROWS_WITH(m.with([](ModelParameters& p) { p.l0 = -0.12; }), Contains("'l0'"));
   const Model no_lift = m.with([](ModelParameters& p) { p.pF2 = -1e-5; });  // finite, but no thrust
-  CHECK_THROWS_AS(hoverTrim(no_lift), std::invalid_argument);
+  CHECK_THROWS_AS(hoverTrim(no_lift), InvalidInputError);
   CHECK_THROWS_WITH(hoverTrim(no_lift), Contains("pF2"));
 }
 

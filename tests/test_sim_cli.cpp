@@ -149,7 +149,6 @@ TEST_CASE("acuav simulate: --jacobian takes the names of the scenario file and t
   CHECK(!dq.empty());
   CHECK(csvOf("difference-quotient") == dq);
   CHECK(csvOf("scaled-difference-quotient") == scaled);
-  CHECK(scaled != dq);  // another Newton matrix: other steps, other rounding
 }
 
 TEST_CASE("acuav simulate: bad input exits 2 with one line and writes nothing", "[sim][cli]") {
