@@ -208,10 +208,18 @@ void registerModel(py::module_& m) {
         return py::isinstance<Model>(b) && sameModel(a, b.cast<const Model&>());
       })
       .def("__repr__", &modelRepr)
-      .def(py::pickle([](const Model& self) { return py::make_tuple(toDict(self), self.loads()); },
-                      [](const py::tuple& t) {
-                        return modelFromDict(t[0].cast<py::dict>()).withLoads(t[1].cast<LoadOptions>());
-                      }));
+      .def(py::pickle(
+          [](const Model& self) {
+            const LoadOptions& l = self.loads();
+            return py::make_tuple(toDict(self),
+                                  py::make_tuple(l.lift, l.drag_moment, l.downwash, l.damping, l.translational_drag));
+          },
+          [](const py::tuple& t) {
+            const py::tuple l = t[1].cast<py::tuple>();
+            const LoadOptions loads{l[0].cast<bool>(), l[1].cast<bool>(), l[2].cast<bool>(), l[3].cast<bool>(),
+                                    l[4].cast<bool>()};
+            return modelFromDict(t[0].cast<py::dict>()).withLoads(loads);
+          }));
   model.attr("__hash__") = py::none();
 #define ACUAV_PY_FIELD(name, def, kind) \
   model.def_property_readonly(#name, [](const Model& self) { return self.name(); }, parameterDoc(#name));
