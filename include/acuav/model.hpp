@@ -235,6 +235,7 @@ class ModelTpl {
   /// (e.g. the rotor inertia of Table 6.1 violates the triangle inequality, erratum 5).
   std::vector<std::string> validate(ValidateOptions opt) const {
     // The parameters by their names (the checks below read as the equations they guard).
+// NOLINTNEXTLINE(bugprone-macro-parentheses): `name` is a declarator and a member name
 #define ACUAV_LOCAL_FIELD(name, def, kind) [[maybe_unused]] const S& name = p_.name;
     ACUAV_MODEL_PARAMETERS(ACUAV_LOCAL_FIELD)
 #undef ACUAV_LOCAL_FIELD

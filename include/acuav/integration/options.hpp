@@ -85,6 +85,7 @@ template <typename E, std::size_t N> const char* optionName(const std::array<Opt
 /// The names of a table, in order (without the aliases).
 template <typename E, std::size_t N> std::vector<std::string> optionNames(const std::array<OptionName<E>, N>& table) {
   std::vector<std::string> out;
+  out.reserve(N);
   for (const auto& e : table) out.emplace_back(e.name);
   return out;
 }
