@@ -19,8 +19,8 @@
 ///   - top level not an object, unknown key (with the closest known key), duplicate key,
 ///   - a value that is not a number (string, boolean, null, array, object),
 ///   - a number that is not finite (1e999 overflows a double to inf),
-///   - everything Model::validate() rejects (non-positive mass, J31 != J32, ...).
-/// Model::validate()'s warnings (e.g. the triangle inequality of the Table 6.1 rotor inertia,
+///   - everything building a Model rejects (non-positive mass, J31 != J32, ...).
+/// the model's validation warnings (Model::warnings()) (e.g. the triangle inequality of the Table 6.1 rotor inertia,
 /// erratum 5) are appended to `*warnings` when it is given.
 #pragma once
 
@@ -82,7 +82,7 @@ inline nlohmann::json parseText(const std::string& text) {
 }  // namespace detail
 
 namespace detail {
-/// Whether a Model::validate() warning concerns a key that `j` sets: a warning that names its
+/// Whether a validation warning of the model concerns a key that `j` sets: a warning that names its
 /// parameters in parentheses ("inertia of B3 (J31 J32 J33) ...") does only when `j` has one of
 /// them; any other warning always does.
 inline bool warningConcernsKeys(const std::string& warning, const nlohmann::json& j) {
@@ -100,7 +100,7 @@ inline bool warningConcernsKeys(const std::string& warning, const nlohmann::json
 }
 }  // namespace detail
 
-/// Which of Model::validate()'s warnings a loader reports.
+/// Which of the model's validation warnings (Model::warnings()) a loader reports.
 enum class ModelWarnings {
   kAll,         ///< every warning, also about Table 6.1 values the file does not set
   kSetKeysOnly  ///< only those about keys the file sets (the CLI and the scenario loader)
@@ -108,8 +108,8 @@ enum class ModelWarnings {
 
 /// Builds a Model from a parsed JSON object: Table 6.1 defaults, overridden by every key of `j`.
 /// \param[in]  j        a JSON object whose keys are the ACUAV_MODEL_PARAMETERS names.
-/// \param[out] warnings if not null, Model::validate()'s warnings are appended.
-/// \param[in]  opt      passed to Model::validate().
+/// \param[out] warnings if not null, the model's validation warnings (Model::warnings()) are appended.
+/// \param[in]  opt      the validation options the Model is built with.
 /// \param[in]  which    kSetKeysOnly: drop the warnings about parameters `j` does not set (the
 ///                      Table 6.1 rotor inertia of erratum 5 in a file that changes only m1).
 /// \throws InvalidParameterError naming the key (unknown, not a number, not finite, invalid).
