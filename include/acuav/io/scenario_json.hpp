@@ -103,7 +103,7 @@ inline VecQ<double> readStateVector(const ScenarioReader& r, const nlohmann::jso
 
 
 /// "params" (or "controller.params"): "thesis" | a parameter file (relative to `base_dir`) | an
-/// object of parameters over Table 6.1. the model's validation warnings (Model::warnings()) about the keys it sets go to
+/// object of parameters over Table 6.1. The model's validation warnings (Model::warnings()) about the keys it sets go to
 /// `warnings`, prefixed with the field.
 inline Model readParams(const ScenarioReader& r, const nlohmann::json& p, const std::string& field,
                         const std::string& base_dir, std::vector<std::string>& warnings) {
